@@ -1,0 +1,3 @@
+camloc_add_library(NAME base CORE
+  SRCS progress.cc
+  PUBLIC_DEPS Threads::Threads)

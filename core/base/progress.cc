@@ -1,0 +1,57 @@
+#include "core/base/progress.h"
+
+#include <cstdio>
+
+namespace camloc {
+
+std::string FormatDuration(double seconds) {
+  char buf[64];
+  if (seconds < 0) seconds = 0;
+  if (seconds < 60) {
+    std::snprintf(buf, sizeof buf, "%.1fs", seconds);
+  } else if (seconds < 3600) {
+    int s = static_cast<int>(seconds + 0.5);
+    std::snprintf(buf, sizeof buf, "%dm%02ds", s / 60, s % 60);
+  } else {
+    int m = static_cast<int>(seconds / 60 + 0.5);
+    std::snprintf(buf, sizeof buf, "%dh%02dm", m / 60, m % 60);
+  }
+  return buf;
+}
+
+ConsoleProgress::ConsoleProgress(const CancelFlag* cancel, double min_interval_s, bool enabled)
+    : cancel_(cancel), min_interval_s_(min_interval_s), enabled_(enabled),
+      start_(std::chrono::steady_clock::now()), last_(start_) {}
+
+ConsoleProgress::~ConsoleProgress() { Finish(); }
+
+void ConsoleProgress::Report(int64_t done, int64_t total, const std::string& what) {
+  if (!enabled_) return;
+  bool expected = false;
+  if (!busy_.compare_exchange_strong(expected, true)) return;  // another thread prints
+  const auto now = std::chrono::steady_clock::now();
+  const double since_last = std::chrono::duration<double>(now - last_).count();
+  const bool final_report = total > 0 && done >= total;
+  if (since_last >= min_interval_s_ || final_report || !printed_) {
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    std::string eta = "?";
+    if (done > 0 && total > 0) eta = FormatDuration(elapsed * (total - done) / done);
+    const double pct = total > 0 ? 100.0 * done / total : 0.0;
+    std::fprintf(stderr, "\r%s  %lld/%lld  %5.1f%%  elapsed %s  ETA %s\033[K", what.c_str(),
+                 static_cast<long long>(done), static_cast<long long>(total), pct,
+                 FormatDuration(elapsed).c_str(), eta.c_str());
+    std::fflush(stderr);
+    printed_ = true;
+  }
+  busy_.store(false);
+}
+
+void ConsoleProgress::Finish() {
+  if (enabled_ && printed_) {
+    std::fprintf(stderr, "\n");
+    printed_ = false;
+  }
+}
+
+}  // namespace camloc

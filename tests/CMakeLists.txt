@@ -1,0 +1,19 @@
+# Tests mirror core/: tests/core/<module>/<unit>_test.cc, one executable per unit.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/testing/CMakeLists.txt)
+  add_subdirectory(testing)
+endif()
+foreach(module base geometry io map render sim dataset model localize eval)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/${module}/CMakeLists.txt)
+    add_subdirectory(core/${module})
+  endif()
+endforeach()
+foreach(dir tools widgets app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+
+# core/ must never include Qt or VTK headers.
+add_test(NAME core_has_no_gui_includes
+  COMMAND ${CMAKE_COMMAND} -DCORE_DIR=${CAMLOC_SOURCE_DIR}/core
+          -P ${CAMLOC_SOURCE_DIR}/cmake/CheckNoGuiIncludes.cmake)

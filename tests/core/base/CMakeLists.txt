@@ -1,0 +1,1 @@
+camloc_add_test(NAME base_status_test SRCS status_test.cc DEPS camloc::base)

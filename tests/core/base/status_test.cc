@@ -1,0 +1,62 @@
+#include "core/base/status.h"
+
+#include <gtest/gtest.h>
+
+#include "core/base/parallel.h"
+#include "core/base/progress.h"
+
+namespace camloc {
+namespace {
+
+Result<int> ParsePositive(int v) {
+  if (v <= 0) return Result<int>::Error("value must be positive, got " + std::to_string(v));
+  return v;
+}
+
+Status UsesReturnIfError(int v, int* out) {
+  auto r = ParsePositive(v);
+  CAMLOC_RETURN_IF_ERROR(r);
+  *out = *r;
+  return Status::Ok();
+}
+
+TEST(StatusTest, ResultCarriesValueOrMessage) {
+  auto ok = ParsePositive(3);
+  ASSERT_TRUE(ok.ok());
+  EXPECT_EQ(*ok, 3);
+  auto bad = ParsePositive(-1);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.message(), "value must be positive, got -1");
+  EXPECT_THROW(bad.value(), std::logic_error);
+  int out = 0;
+  EXPECT_FALSE(UsesReturnIfError(-2, &out).ok());
+  EXPECT_EQ(out, 0);
+  EXPECT_TRUE(UsesReturnIfError(5, &out).ok());
+  EXPECT_EQ(out, 5);
+}
+
+TEST(StatusTest, CheckThrowsWithMessage) {
+  try {
+    CAMLOC_CHECK(1 + 1 == 3, "arithmetic is ", "broken");
+    FAIL();
+  } catch (const CheckError& e) {
+    EXPECT_NE(std::string(e.what()).find("arithmetic is broken"), std::string::npos);
+  }
+}
+
+TEST(ParallelTest, CoversEveryIndexOnce) {
+  std::vector<int> hits(1001, 0);
+  ParallelFor(1001, 4, [&](int64_t b, int64_t e, int) {
+    for (int64_t i = b; i < e; ++i) hits[i]++;
+  });
+  for (int h : hits) EXPECT_EQ(h, 1);
+}
+
+TEST(ProgressTest, FormatDuration) {
+  EXPECT_EQ(FormatDuration(12.34), "12.3s");
+  EXPECT_EQ(FormatDuration(185), "3m05s");
+  EXPECT_EQ(FormatDuration(3720), "1h02m");
+}
+
+}  // namespace
+}  // namespace camloc

@@ -1,0 +1,36 @@
+#include "tests/testing/testing.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+
+namespace camloc::testing {
+
+
+std::string RealDataPath(const std::string& relative) {
+  const char* env = std::getenv("CAMLOC_REAL_DATA_DIR");
+  return std::string(env ? env : CAMLOC_REAL_DATA_DIR_VALUE) + "/" + relative;
+}
+
+std::string TestDataPath(const std::string& relative) {
+  return std::string(CAMLOC_TEST_DATA_DIR_VALUE) + "/" + relative;
+}
+
+std::string MakeTempDir(const std::string& prefix) {
+  namespace fs = std::filesystem;
+  std::random_device rd;
+  for (int i = 0; i < 100; ++i) {
+    fs::path p = fs::temp_directory_path() / (prefix + "-" + std::to_string(rd()));
+    if (fs::create_directory(p)) return p.string();
+  }
+  throw std::runtime_error("cannot create a temporary directory");
+}
+
+Pose RandomPose(std::mt19937_64& rng, double t_range) {
+  std::normal_distribution<double> n(0, 1);
+  std::uniform_real_distribution<double> u(-t_range, t_range);
+  Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+  return Pose(q.normalized(), Eigen::Vector3d(u(rng), u(rng), u(rng)));
+}
+
+}  // namespace camloc::testing

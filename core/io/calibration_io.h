@@ -1,0 +1,52 @@
+// Camera calibration files.
+//
+//  * camloc `calib.yaml` (OpenCV FileStorage YAML, the ROS camera_info fields):
+//      image_width, image_height            int, pixels
+//      camera_matrix                        3x3 K (!!opencv-matrix)
+//      distortion_coefficients              1x5 k1 k2 p1 p2 k3 (optional, zeros if absent)
+//      camera_from_lidar                    4x4 (optional; identity if absent)
+//      camera_from_vehicle                  4x4 (optional; sequences of the simulator)
+//  * KITTI `calib.txt`: lines "P0: 12 values" ... "P3:", "R0_rect: 9", "Tr_velo_to_cam: 12"
+//    (also "R_rect"/"Tr_velo_cam" spellings). Camera 2 (left colour) by default:
+//    intrinsics K from P2, and camera_from_lidar = [I | K^-1 P2[:,3]] * R0_rect *
+//    Tr_velo_to_cam, so that K * camera_from_lidar == P2 * R0_rect * Tr_velo_to_cam.
+//    The file holds no image size: the caller passes it (0 = unknown, size_known false).
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+#include "core/base/status.h"
+#include "core/geometry/camera.h"
+#include "core/geometry/pose.h"
+
+namespace camloc::io {
+
+struct Calibration {
+  PinholeCamera camera;
+  Pose camera_from_lidar;                   // identity when the file has none
+  std::optional<Pose> camera_from_vehicle;  // camloc sequences
+  bool size_known = true;                   // false: KITTI file read without a size
+  std::string format;                       // "camloc-yaml" or "kitti"
+
+  // KITTI's raw matrices, kept for exact reproduction of its projection formula.
+  struct Kitti {
+    Eigen::Matrix<double, 3, 4> P[4];
+    Eigen::Matrix3d R0_rect = Eigen::Matrix3d::Identity();
+    Eigen::Matrix<double, 3, 4> Tr_velo_to_cam = Eigen::Matrix<double, 3, 4>::Zero();
+    int camera_index = 2;
+  };
+  std::optional<Kitti> kitti;
+};
+
+// By extension and content: .yaml/.yml -> camloc YAML, otherwise a KITTI calib.txt.
+// width/height apply to KITTI files only.
+Result<Calibration> ReadCalibration(const std::string& path, int width = 0, int height = 0);
+Result<Calibration> ReadCalibrationYaml(const std::string& path);
+Result<Calibration> ReadKittiCalibration(const std::string& path, int camera_index = 2,
+                                         int width = 0, int height = 0);
+// Writes camloc YAML (atomic).
+Status WriteCalibrationYaml(const std::string& path, const Calibration& calib);
+
+}  // namespace camloc::io

@@ -15,6 +15,7 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(CAMLOC_BUILD_TESTS "Build the unit tests" ON)
 option(CAMLOC_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(CAMLOC_BUILD_GUI "Build the camloc GUI (Qt5 + VTK)" ON)
 option(CAMLOC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
@@ -36,6 +37,12 @@ set(CAMLOC_REAL_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data/real" CACHE PATH
 
 add_subdirectory(core)
 add_subdirectory(tools)
+if(CAMLOC_BUILD_GUI)
+  add_subdirectory(widgets)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/app/CMakeLists.txt)
+    add_subdirectory(app)
+  endif()
+endif()
 if(CAMLOC_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

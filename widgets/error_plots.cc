@@ -1,0 +1,88 @@
+#include "widgets/error_plots.h"
+
+#include <QTabWidget>
+#include <QVBoxLayout>
+#include <QtCharts/QChart>
+#include <QtCharts/QChartView>
+#include <QtCharts/QLineSeries>
+#include <QtCharts/QValueAxis>
+#include <algorithm>
+#include <cmath>
+
+using namespace QtCharts;
+
+namespace camloc::widgets {
+
+ErrorPlots::ErrorPlots(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  auto* tabs = new QTabWidget(this);
+  layout->addWidget(tabs);
+  const char* titles[kNumCharts] = {"translation error (m)", "rotation error (deg)",
+                                    "|x|, |y|, |z| error (m)", "|roll|, |pitch|, |yaw| error (deg)",
+                                    "value head V"};
+  const char* tab_names[kNumCharts] = {"E_trans", "E_rot", "x y z", "roll pitch yaw", "value"};
+  for (int i = 0; i < kNumCharts; ++i) {
+    auto& c = charts_[i];
+    c.chart = new QChart();
+    c.chart->setTitle(titles[i]);
+    c.chart->legend()->setAlignment(Qt::AlignBottom);
+    c.x = new QValueAxis();
+    c.x->setTitleText("frame");
+    c.x->setLabelFormat("%d");
+    c.y = new QValueAxis();
+    c.chart->addAxis(c.x, Qt::AlignBottom);
+    c.chart->addAxis(c.y, Qt::AlignLeft);
+    c.view = new QChartView(c.chart);
+    c.view->setRenderHint(QPainter::Antialiasing);
+    tabs->addTab(c.view, tab_names[i]);
+  }
+}
+
+void ErrorPlots::SetSeries(Chart chart, const QString& name, const std::vector<int>& frames,
+                           const std::vector<double>& values) {
+  auto& c = charts_[chart];
+  for (QAbstractSeries* s : c.chart->series())
+    if (s->name() == name) {
+      c.chart->removeSeries(s);
+      delete s;
+    }
+  auto* series = new QLineSeries();
+  series->setName(name);
+  const size_t n = std::min(frames.size(), values.size());
+  QVector<QPointF> pts;
+  pts.reserve(static_cast<int>(n));
+  for (size_t i = 0; i < n; ++i)
+    if (std::isfinite(values[i])) pts.append(QPointF(frames[i], values[i]));
+  series->replace(pts);
+  c.chart->addSeries(series);
+  series->attachAxis(c.x);
+  series->attachAxis(c.y);
+  connect(series, &QLineSeries::clicked, this,
+          [this](const QPointF& p) { Q_EMIT FrameClicked(static_cast<int>(std::lround(p.x()))); });
+  // Rescale over every series of the chart.
+  double xmax = 1, ymin = 0, ymax = 1e-9;
+  bool first = true;
+  for (QAbstractSeries* s : c.chart->series())
+    for (const QPointF& p : static_cast<QLineSeries*>(s)->pointsVector()) {
+      xmax = std::max(xmax, p.x());
+      if (first) ymin = ymax = p.y(), first = false;
+      ymin = std::min(ymin, p.y());
+      ymax = std::max(ymax, p.y());
+    }
+  c.x->setRange(0, xmax);
+  if (chart != kValue) ymin = 0;
+  c.y->setRange(ymin, ymax + 0.05 * (ymax - ymin + 1e-9));
+}
+
+void ErrorPlots::ClearAll() {
+  for (auto& c : charts_) c.chart->removeAllSeries();
+}
+
+void ErrorPlots::SetCursor(int frame) { cursor_ = frame; }
+
+int ErrorPlots::series_count(Chart chart) const {
+  return static_cast<int>(charts_[chart].chart->series().size());
+}
+
+}  // namespace camloc::widgets

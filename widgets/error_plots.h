@@ -1,0 +1,47 @@
+// Per-frame error plots (Qt Charts): translation, rotation, per-axis parts and the value
+// head's confidence. Clicking a point asks for that frame.
+#pragma once
+
+#include <QWidget>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace QtCharts {
+class QChartView;
+class QChart;
+class QValueAxis;
+}  // namespace QtCharts
+
+namespace camloc::widgets {
+
+class ErrorPlots : public QWidget {
+  Q_OBJECT
+
+ public:
+  // One chart per quantity.
+  enum Chart { kTranslation = 0, kRotation = 1, kAxesTrans = 2, kAxesRot = 3, kValue = 4, kNumCharts };
+  explicit ErrorPlots(QWidget* parent = nullptr);
+
+  // Replaces the series `name` of chart `chart`; frames and values have equal sizes.
+  void SetSeries(Chart chart, const QString& name, const std::vector<int>& frames,
+                 const std::vector<double>& values);
+  void ClearAll();
+  void SetCursor(int frame);
+  int series_count(Chart chart) const;
+
+ Q_SIGNALS:
+  void FrameClicked(int frame);
+
+ private:
+  struct ChartParts {
+    QtCharts::QChartView* view = nullptr;
+    QtCharts::QChart* chart = nullptr;
+    QtCharts::QValueAxis* x = nullptr;
+    QtCharts::QValueAxis* y = nullptr;
+  };
+  ChartParts charts_[kNumCharts];
+  int cursor_ = -1;
+};
+
+}  // namespace camloc::widgets

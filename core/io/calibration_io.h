@@ -32,10 +32,22 @@ struct Calibration {
 
   // KITTI's raw matrices, kept for exact reproduction of its projection formula.
   struct Kitti {
-    Eigen::Matrix<double, 3, 4> P[4];
+    Eigen::Matrix<double, 3, 4> P[4] = {
+        Eigen::Matrix<double, 3, 4>::Zero(), Eigen::Matrix<double, 3, 4>::Zero(),
+        Eigen::Matrix<double, 3, 4>::Zero(), Eigen::Matrix<double, 3, 4>::Zero()};  // zero if absent
     Eigen::Matrix3d R0_rect = Eigen::Matrix3d::Identity();
     Eigen::Matrix<double, 3, 4> Tr_velo_to_cam = Eigen::Matrix<double, 3, 4>::Zero();
     int camera_index = 2;
+    bool has_R0_rect = false;  // false: odometry calib.txt (P0-P3, Tr), identity used
+    std::optional<Eigen::Matrix<double, 3, 4>> Tr_imu_to_velo;  // object/raw files only
+    // [I | K^-1 P[i][:,3]] * R0_rect * Tr_velo_to_cam as computed from the file, before the
+    // rotation part is made orthonormal for camera_from_lidar. K * this == the projection
+    // below to rounding; camera_from_lidar differs from it by the files' 7-digit rounding
+    // of R0_rect and Tr (|sigma_i - 1| of the 3x3 block, about 1e-6).
+    Eigen::Matrix<double, 3, 4> camera_from_velodyne_exact = Eigen::Matrix<double, 3, 4>::Zero();
+    // P[camera_index] * R0_rect * Tr_velo_to_cam (R0_rect and Tr padded to 4x4): KITTI's own
+    // projection matrix from velodyne points to homogeneous pixels.
+    Eigen::Matrix<double, 3, 4> ProjectionFromVelodyne() const;
   };
   std::optional<Kitti> kitti;
 };
@@ -46,7 +58,7 @@ Result<Calibration> ReadCalibration(const std::string& path, int width = 0, int 
 Result<Calibration> ReadCalibrationYaml(const std::string& path);
 Result<Calibration> ReadKittiCalibration(const std::string& path, int camera_index = 2,
                                          int width = 0, int height = 0);
-// Writes camloc YAML (atomic).
+// Writes camloc YAML (atomic). Doubles keep 16 significant digits.
 Status WriteCalibrationYaml(const std::string& path, const Calibration& calib);
 
 }  // namespace camloc::io

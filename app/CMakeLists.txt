@@ -1,0 +1,29 @@
+# The camloc GUI: Session (state), JobRunner (work off the GUI thread), one controller per
+# feature, MainWindow (docks and actions). Logic without Qt lives in camloc_app_logic.
+set(CMAKE_AUTOMOC ON)
+
+add_library(camloc_app_logic STATIC overlay.h overlay.cc)
+target_include_directories(camloc_app_logic PUBLIC ${CAMLOC_SOURCE_DIR})
+target_link_libraries(camloc_app_logic PUBLIC ${OpenCV_LIBS})
+add_library(camloc::app_logic ALIAS camloc_app_logic)
+
+add_library(camloc_app STATIC
+  session.h session.cc
+  job_runner.h job_runner.cc
+  loaders.h loaders.cc
+  main_window.h main_window.cc
+  controllers/open_controller.h controllers/open_controller.cc
+  controllers/frame_view_controller.h controllers/frame_view_controller.cc
+  controllers/map_view_controller.h controllers/map_view_controller.cc
+  controllers/timeline_controller.h controllers/timeline_controller.cc
+  controllers/plots_controller.h controllers/plots_controller.cc)
+target_include_directories(camloc_app PUBLIC ${CAMLOC_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(camloc_app PUBLIC camloc::app_logic camloc::widgets camloc::io camloc::render camloc::geometry)
+target_compile_options(camloc_app PRIVATE -Wall -Wextra)
+add_library(camloc::app ALIAS camloc_app)
+
+find_package(VTK REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2)
+add_executable(camloc main.cc)
+target_link_libraries(camloc PRIVATE camloc::app ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS camloc MODULES ${VTK_LIBRARIES})
+install(TARGETS camloc RUNTIME DESTINATION bin)

@@ -1,0 +1,92 @@
+#include "app/session.h"
+
+#include <algorithm>
+
+#include "core/render/depth_renderer.h"
+
+namespace camloc::app {
+
+Session::Session(QObject* parent) : QObject(parent) {}
+Session::~Session() = default;
+
+void Session::SetMap(std::shared_ptr<const PointCloud> map_world,
+                     std::shared_ptr<const render::DepthRenderer> renderer, const QString& path) {
+  map_ = std::move(map_world);
+  renderer_ = std::move(renderer);
+  map_path_ = path;
+  Q_EMIT MapChanged();
+}
+
+void Session::SetSequence(std::shared_ptr<const SequenceData> sequence) {
+  sequence_ = std::move(sequence);
+  estimates_.clear();
+  frame_ = 0;
+  ResetFramePoses();
+  Q_EMIT SequenceChanged();
+  Q_EMIT EstimatesChanged();
+  Q_EMIT FrameChanged(frame_);
+}
+
+void Session::SetEstimate(const Estimate& estimate) {
+  estimates_[estimate.name] = estimate;
+  ResetFramePoses();
+  Q_EMIT EstimatesChanged();
+}
+
+void Session::RemoveEstimate(const std::string& name) {
+  if (estimates_.erase(name)) Q_EMIT EstimatesChanged();
+}
+
+void Session::SetFrame(int index) {
+  if (frame_count() == 0) return;
+  index = std::clamp(index, 0, frame_count() - 1);
+  if (index == frame_) return;
+  frame_ = index;
+  ResetFramePoses();
+  Q_EMIT FrameChanged(frame_);
+}
+
+void Session::SetModelPath(const QString& path) {
+  model_path_ = path;
+  Q_EMIT ModelChanged();
+}
+
+std::optional<Pose> Session::GroundTruth(int frame) const {
+  if (!sequence_ || frame < 0 || frame >= static_cast<int>(sequence_->gt.size())) return std::nullopt;
+  return sequence_->gt.poses[frame];
+}
+
+void Session::ResetFramePoses() {
+  frame_poses_.clear();
+  if (auto gt = GroundTruth(frame_)) frame_poses_.emplace_back("ground truth", *gt);
+  for (const auto& [name, est] : estimates_)
+    if (frame_ < static_cast<int>(est.world_from_camera.size()) && est.world_from_camera[frame_])
+      frame_poses_.emplace_back("estimate: " + name, *est.world_from_camera[frame_]);
+}
+
+void Session::SetFramePose(const std::string& name, const Pose& world_from_camera) {
+  for (auto& [n, p] : frame_poses_)
+    if (n == name) {
+      p = world_from_camera;
+      Q_EMIT FramePosesChanged();
+      return;
+    }
+  frame_poses_.emplace_back(name, world_from_camera);
+  Q_EMIT FramePosesChanged();
+}
+
+void Session::RemoveFramePosesWithPrefix(const std::string& prefix) {
+  const auto n = frame_poses_.size();
+  frame_poses_.erase(std::remove_if(frame_poses_.begin(), frame_poses_.end(),
+                                    [&](const auto& np) { return np.first.rfind(prefix, 0) == 0; }),
+                     frame_poses_.end());
+  if (n != frame_poses_.size()) Q_EMIT FramePosesChanged();
+}
+
+std::optional<Pose> Session::FramePose(const std::string& name) const {
+  for (const auto& [n, p] : frame_poses_)
+    if (n == name) return p;
+  return std::nullopt;
+}
+
+}  // namespace camloc::app

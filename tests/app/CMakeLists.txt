@@ -1,0 +1,16 @@
+camloc_add_test(NAME app_overlay_test SRCS overlay_test.cc DEPS camloc::app_logic)
+
+# GUI smoke tests open real windows with OpenGL: run under Xvfb.
+find_package(VTK REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2)
+find_program(XVFB_RUN xvfb-run)
+add_executable(app_gui_smoke_test gui_smoke_test.cc)
+target_link_libraries(app_gui_smoke_test PRIVATE camloc::app camloc::testing GTest::gtest ${VTK_LIBRARIES})
+set_target_properties(app_gui_smoke_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+vtk_module_autoinit(TARGETS app_gui_smoke_test MODULES ${VTK_LIBRARIES})
+if(XVFB_RUN)
+  add_test(NAME app_gui_smoke_test
+    COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:app_gui_smoke_test>)
+else()
+  add_test(NAME app_gui_smoke_test COMMAND $<TARGET_FILE:app_gui_smoke_test>)
+endif()
+set_tests_properties(app_gui_smoke_test PROPERTIES TIMEOUT 300 LABELS gui ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")

@@ -1,0 +1,163 @@
+// Opens a small dataset in the real main window (under Xvfb), moves the timeline and checks
+// that every view updated.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QSurfaceFormat>
+#include <QVTKOpenGLNativeWidget.h>
+#include <filesystem>
+#include <opencv2/imgproc.hpp>
+
+#include "app/controllers/frame_view_controller.h"
+#include "app/controllers/open_controller.h"
+#include "app/controllers/timeline_controller.h"
+#include "app/job_runner.h"
+#include "app/main_window.h"
+#include "app/session.h"
+#include "core/io/calibration_io.h"
+#include "core/io/image_io.h"
+#include "core/io/point_cloud_io.h"
+#include "core/io/trajectory_io.h"
+#include "tests/testing/testing.h"
+#include "widgets/image_pane.h"
+#include "widgets/map_view.h"
+
+namespace fs = std::filesystem;
+
+namespace camloc::app {
+namespace {
+
+// A 20 x 12 x 4 m room of points with intensity stripes, and a 5-frame sequence looking
+// along +x through it.
+std::string MakeDataset() {
+  const fs::path root = testing::MakeTempDir("camloc-gui");
+  const fs::path garage = root / "G0", seq = garage / "T0_J0_K0";
+  fs::create_directories(seq / "images");
+  PointCloud map;
+  for (double a = 0; a <= 20; a += 0.1)
+    for (double b = 0; b <= 4; b += 0.1) {
+      for (double y : {0.0, 12.0}) {
+        map.xyz.emplace_back(a, y, b);
+        map.intensity.push_back(std::fmod(a, 2.0) < 1.0 ? 0.2f : 0.9f);
+      }
+    }
+  for (double a = 0; a <= 12; a += 0.1)
+    for (double b = 0; b <= 4; b += 0.1) {
+      map.xyz.emplace_back(20.0, a, b);
+      map.intensity.push_back(std::fmod(a, 2.0) < 1.0 ? 0.3f : 0.8f);
+    }
+  EXPECT_TRUE(io::WritePcd((garage / "map.pcd").string(), map).ok());
+
+  io::Calibration calib;
+  calib.camera = PinholeCamera(100, 100, 79.5, 59.5, 160, 120);
+  calib.format = "camloc-yaml";
+  EXPECT_TRUE(io::WriteCalibrationYaml((seq / "calib.yaml").string(), calib).ok());
+  Trajectory gt;
+  // Camera looks along world +x: camera z = world x, camera x = world -y, camera y = world -z.
+  Eigen::Matrix3d R;
+  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  for (int i = 0; i < 5; ++i) {
+    gt.Add(i * 0.5, Pose(R, Eigen::Vector3d(2.0 + i, 6.0, 1.5)));
+    cv::Mat img(120, 160, CV_8UC3, cv::Scalar(60 + 20 * i, 90, 120));
+    cv::circle(img, {80, 60}, 20, cv::Scalar(250, 250, 250), -1);
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.png", i);
+    EXPECT_TRUE(io::WriteImage((seq / "images" / name).string(), img).ok());
+  }
+  EXPECT_TRUE(io::WriteTrajectory((seq / "poses.tum").string(), gt, io::TrajectoryFormat::kTum).ok());
+  return root.string();
+}
+
+double ImageStdDev(const QImage& img) {
+  if (img.isNull()) return 0;
+  const QImage rgb = img.convertToFormat(QImage::Format_RGB888);
+  cv::Mat m(rgb.height(), rgb.width(), CV_8UC3, const_cast<uchar*>(rgb.bits()), rgb.bytesPerLine());
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(m, mean, stddev);
+  return stddev[0] + stddev[1] + stddev[2];
+}
+
+TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
+  const std::string root = MakeDataset();
+  Session session;
+  JobRunner jobs;
+  MainWindow window(&session, &jobs);
+  window.resize(1200, 900);
+  window.show();
+  std::vector<QString> errors;
+  QObject::connect(&session, &Session::Log, [&](int level, const QString& m) {
+    if (level >= 2) errors.push_back(m);
+  });
+  window.open_controller()->Open(QString::fromStdString(root));
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+
+  ASSERT_TRUE(session.map());
+  ASSERT_TRUE(session.sequence());
+  EXPECT_EQ(session.frame_count(), 5);
+  EXPECT_EQ(window.map_view()->map_points_shown(), static_cast<int64_t>(session.map()->size()));
+  EXPECT_TRUE(window.map_view()->Has("trajectory/ground truth"));
+  EXPECT_TRUE(window.map_view()->Has("frustum/ground truth"));
+
+  window.frame_view()->Refresh();
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  EXPECT_FALSE(window.rgb_pane()->image().isNull());
+  EXPECT_FALSE(window.depth_pane()->image().isNull());
+  EXPECT_FALSE(window.overlay_pane()->image().isNull());
+  EXPECT_GT(ImageStdDev(window.depth_pane()->image()), 5.0);
+  const QImage first_rgb = window.rgb_pane()->image();
+
+  // Step the timeline: every view follows.
+  const int renders = window.frame_view()->renders_done();
+  window.timeline_controller()->Step(2);
+  EXPECT_EQ(session.frame(), 2);
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  EXPECT_GT(window.frame_view()->renders_done(), renders);
+  EXPECT_NE(window.rgb_pane()->image(), first_rgb);
+
+  // The 3-D view is not blank.
+  EXPECT_GT(ImageStdDev(window.map_view()->Grab()), 3.0);
+  // A screenshot of the window is written.
+  const std::string shot = root + "/shot.png";
+  EXPECT_TRUE(window.SaveScreenshot(QString::fromStdString(shot), "all"));
+  EXPECT_TRUE(fs::exists(shot));
+  fs::remove_all(root);
+}
+
+TEST(GuiSmokeTest, BadFileIsReportedAndTheWindowStaysUsable) {
+  const fs::path dir = testing::MakeTempDir("camloc-gui-bad");
+  const std::string bad = (dir / "broken.pcd").string();
+  FILE* f = std::fopen(bad.c_str(), "w");
+  std::fputs("this is not a pcd file\n", f);
+  std::fclose(f);
+  Session session;
+  JobRunner jobs;
+  MainWindow window(&session, &jobs);
+  window.show();
+  int failures = 0;
+  QObject::connect(&jobs, &JobRunner::JobFinished, [&](int, const QString&, bool ok, const QString&) {
+    if (!ok) ++failures;
+  });
+  window.open_controller()->Open(QString::fromStdString(bad));
+  ASSERT_TRUE(jobs.WaitForIdle(30000));
+  EXPECT_EQ(failures, 1);
+  EXPECT_FALSE(session.map());
+  // Still usable: a good dataset opens afterwards.
+  const std::string root = MakeDataset();
+  window.open_controller()->Open(QString::fromStdString(root));
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  EXPECT_TRUE(session.map());
+  fs::remove_all(root);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace camloc::app
+
+int main(int argc, char** argv) {
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("camloc-test");
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

@@ -2,7 +2,7 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/testing/CMakeLists.txt)
   add_subdirectory(testing)
 endif()
-foreach(module base geometry io map render sim dataset model localize eval)
+foreach(module base geometry io map render sim dataset model localize eval annotate calib)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/${module}/CMakeLists.txt)
     add_subdirectory(core/${module})
   endif()

@@ -18,4 +18,11 @@ Result<cv::Mat> ReadDepth(const std::string& path);
 Status WriteDepth(const std::string& path, const cv::Mat& depth_m);
 Status WriteImage(const std::string& path, const cv::Mat& image);  // 8-bit, any OpenCV format
 
+// The image as stored (any depth and channel count, OpenCV's IMREAD_UNCHANGED), for
+// inspection. Errors name the file.
+Result<cv::Mat> ReadImageUnchanged(const std::string& path);
+// "8U", "16U", "32F", ... and "8UC3"-style names for messages and `camloc-cli info`.
+std::string DepthName(int cv_depth);
+std::string TypeName(int cv_type);
+
 }  // namespace camloc::io

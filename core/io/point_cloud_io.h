@@ -1,7 +1,13 @@
 // Point clouds: PCD (ascii, binary, binary_compressed) and PLY through PCL, KITTI .bin
 // (float32 x, y, z, intensity, little endian). Intensity is kept when the file has it
 // (PLY names "intensity", "scalar_intensity", "reflectance" are mapped). Points with a
-// NaN or infinite coordinate are dropped and counted.
+// NaN or infinite coordinate or intensity are dropped and counted.
+//
+// Memory: PCD ascii and binary and KITTI .bin are read straight into the PointCloud (a
+// 4 MiB read buffer besides), so a map costs its 16 bytes a point. PCD binary_compressed
+// also needs its compressed and uncompressed blocks while decoding (PCL's LZF); PLY goes
+// through PCL's reader, which holds a second copy (PCLPointCloud2) until conversion ends.
+// Progress is reported in points; a cancel returns an error "<file>: cancelled".
 #pragma once
 
 #include <string>

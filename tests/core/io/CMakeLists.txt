@@ -4,3 +4,4 @@ camloc_add_test(NAME io_calibration_io_test SRCS calibration_io_test.cc DEPS cam
 camloc_add_test(NAME io_point_cloud_io_test SRCS point_cloud_io_test.cc
   DEPS camloc::io camloc::testing pcl_common pcl_io)
 target_include_directories(io_point_cloud_io_test PRIVATE ${PCL_INCLUDE_DIRS})
+camloc_add_test(NAME io_image_io_test SRCS image_io_test.cc DEPS camloc::io camloc::testing opencv_imgcodecs)

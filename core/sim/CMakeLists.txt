@@ -1,0 +1,5 @@
+# The procedural garage world and its sensors (Embree stays private to this library).
+camloc_add_library(NAME sim CORE
+  SRCS world.cc surface.cc ray_scene.cc paths.cc lidar.cc
+  PUBLIC_DEPS camloc::geometry opencv_core Eigen3::Eigen
+  PRIVATE_DEPS embree Threads::Threads)

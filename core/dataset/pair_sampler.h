@@ -1,0 +1,107 @@
+// Training pairs made on the fly (EnforceNet, Chen & Wang, Sec. III): for a keyframe (the
+// colour image taken at its ground-truth pose P_i), a guess P_d = P_i * delta is drawn
+// uniformly per axis within the perturbation range, the sparse map is rendered at P_d at
+// network resolution, and the label is dP = P_d^-1 * P_i = delta^-1 in the depth camera's
+// frame (translation metres, rotation vector radians). Any number of pairs can be made.
+//
+// Pair i of the stream is a pure function of (seed, i): its keyframe, its perturbation and
+// its photometric augmentation are drawn from generators seeded with (seed, i). So the
+// stream can seek (exact resume of training) and the same seed gives the same pairs with
+// any number of worker threads. Worker threads render ahead of the trainer.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/base/status.h"
+#include "core/geometry/camera.h"
+#include "core/geometry/perturb.h"
+#include "core/geometry/pose.h"
+#include "core/model/pair_source.h"
+#include "core/render/depth_renderer.h"
+
+namespace camloc::dataset {
+
+struct Keyframe {
+  std::string image_path;   // colour image at the ground-truth pose
+  Pose world_from_camera;   // P_i
+  PinholeCamera camera;     // of the image (full resolution)
+  int map_index = 0;        // which renderer (garage map) it belongs to
+};
+
+struct PhotometricAugmentation {
+  bool enabled = true;
+  double brightness = 20;     // additive, uniform in +-brightness (8-bit levels)
+  double contrast = 0.2;      // multiplicative about the mean, uniform in 1 +- contrast
+  double gamma = 0.25;        // exponent uniform in [1 / (1 + gamma), 1 + gamma]
+  double noise_sigma = 4.0;   // Gaussian noise, sigma uniform in [0, noise_sigma]
+};
+
+struct PairSamplerOptions {
+  PerturbationRange range = PerturbationRange::Paper();
+  int width = 160, height = 120;   // network input: both images are made at this size
+  int pairs_per_keyframe = 50;     // the length of an "epoch" is keyframes x this
+  uint64_t seed = 1;
+  int workers = 2;                 // rendering threads (0: none, render on Next)
+  int prefetch = 64;               // pairs rendered ahead
+  render::RenderOptions render;    // near/far, occlusion filter, ...
+  PhotometricAugmentation augmentation;
+  Status Check() const;
+  PairSamplerOptions() {
+    render.occlusion_filter = true;
+    render.occlusion_window_px = 5;
+    render.threads = 1;  // parallelism comes from the workers
+  }
+};
+
+class PairSampler : public model::PairSource {
+ public:
+  // `maps[k.map_index]` renders the map of keyframe k. Fails on the first Next when a
+  // keyframe's image is unreadable or of another size than its camera.
+  PairSampler(std::vector<Keyframe> keyframes,
+              std::vector<std::shared_ptr<const render::DepthRenderer>> maps,
+              PairSamplerOptions options, std::string description = {});
+  ~PairSampler() override;
+
+  Status Next(int batch, std::vector<model::TrainingPair>* pairs) override;
+  Status Seek(int64_t index) override;
+  // Keyframes x pairs_per_keyframe (one epoch).
+  int64_t Size() const override;
+  std::string Description() const override { return description_; }
+
+  // Pair `index` of the stream, made on the calling thread (what the workers run).
+  Result<model::TrainingPair> MakePair(int64_t index) const;
+  // The guess P_d of pair `index` and its keyframe (for tests and tools).
+  Pose Guess(int64_t index, int* keyframe) const;
+
+ private:
+  Result<cv::Mat> SmallImage(int keyframe) const;
+  void StartWorkers();
+  void StopWorkers();
+  void WorkerLoop();
+
+  std::vector<Keyframe> keyframes_;
+  std::vector<std::shared_ptr<const render::DepthRenderer>> maps_;
+  PairSamplerOptions options_;
+  std::string description_;
+
+  mutable std::mutex image_mu_;
+  mutable std::map<int, cv::Mat> images_;  // resized keyframe images
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::map<int64_t, Result<model::TrainingPair>> ready_;
+  int64_t next_consume_ = 0;   // index the trainer takes next
+  int64_t next_produce_ = 0;   // index a worker takes next
+  bool stop_ = false;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace camloc::dataset

@@ -1,0 +1,5 @@
+camloc_add_test(NAME annotate_annotation_set_test SRCS annotation_set_test.cc DEPS camloc::annotate camloc::testing)
+camloc_add_test(NAME annotate_annotation_json_test SRCS annotation_json_test.cc DEPS camloc::annotate camloc::testing)
+camloc_add_test(NAME annotate_annotation_store_test SRCS annotation_store_test.cc DEPS camloc::annotate camloc::testing)
+camloc_add_test(NAME annotate_atomic_save_test SRCS atomic_save_test.cc DEPS camloc::annotate camloc::testing)
+camloc_add_test(NAME annotate_suggestions_test SRCS suggestions_test.cc DEPS camloc::annotate camloc::testing)

@@ -92,6 +92,10 @@ bool CompleteWithKey(const fs::path& dir, const std::string& key) {
 }
 }  // namespace
 
+uint64_t GarageSeed(uint64_t seed, int garage) {
+  return sim::HashOf(seed, 0x6A7A6Eull, static_cast<uint64_t>(garage));
+}
+
 Pose VehicleFromCamera(int k) {
   Eigen::Matrix3d R;  // columns: camera x, y, z in the vehicle frame
   Eigen::Vector3d t;
@@ -181,7 +185,7 @@ Result<GenerateReport> GenerateDataset(const GenerateOptions& o, Progress* progr
   int64_t total_units = 0;
   std::vector<int> survey_scans;
   for (int g = 0; g < o.garages; ++g) {
-    auto garage = sim::BuildGarage(o.garage, sim::HashOf(o.seed, 0x6A7A6Eull, static_cast<uint64_t>(g)), g);
+    auto garage = sim::BuildGarage(o.garage, GarageSeed(o.seed, g), g);
     if (!garage.ok()) return Result<GenerateReport>::Error("generate: " + garage.message());
     garages.push_back(*garage);
     const auto path = sim::DensePath::FromWaypoints(sim::SurveyWaypoints(**garage), 3.5);

@@ -52,6 +52,9 @@ struct GenerateReport {
   double survey_seconds = 0, render_seconds = 0, total_seconds = 0;
 };
 
+// The seed of garage g of a data set made with `seed`.
+uint64_t GarageSeed(uint64_t seed, int garage);
+
 // vehicle_from_camera of mounting k (OpenCV camera frame; vehicle x forward, y left, z up).
 Pose VehicleFromCamera(int mounting);
 

@@ -21,7 +21,7 @@ struct CameraRenderOptions {
   int threads = 0;             // 0 = all hardware threads
   int shadow_lights = 2;       // nearest lights tested with a shadow ray (0 = no shadows)
   double light_range_m = 14;   // fixtures farther than this do not light a point
-  double light_scale = 2.6;    // radiance of a fixture (relative units)
+  double light_scale = 4.0;    // radiance of a fixture (relative units)
   double vignetting = 0.35;    // relative fall-off at the image corners
   bool noise = true;
   Status Check() const;

@@ -1,0 +1,143 @@
+#include "core/dataset/pair_sampler.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/imgproc.hpp>
+
+#include "core/io/image_io.h"
+#include "tests/testing/testing.h"
+
+namespace fs = std::filesystem;
+
+namespace camloc::dataset {
+namespace {
+
+// A box room of points and two keyframes looking into it.
+struct Scene {
+  std::string dir;
+  std::vector<Keyframe> keyframes;
+  std::vector<std::shared_ptr<const render::DepthRenderer>> maps;
+};
+
+Scene MakeScene() {
+  Scene s;
+  s.dir = testing::MakeTempDir("camloc-pairs");
+  auto map = std::make_shared<PointCloud>();
+  for (double a = -10; a <= 10; a += 0.05)
+    for (double b = -3; b <= 3; b += 0.05) {
+      map->xyz.emplace_back(a, b, 12.0);   // far wall
+      map->xyz.emplace_back(-6.0, b, a + 10);  // left wall
+      map->xyz.emplace_back(6.0, b, a + 10);   // right wall
+      for (int k = 0; k < 3; ++k) map->intensity.push_back(0.5f);
+    }
+  s.maps.push_back(std::make_shared<render::DepthRenderer>(map));
+  const PinholeCamera cam(320, 320, 319.5, 239.5, 640, 480);
+  for (int i = 0; i < 2; ++i) {
+    Keyframe kf;
+    kf.image_path = s.dir + "/" + std::to_string(i) + ".png";
+    cv::Mat img(480, 640, CV_8UC3, cv::Scalar(30 + 50 * i, 120, 200));
+    cv::rectangle(img, {100, 100}, {300, 300}, cv::Scalar(255, 255, 255), -1);
+    EXPECT_TRUE(io::WriteImage(kf.image_path, img).ok());
+    kf.world_from_camera = Pose::FromRollPitchYaw(0, 0.05 * i, 0, Eigen::Vector3d(0.5 * i, 0, 0));
+    kf.camera = cam;
+    s.keyframes.push_back(kf);
+  }
+  return s;
+}
+
+TEST(PairSamplerTest, LabelComposesBackToTheTruePose) {
+  Scene s = MakeScene();
+  PairSamplerOptions o;
+  o.workers = 0;
+  PairSampler sampler(s.keyframes, s.maps, o);
+  for (int64_t i = 0; i < 20; ++i) {
+    int k = -1;
+    const Pose guess = sampler.Guess(i, &k);
+    auto pair = sampler.MakePair(i);
+    ASSERT_TRUE(pair.ok()) << pair.message();
+    const Pose dP = Pose::FromRotationVector(pair->delta_r_rad, pair->delta_t_m);
+    EXPECT_THAT(guess * dP, testing::PoseNear(s.keyframes[k].world_from_camera, 1e-9, 1e-12));
+    // The guess is within the paper's range of the truth (in the camera frame).
+    const PoseError e = ComputePoseError(guess, s.keyframes[k].world_from_camera);
+    EXPECT_LE(e.trans_xyz.cwiseAbs().maxCoeff(), 0.5 + 1e-12);
+    EXPECT_LE(RadToDeg(e.rot_rad), 5.0 * std::sqrt(3.0) + 1e-9);
+    EXPECT_EQ(pair->rgb.size(), cv::Size(160, 120));
+    EXPECT_EQ(pair->depth.size(), cv::Size(160, 120));
+    EXPECT_GT(cv::countNonZero(pair->depth > 0), 500);
+  }
+  fs::remove_all(s.dir);
+}
+
+TEST(PairSamplerTest, SameSeedSamePairsWithAnyWorkerCountAndSeek) {
+  Scene s = MakeScene();
+  PairSamplerOptions a, b;
+  a.workers = 0;
+  b.workers = 2;
+  b.prefetch = 5;
+  PairSampler sa(s.keyframes, s.maps, a), sb(s.keyframes, s.maps, b);
+  std::vector<model::TrainingPair> pa, pb;
+  ASSERT_TRUE(sa.Next(8, &pa).ok());
+  ASSERT_TRUE(sb.Next(8, &pb).ok());
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_EQ(pa[i].delta_t_m, pb[i].delta_t_m);
+    EXPECT_EQ(cv::norm(pa[i].rgb, pb[i].rgb, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(pa[i].depth, pb[i].depth, cv::NORM_INF), 0.0);
+  }
+  // Seek back to pair 3: the stream repeats from there.
+  ASSERT_TRUE(sb.Seek(3).ok());
+  ASSERT_TRUE(sb.Next(2, &pb).ok());
+  EXPECT_EQ(pb[0].delta_r_rad, pa[3].delta_r_rad);
+  EXPECT_EQ(pb[1].delta_r_rad, pa[4].delta_r_rad);
+  // Another seed gives other pairs.
+  PairSamplerOptions c = a;
+  c.seed = 99;
+  PairSampler sc(s.keyframes, s.maps, c);
+  std::vector<model::TrainingPair> pc;
+  ASSERT_TRUE(sc.Next(1, &pc).ok());
+  EXPECT_NE(pc[0].delta_t_m, pa[0].delta_t_m);
+  EXPECT_EQ(sa.Size(), 2 * 50);
+  fs::remove_all(s.dir);
+}
+
+TEST(PairSamplerTest, AugmentationChangesTheImageOnly) {
+  Scene s = MakeScene();
+  PairSamplerOptions on, off;
+  on.workers = off.workers = 0;
+  off.augmentation.enabled = false;
+  PairSampler a(s.keyframes, s.maps, on), b(s.keyframes, s.maps, off);
+  auto pa = a.MakePair(0), pb = b.MakePair(0);
+  ASSERT_TRUE(pa.ok() && pb.ok());
+  EXPECT_GT(cv::norm(pa->rgb, pb->rgb, cv::NORM_L1), 0.0);
+  EXPECT_EQ(cv::norm(pa->depth, pb->depth, cv::NORM_INF), 0.0);
+  EXPECT_EQ(pa->delta_t_m, pb->delta_t_m);
+  fs::remove_all(s.dir);
+}
+
+TEST(PairSamplerTest, BadImageIsAClearError) {
+  Scene s = MakeScene();
+  s.keyframes[0].image_path = s.dir + "/missing.png";
+  s.keyframes[1].image_path = s.dir + "/missing.png";
+  PairSamplerOptions o;
+  o.workers = 1;
+  PairSampler sampler(s.keyframes, s.maps, o);
+  std::vector<model::TrainingPair> pairs;
+  const Status st = sampler.Next(2, &pairs);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("missing.png"), std::string::npos) << st.message();
+  // Wrong size.
+  Scene t = MakeScene();
+  t.keyframes[0].camera = t.keyframes[0].camera.Rescaled(320, 240);
+  t.keyframes[1].camera = t.keyframes[0].camera;
+  PairSamplerOptions o2;
+  o2.workers = 0;
+  PairSampler s2(t.keyframes, t.maps, o2);
+  auto p = s2.MakePair(0);
+  EXPECT_FALSE(p.ok());
+  EXPECT_NE(p.message().find("640x480"), std::string::npos) << p.message();
+  fs::remove_all(s.dir);
+  fs::remove_all(t.dir);
+}
+
+}  // namespace
+}  // namespace camloc::dataset

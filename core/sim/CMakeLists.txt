@@ -6,4 +6,10 @@ camloc_add_library(NAME sim CORE
 
 if(CAMLOC_BUILD_BENCHMARKS)
   camloc_add_executable(NAME camloc-bench-sim SRCS bench/bench_sim.cc DEPS camloc::sim opencv_imgcodecs)
+  # Open3D only for the comparison in the benchmark; the library never depends on it.
+  find_package(Open3D QUIET)
+  if(Open3D_FOUND)
+    target_link_libraries(camloc-bench-sim PRIVATE Open3D::Open3D)
+    target_compile_definitions(camloc-bench-sim PRIVATE CAMLOC_HAVE_OPEN3D)
+  endif()
 endif()

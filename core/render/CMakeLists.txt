@@ -11,4 +11,5 @@ if(CAMLOC_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_re
   camloc_add_executable(NAME camloc-bench-render
     SRCS bench/bench_render.cc
     DEPS camloc::render pcl_common opencv_calib3d Threads::Threads)
+  target_include_directories(camloc-bench-render SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 endif()

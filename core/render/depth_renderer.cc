@@ -117,6 +117,7 @@ struct Projection {
   float near_m, far_m;
   float umax, vmax;  // canvas width - 0.5, height - 0.5
   int wc, hc;
+  int64_t sink;                    // cell wc * hc: receives rejected points
   float fx, fy, cx, cy;            // canvas intrinsics
   float k1, k2, p1, p2, k3;        // distortion
   float nx0, nx1, ny0, ny1;        // normalised-coordinate bounds (distortion path)
@@ -132,11 +133,11 @@ int64_t ProjectRange(const Eigen::Vector3f* xyz, uint32_t begin, uint32_t end,
     float u, v, zc;
     if (!kDistort) {
       zc = m[8] * x + m[9] * y + m[10] * z + m[11];
-      if (!(zc >= P.near_m && zc <= P.far_m)) continue;
+      const bool in_depth = (zc >= P.near_m) & (zc <= P.far_m);
       const float a = m[0] * x + m[1] * y + m[2] * z + m[3];
       const float b = m[4] * x + m[5] * y + m[6] * z + m[7];
-      const float inv = 1.0f / zc;
-      u = a * inv;
+      const float inv = 1.0f / (in_depth ? zc : 1.0f);
+      u = in_depth ? a * inv : -1.0f;  // -1 is rejected below
       v = b * inv;
     } else {
       const float* r = P.rt;
@@ -154,16 +155,21 @@ int64_t ProjectRange(const Eigen::Vector3f* xyz, uint32_t begin, uint32_t end,
       u = P.fx * xd + P.cx;
       v = P.fy * yd + P.cy;
     }
-    if (!(u >= -0.5f && u < P.umax && v >= -0.5f && v < P.vmax)) continue;
-    const int ix = std::min(static_cast<int>(u + 0.5f), P.wc - 1);
-    const int iy = std::min(static_cast<int>(v + 0.5f), P.hc - 1);
-    ++count;
-    const uint64_t key = (static_cast<uint64_t>(FloatBits(zc)) << 32) | i;
-    uint64_t* cell = zbuf + static_cast<int64_t>(iy) * P.wc + ix;
-    if (kAtomic)
-      AtomicMin(cell, key);
-    else if (key < *cell)
-      *cell = key;
+    // Branch-free from here on: the accept test is unpredictable for tiles that straddle
+    // the frustum, so rejected points write the sentinel key into the sink cell.
+    const bool valid = (u >= -0.5f) & (u < P.umax) & (v >= -0.5f) & (v < P.vmax);
+    const float us = valid ? u : 0.0f, vs = valid ? v : 0.0f;
+    const int ix = std::min(static_cast<int>(us + 0.5f), P.wc - 1);
+    const int iy = std::min(static_cast<int>(vs + 0.5f), P.hc - 1);
+    const int64_t cell = valid ? static_cast<int64_t>(iy) * P.wc + ix : P.sink;
+    count += valid;
+    const uint64_t key = valid ? (static_cast<uint64_t>(FloatBits(zc)) << 32) | i : kEmpty;
+    if (kAtomic) {
+      AtomicMin(zbuf + cell, key);
+    } else {
+      const uint64_t cur = zbuf[cell];
+      zbuf[cell] = key < cur ? key : cur;
+    }
   }
   return count;
 }
@@ -186,6 +192,7 @@ Projection MakeProjection(const PinholeCamera& canvas, const Pose& camera_from_w
                                      : std::numeric_limits<float>::infinity();
   P.wc = canvas.width;
   P.hc = canvas.height;
+  P.sink = static_cast<int64_t>(canvas.width) * canvas.height;
   P.umax = static_cast<float>(canvas.width - 0.5);
   P.vmax = static_cast<float>(canvas.height - 0.5);
   P.fx = static_cast<float>(canvas.fx);
@@ -368,7 +375,7 @@ RenderResult RenderRanges(const PointCloud& pts, const std::vector<Range>& range
   const bool atomic = threads > 1 && opt.zbuffer_merge == ZBufferMerge::kAtomicMin;
   const ProjectFn project = distort ? (atomic ? &ProjectRange<true, true> : &ProjectRange<true, false>)
                                     : (atomic ? &ProjectRange<false, true> : &ProjectRange<false, false>);
-  s.zbuf.resize(n_canvas);
+  s.zbuf.resize(n_canvas + 1);  // + the sink cell
   const bool per_thread = threads > 1 && !atomic;
   if (per_thread && static_cast<int>(s.per_thread.size()) < threads - 1) s.per_thread.resize(threads - 1);
   std::vector<int64_t> prefix(ranges.size() + 1, 0);
@@ -381,7 +388,7 @@ RenderResult RenderRanges(const PointCloud& pts, const std::vector<Range>& range
   RunWorkers(threads, [&](int w) {
     uint64_t* buf = s.zbuf.data();
     if (per_thread && w > 0) {
-      s.per_thread[w - 1].assign(n_canvas, kEmpty);
+      s.per_thread[w - 1].assign(n_canvas + 1, kEmpty);
       buf = s.per_thread[w - 1].data();
     }
     const int64_t b = total * w / threads, e = total * (w + 1) / threads;
@@ -412,7 +419,7 @@ RenderResult RenderRanges(const PointCloud& pts, const std::vector<Range>& range
   // 2. Occlusion filter on the one-pixel z-buffer.
   if (opt.occlusion_filter) {
     const OcclusionKernel kernel(canvas, opt);
-    s.tmp.resize(n_canvas);
+    s.tmp.resize(n_canvas + 1);
     RunWorkers(threads, [&](int w) {
       int y0, y1;
       Band(Hc, w, threads, &y0, &y1);

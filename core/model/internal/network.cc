@@ -1,0 +1,325 @@
+#include "core/model/internal/network.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "core/base/parallel.h"
+#include "core/model/preprocess.h"
+
+namespace camloc::model::internal {
+
+namespace fs = std::filesystem;
+
+ConvBnImpl::ConvBnImpl(int in, int out, int stride) {
+  conv = register_module(
+      "conv", torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out, 3).stride(stride).padding(1).bias(false)));
+  bn = register_module("bn", torch::nn::BatchNorm2d(out));
+}
+
+torch::Tensor ConvBnImpl::forward(const torch::Tensor& x) { return bn->forward(conv->forward(x)); }
+
+PoseNetworkImpl::PoseNetworkImpl(const ModelConfig& c) : config(c) {
+  const int ch = c.base_channels;
+  l1 = register_module("l1", ConvBn(4, ch, 2));
+  l2 = register_module("l2", ConvBn(ch, 2 * ch, 2));
+  l3 = register_module("l3", ConvBn(2 * ch, 2 * ch, 1));
+  l4 = register_module("l4", ConvBn(2 * ch, 4 * ch, 2));
+  l5 = register_module("l5", ConvBn(4 * ch, 4 * ch, 1));
+  l6 = register_module("l6", ConvBn(4 * ch, 8 * ch, 2));
+  l7 = register_module("l7", ConvBn(8 * ch, 8 * ch, 1));
+  pool = register_module(
+      "pool", torch::nn::AdaptiveAvgPool2d(torch::nn::AdaptiveAvgPool2dOptions({c.pool_height, c.pool_width})));
+  const int64_t flat = static_cast<int64_t>(8) * ch * c.pool_height * c.pool_width;
+  fc = register_module("fc", torch::nn::Linear(flat, c.hidden_units));
+  pose_head = register_module("pose_head", torch::nn::Linear(c.hidden_units, 6));
+  if (c.has_value_head()) value_head = register_module("value_head", torch::nn::Linear(c.hidden_units, 1));
+  // Small output layers: an untrained network predicts dP close to 0 (the identity), so
+  // the first losses are those of "no correction" rather than of random outputs.
+  torch::NoGradGuard no_grad;
+  pose_head->weight.mul_(0.01);
+  pose_head->bias.zero_();
+  if (value_head) {
+    value_head->weight.mul_(0.01);
+    value_head->bias.zero_();
+  }
+}
+
+NetOutput PoseNetworkImpl::forward(const torch::Tensor& x) {
+  auto h = torch::relu(l1->forward(x));
+  h = torch::relu(l2->forward(h));
+  h = torch::relu(l3->forward(h) + h);
+  h = torch::relu(l4->forward(h));
+  h = torch::relu(l5->forward(h) + h);
+  h = torch::relu(l6->forward(h));
+  h = torch::relu(l7->forward(h) + h);
+  h = pool->forward(h).flatten(1);
+  h = torch::relu(fc->forward(h));
+  NetOutput out;
+  out.pose = pose_head->forward(h);
+  if (value_head) out.value = value_head->forward(h);
+  return out;
+}
+
+PoseNetwork MakeNetwork(const ModelConfig& config) {
+  torch::manual_seed(config.seed);
+  return PoseNetwork(config);
+}
+
+int64_t CountParameters(PoseNetwork& net) {
+  int64_t n = 0;
+  for (const auto& p : net->parameters()) n += p.numel();
+  return n;
+}
+
+LossTerms ComputeLoss(const NetOutput& out, const torch::Tensor& target, bool with_value,
+                      const LossWeights& w) {
+  CAMLOC_CHECK(out.pose.dim() == 2 && out.pose.size(1) == 6);
+  CAMLOC_CHECK(target.sizes() == out.pose.sizes(), "target must be N x 6");
+  // LibTorch's norm has a zero (not NaN) subgradient where the error is exactly zero
+  // (LossTest.ZeroErrorGivesFiniteZeroGradient checks it).
+  auto norm = [](const torch::Tensor& e) { return torch::linalg::vector_norm(e, 2, {1}, false, c10::nullopt); };
+  const auto t_err = norm(out.pose.slice(1, 0, 3) - target.slice(1, 0, 3));
+  const auto r_err = norm(out.pose.slice(1, 3, 6) - target.slice(1, 3, 6));
+  LossTerms terms;
+  terms.pose_per_sample = w.rotation * r_err + w.translation * t_err;
+  terms.pose = terms.pose_per_sample.mean();
+  if (with_value) {
+    CAMLOC_CHECK(out.value.defined(), "value loss needs a value head");
+    // The state value of a pair is how good the pose guess is: S = -L_pose. It is a label,
+    // so no gradient flows back through it.
+    terms.value_label = -terms.pose_per_sample.detach();
+    terms.value = w.value * (terms.value_label - out.value.squeeze(1)).abs().mean();
+    terms.total = terms.pose + terms.value;
+  } else {
+    terms.value = torch::zeros({}, out.pose.options());
+    terms.total = terms.pose;
+  }
+  return terms;
+}
+
+namespace {
+
+void CheckImages(const cv::Mat& rgb, const cv::Mat& depth) {
+  CAMLOC_CHECK(!rgb.empty() && rgb.type() == CV_8UC3, "colour image must be CV_8UC3");
+  CAMLOC_CHECK(!depth.empty() && depth.type() == CV_32FC1, "depth image must be CV_32FC1 metres");
+}
+
+int WorkerThreads(int64_t n) {
+  return static_cast<int>(std::min<int64_t>(n, std::max(1, torch::get_num_threads())));
+}
+
+}  // namespace
+
+torch::Tensor InputFromPairs(const std::vector<TrainingPair>& pairs, const ModelConfig& config) {
+  const int64_t n = static_cast<int64_t>(pairs.size());
+  const int64_t h = config.input_height, w = config.input_width;
+  auto input = torch::empty({n, 4, h, w}, torch::kFloat32);
+  float* data = input.data_ptr<float>();
+  for (const auto& p : pairs) CheckImages(p.rgb, p.depth);
+  ParallelFor(n, WorkerThreads(n), [&](int64_t b, int64_t e, int) {
+    for (int64_t i = b; i < e; ++i) {
+      WritePlanes(EncodeColor(pairs[i].rgb, config), EncodeDepth(pairs[i].depth, config),
+                  data + i * 4 * h * w);
+    }
+  });
+  return input;
+}
+
+torch::Tensor InputFromImages(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
+                              const ModelConfig& config) {
+  const int64_t n = static_cast<int64_t>(depths.size());
+  const int64_t h = config.input_height, w = config.input_width;
+  auto input = torch::empty({n, 4, h, w}, torch::kFloat32);
+  float* data = input.data_ptr<float>();
+  for (const auto& d : depths) CheckImages(rgb, d);
+  if (n == 0) return input;
+  const cv::Mat color = EncodeColor(rgb, config);
+  ParallelFor(n, WorkerThreads(n), [&](int64_t b, int64_t e, int) {
+    for (int64_t i = b; i < e; ++i) WritePlanes(color, EncodeDepth(depths[i], config), data + i * 4 * h * w);
+  });
+  return input;
+}
+
+torch::Tensor TargetFromPairs(const std::vector<TrainingPair>& pairs) {
+  const int64_t n = static_cast<int64_t>(pairs.size());
+  auto target = torch::empty({n, 6}, torch::kFloat32);
+  auto a = target.accessor<float, 2>();
+  for (int64_t i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      a[i][k] = static_cast<float>(pairs[i].delta_t_m[k]);
+      a[i][3 + k] = static_cast<float>(pairs[i].delta_r_rad[k]);
+    }
+  }
+  return target;
+}
+
+// --- files -------------------------------------------------------------------------------
+
+namespace {
+
+std::string ArchiveKey(const std::string& name) {
+  std::string key = "net__";
+  for (char c : name) {
+    if (c == '.') key += "__";
+    else key += c;
+  }
+  return key;
+}
+
+std::string ShapeText(const torch::Tensor& t) {
+  std::ostringstream s;
+  s << t.sizes();
+  return s.str();
+}
+
+// Every parameter and buffer of the network, by its dotted name.
+std::vector<std::pair<std::string, torch::Tensor>> NamedTensors(PoseNetwork& net, std::vector<bool>* is_buffer) {
+  std::vector<std::pair<std::string, torch::Tensor>> out;
+  for (const auto& p : net->named_parameters()) {
+    out.emplace_back(p.key(), p.value());
+    if (is_buffer) is_buffer->push_back(false);
+  }
+  for (const auto& b : net->named_buffers()) {
+    out.emplace_back(b.key(), b.value());
+    if (is_buffer) is_buffer->push_back(true);
+  }
+  return out;
+}
+
+}  // namespace
+
+void WriteHeader(torch::serialize::OutputArchive& archive, const std::string& kind,
+                 const ModelConfig& config) {
+  archive.write("camloc_kind", c10::IValue(kind));
+  archive.write("camloc_format", c10::IValue(static_cast<int64_t>(kModelFormatVersion)));
+  archive.write("camloc_config", c10::IValue(ModelConfigToJson(config)));
+}
+
+void WriteNetwork(torch::serialize::OutputArchive& archive, PoseNetwork& net) {
+  std::vector<bool> is_buffer;
+  const auto tensors = NamedTensors(net, &is_buffer);
+  for (size_t i = 0; i < tensors.size(); ++i) {
+    archive.write(ArchiveKey(tensors[i].first), tensors[i].second.detach(), is_buffer[i]);
+  }
+}
+
+Status SaveArchive(torch::serialize::OutputArchive& archive, const std::string& path) {
+  std::error_code ec;
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty()) fs::create_directories(parent, ec);
+  const std::string tmp = path + ".tmp";
+  try {
+    archive.save_to(tmp);
+  } catch (const std::exception& e) {
+    return Status::Error("cannot write " + tmp + ": " + std::string(e.what()).substr(0, 300));
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) return Status::Error("cannot rename " + tmp + " to " + path + ": " + ec.message());
+  return Status::Ok();
+}
+
+Result<std::shared_ptr<torch::serialize::InputArchive>> OpenArchive(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    return Result<std::shared_ptr<torch::serialize::InputArchive>>::Error(path + ": no such file");
+  }
+  auto archive = std::make_shared<torch::serialize::InputArchive>();
+  try {
+    archive->load_from(path);
+  } catch (const std::exception& e) {
+    std::string why = e.what();
+    why = why.substr(0, why.find('\n'));
+    return Result<std::shared_ptr<torch::serialize::InputArchive>>::Error(
+        path + ": not a camloc model file (not a readable torch archive: " + why + ")");
+  }
+  return archive;
+}
+
+Result<ModelConfig> ReadHeader(torch::serialize::InputArchive& archive,
+                               const std::string& expected_kind, const std::string& path) {
+  c10::IValue kind, format, config;
+  if (!archive.try_read("camloc_kind", kind) || !kind.isString()) {
+    return Result<ModelConfig>::Error(path + ": not a camloc model file (torch archive without a "
+                                      "'camloc_kind' entry)");
+  }
+  if (kind.toStringRef() != expected_kind) {
+    std::string hint;
+    if (kind.toStringRef() == kCheckpointKind) hint = " (export a model from it first)";
+    return Result<ModelConfig>::Error(path + ": file is a " + kind.toStringRef() + ", expected a " +
+                                      expected_kind + hint);
+  }
+  if (!archive.try_read("camloc_format", format) || !format.isInt()) {
+    return Result<ModelConfig>::Error(path + ": entry 'camloc_format' missing");
+  }
+  if (format.toInt() != kModelFormatVersion) {
+    return Result<ModelConfig>::Error(path + ": file format version " + std::to_string(format.toInt()) +
+                                      " is not supported (expected " +
+                                      std::to_string(kModelFormatVersion) + ")");
+  }
+  if (!archive.try_read("camloc_config", config) || !config.isString()) {
+    return Result<ModelConfig>::Error(path + ": entry 'camloc_config' missing");
+  }
+  return ModelConfigFromJson(config.toStringRef(), path + " (camloc_config)");
+}
+
+Status ReadNetwork(torch::serialize::InputArchive& archive, PoseNetwork& net, const std::string& path) {
+  std::vector<bool> is_buffer;
+  const auto tensors = NamedTensors(net, &is_buffer);
+  std::set<std::string> expected;
+  torch::NoGradGuard no_grad;
+  for (size_t i = 0; i < tensors.size(); ++i) {
+    const auto& [name, tensor] = tensors[i];
+    const std::string key = ArchiveKey(name);
+    expected.insert(key);
+    torch::Tensor stored;
+    bool found = false;
+    try {
+      found = archive.try_read(key, stored, is_buffer[i]);
+    } catch (const std::exception&) {
+      found = false;
+    }
+    if (!found || !stored.defined()) {
+      return Status::Error(path + ": tensor '" + name + "' is missing: the weights do not match the "
+                           "config stored with them (" + ArchitectureName(net->config.arch) + ")");
+    }
+    if (stored.sizes() != tensor.sizes() || stored.scalar_type() != tensor.scalar_type()) {
+      return Status::Error(path + ": tensor '" + name + "' has shape " + ShapeText(stored) +
+                           " in the file, but the stored config builds " + ShapeText(tensor) +
+                           ": the config does not match the weights");
+    }
+    tensor.copy_(stored);
+  }
+  for (const auto& key : archive.keys()) {
+    if (key.rfind("net__", 0) == 0 && !expected.count(key)) {
+      return Status::Error(path + ": unexpected tensor '" + key.substr(5) +
+                           "': the weights do not match the config stored with them (" +
+                           ArchitectureName(net->config.arch) + ")");
+    }
+  }
+  return Status::Ok();
+}
+
+Status SaveModel(PoseNetwork& net, const ModelConfig& config, const std::string& path) {
+  torch::serialize::OutputArchive archive;
+  WriteHeader(archive, kModelKind, config);
+  WriteNetwork(archive, net);
+  return SaveArchive(archive, path);
+}
+
+Result<PoseNetwork> LoadModel(const std::string& path, ModelConfig* config_out) {
+  auto archive = OpenArchive(path);
+  if (!archive) return archive.status();
+  auto config = ReadHeader(**archive, kModelKind, path);
+  if (!config) return config.status();
+  PoseNetwork net(*config);
+  CAMLOC_RETURN_IF_ERROR(ReadNetwork(**archive, net, path));
+  net->eval();
+  if (config_out) *config_out = *config;
+  return net;
+}
+
+void SetThreads(int threads) { torch::set_num_threads(threads <= 0 ? HardwareThreads() : threads); }
+
+}  // namespace camloc::model::internal

@@ -1,0 +1,202 @@
+// The LibTorch network, the loss and the model file checks, through the private header.
+#include "core/model/internal/network.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/model/pose_net.h"
+#include "core/model/synthetic_pairs.h"
+#include "tests/testing/testing.h"
+
+namespace camloc::model {
+namespace {
+
+using internal::ComputeLoss;
+using internal::NetOutput;
+
+ModelConfig SmallConfig(Architecture arch) {
+  ModelConfig c;
+  c.arch = arch;
+  c.input_width = 40;
+  c.input_height = 30;
+  c.base_channels = 4;
+  c.hidden_units = 16;
+  return c;
+}
+
+TEST(NetworkTest, OutputShapesOfBothArchitectures) {
+  for (Architecture arch : {Architecture::kEnforceNet, Architecture::kPoseRegression}) {
+    auto net = internal::MakeNetwork(SmallConfig(arch));
+    const auto out = net->forward(torch::randn({3, 4, 30, 40}));
+    EXPECT_EQ(out.pose.sizes(), (std::vector<int64_t>{3, 6}));
+    if (arch == Architecture::kEnforceNet) {
+      ASSERT_TRUE(out.value.defined());
+      EXPECT_EQ(out.value.sizes(), (std::vector<int64_t>{3, 1}));
+    } else {
+      EXPECT_FALSE(out.value.defined());
+      for (const auto& p : net->named_parameters()) EXPECT_EQ(p.key().find("value"), std::string::npos);
+    }
+  }
+}
+
+TEST(NetworkTest, InputPlanesFollowTheNormalisation) {
+  ModelConfig c = SmallConfig(Architecture::kEnforceNet);
+  const cv::Mat rgb(60, 80, CV_8UC3, cv::Scalar(255, 0, 51));  // B, G, R
+  cv::Mat depth(60, 80, CV_32FC1, cv::Scalar(0));
+  depth(cv::Rect(0, 0, 40, 60)).setTo(2.0f);  // left half 2 m, right half no return
+  const auto x = internal::InputFromImages(rgb, {depth, depth}, c);
+  ASSERT_EQ(x.sizes(), (std::vector<int64_t>{2, 4, 30, 40}));
+  const auto& n = c.normalization;
+  EXPECT_NEAR(x[1][0][5][5].item<float>(), (1.0 - n.bgr_mean[0]) / n.bgr_std[0], 1e-5);
+  EXPECT_NEAR(x[1][1][5][5].item<float>(), (0.0 - n.bgr_mean[1]) / n.bgr_std[1], 1e-5);
+  EXPECT_NEAR(x[1][2][5][5].item<float>(), (0.2 - n.bgr_mean[2]) / n.bgr_std[2], 1e-5);
+  EXPECT_NEAR(x[0][3][5][5].item<float>(), n.depth_near_m / 2.0, 1e-6);
+  EXPECT_EQ(x[0][3][5][35].item<float>(), 0.0f);
+}
+
+// Two samples whose errors are worked out by hand (a1 = 100, a2 = 1, a3 = 0.1):
+//   sample 0: t^ - t = (-3, -4, 0) -> 5;  r^ - r = (0.01, 0, 0) -> 0.01;  L = 1 + 5 = 6
+//   sample 1: t^ - t = 0;                 r^ - r = (0, 0.03, 0.04) -> 0.05; L = 5
+//   L_pose = (6 + 5) / 2 = 5.5
+//   V = (-5, -1), S = (-6, -5): |S - V| = (1, 4); L_value = 0.1 * 2.5 = 0.25
+TEST(LossTest, HandComputedValues) {
+  NetOutput out;
+  out.pose = torch::tensor({{0.0, 0.0, 0.0, 0.01, 0.0, 0.0}, {1.0, 1.0, 1.0, 0.0, 0.03, 0.04}},
+                           torch::kFloat64);
+  out.value = torch::tensor({{-5.0}, {-1.0}}, torch::kFloat64);
+  const auto target = torch::tensor({{3.0, 4.0, 0.0, 0.0, 0.0, 0.0}, {1.0, 1.0, 1.0, 0.0, 0.0, 0.0}},
+                                    torch::kFloat64);
+  const auto terms = ComputeLoss(out, target, /*with_value=*/true, LossWeights{});
+  EXPECT_NEAR(terms.pose_per_sample[0].item<double>(), 6.0, 1e-9);
+  EXPECT_NEAR(terms.pose_per_sample[1].item<double>(), 5.0, 1e-9);
+  EXPECT_NEAR(terms.pose.item<double>(), 5.5, 1e-9);
+  EXPECT_NEAR(terms.value.item<double>(), 0.25, 1e-9);
+  EXPECT_NEAR(terms.total.item<double>(), 5.75, 1e-9);
+  // Without the value head's loss (stage 1, PoseRegression) the total is the pose loss.
+  const auto stage1 = ComputeLoss(out, target, /*with_value=*/false, LossWeights{});
+  EXPECT_NEAR(stage1.total.item<double>(), 5.5, 1e-9);
+  EXPECT_EQ(stage1.value.item<double>(), 0.0);
+  // Other weights scale their terms.
+  const auto w = ComputeLoss(out, target, true, LossWeights{10.0, 2.0, 1.0});
+  EXPECT_NEAR(w.pose.item<double>(), ((0.1 + 10) + (0.5 + 0)) / 2, 1e-9);
+}
+
+TEST(LossTest, ValueLabelIsMinusPoseLossAndCarriesNoGradient) {
+  torch::manual_seed(3);
+  NetOutput out;
+  out.pose = torch::randn({5, 6}, torch::kFloat64).requires_grad_(true);
+  out.value = torch::randn({5, 1}, torch::kFloat64).requires_grad_(true);
+  const auto target = torch::randn({5, 6}, torch::kFloat64);
+  const auto terms = ComputeLoss(out, target, true, LossWeights{});
+  // S = -L_pose: never positive, and not part of the graph.
+  EXPECT_FALSE(terms.value_label.requires_grad());
+  EXPECT_TRUE(torch::allclose(terms.value_label, -terms.pose_per_sample.detach()));
+  EXPECT_LE(terms.value_label.max().item<double>(), 0.0);
+  // The value loss alone moves V but not the pose output: no gradient flows through S.
+  terms.value.backward();
+  ASSERT_TRUE(out.value.grad().defined());
+  EXPECT_GT(out.value.grad().abs().sum().item<double>(), 0.0);
+  EXPECT_TRUE(!out.pose.grad().defined() || out.pose.grad().abs().sum().item<double>() == 0.0);
+}
+
+TEST(LossTest, ZeroErrorGivesFiniteZeroGradient) {
+  NetOutput out;
+  out.pose = torch::zeros({2, 6}, torch::kFloat64).requires_grad_(true);
+  const auto terms = ComputeLoss(out, torch::zeros({2, 6}, torch::kFloat64), false, LossWeights{});
+  EXPECT_EQ(terms.total.item<double>(), 0.0);
+  terms.total.backward();
+  EXPECT_TRUE(torch::isfinite(out.pose.grad()).all().item<bool>());
+  EXPECT_EQ(out.pose.grad().abs().sum().item<double>(), 0.0);
+}
+
+TEST(NetworkTest, StageOneLeavesTheValueHeadWithoutGradient) {
+  auto net = internal::MakeNetwork(SmallConfig(Architecture::kEnforceNet));
+  const auto pairs = MakeSyntheticPairs(4, 5, {40, 30});
+  const auto out = net->forward(internal::InputFromPairs(pairs, net->config));
+  ComputeLoss(out, internal::TargetFromPairs(pairs), false, LossWeights{}).total.backward();
+  EXPECT_FALSE(net->value_head->weight.grad().defined());
+  EXPECT_GT(net->pose_head->weight.grad().abs().sum().item<double>(), 0.0);
+}
+
+// --- model files -----------------------------------------------------------------------
+
+class ModelFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = camloc::testing::MakeTempDir("model_file_test"); }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  // Writes weights built from `weights_config` under the header of `header_config`.
+  std::string Write(const ModelConfig& weights_config, const ModelConfig& header_config,
+                    const std::string& kind, const std::string& name) {
+    auto net = internal::MakeNetwork(weights_config);
+    torch::serialize::OutputArchive archive;
+    internal::WriteHeader(archive, kind, header_config);
+    internal::WriteNetwork(archive, net);
+    const std::string path = dir_ + "/" + name;
+    EXPECT_TRUE(internal::SaveArchive(archive, path).ok());
+    return path;
+  }
+  std::string dir_;
+};
+
+TEST_F(ModelFileTest, ConsistentFileLoads) {
+  const auto c = SmallConfig(Architecture::kEnforceNet);
+  auto loaded = PoseNet::Load(Write(c, c, internal::kModelKind, "ok.pt"));
+  ASSERT_TRUE(loaded.ok()) << loaded.message();
+  EXPECT_EQ(loaded->config().base_channels, 4);
+}
+
+TEST_F(ModelFileTest, ConfigWithOtherChannelsIsRejected) {
+  auto header = SmallConfig(Architecture::kEnforceNet);
+  header.base_channels = 8;
+  auto loaded = PoseNet::Load(Write(SmallConfig(Architecture::kEnforceNet), header,
+                                    internal::kModelKind, "channels.pt"));
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_THAT(loaded.message(), ::testing::HasSubstr("has shape"));
+  EXPECT_THAT(loaded.message(), ::testing::HasSubstr("does not match"));
+}
+
+TEST_F(ModelFileTest, ConfigOfOtherArchitectureIsRejected) {
+  // EnforceNet weights under a PoseRegression header: the value head is unexpected.
+  auto loaded = PoseNet::Load(Write(SmallConfig(Architecture::kEnforceNet),
+                                    SmallConfig(Architecture::kPoseRegression),
+                                    internal::kModelKind, "arch1.pt"));
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_THAT(loaded.message(), ::testing::HasSubstr("unexpected tensor 'value_head"));
+  // PoseRegression weights under an EnforceNet header: the value head is missing.
+  loaded = PoseNet::Load(Write(SmallConfig(Architecture::kPoseRegression),
+                               SmallConfig(Architecture::kEnforceNet), internal::kModelKind,
+                               "arch2.pt"));
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_THAT(loaded.message(), ::testing::HasSubstr("missing"));
+}
+
+TEST_F(ModelFileTest, WrongKindAndVersionAreRejected) {
+  const auto c = SmallConfig(Architecture::kEnforceNet);
+  auto loaded = PoseNet::Load(Write(c, c, internal::kCheckpointKind, "ckpt.pt"));
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_THAT(loaded.message(), ::testing::HasSubstr("camloc-checkpoint, expected a camloc-model"));
+
+  // A torch archive that is not ours.
+  torch::serialize::OutputArchive other;
+  other.write("weights", torch::ones({3}));
+  ASSERT_TRUE(internal::SaveArchive(other, dir_ + "/other.pt").ok());
+  loaded = PoseNet::Load(dir_ + "/other.pt");
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_THAT(loaded.message(), ::testing::HasSubstr("camloc_kind"));
+
+  // A future format version.
+  auto net = internal::MakeNetwork(c);
+  torch::serialize::OutputArchive future;
+  future.write("camloc_kind", c10::IValue(std::string(internal::kModelKind)));
+  future.write("camloc_format", c10::IValue(static_cast<int64_t>(kModelFormatVersion + 1)));
+  future.write("camloc_config", c10::IValue(ModelConfigToJson(c)));
+  internal::WriteNetwork(future, net);
+  ASSERT_TRUE(internal::SaveArchive(future, dir_ + "/future.pt").ok());
+  loaded = PoseNet::Load(dir_ + "/future.pt");
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_THAT(loaded.message(), ::testing::HasSubstr("version"));
+}
+
+}  // namespace
+}  // namespace camloc::model

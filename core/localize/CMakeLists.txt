@@ -1,0 +1,20 @@
+# The localizers: the learned iterative one of EnforceNet (candidates scored by the value
+# head) and the classical NMI baseline, with a shared trace. The PoseNet adapter is built
+# when core/model (LibTorch) is part of the build.
+set(CAMLOC_LOCALIZE_SRCS localizer.cc learned_localizer.cc nelder_mead.cc nmi.cc nmi_localizer.cc
+    synthetic_room.cc trace_io.cc)
+set(CAMLOC_LOCALIZE_DEPS camloc::render camloc::map camloc::geometry opencv_core Eigen3::Eigen)
+if(TARGET camloc_model)
+  list(APPEND CAMLOC_LOCALIZE_SRCS pose_predictor.cc)
+  list(APPEND CAMLOC_LOCALIZE_DEPS camloc::model)
+endif()
+camloc_add_library(NAME localize CORE
+  SRCS ${CAMLOC_LOCALIZE_SRCS}
+  PUBLIC_DEPS ${CAMLOC_LOCALIZE_DEPS}
+  PRIVATE_DEPS opencv_imgproc nlohmann_json::nlohmann_json)
+
+if(CAMLOC_BUILD_BENCHMARKS AND TARGET camloc_model)
+  camloc_add_executable(NAME camloc-bench-localize
+    SRCS bench/bench_localize.cc
+    DEPS camloc::localize camloc::model)
+endif()

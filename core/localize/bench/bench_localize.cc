@@ -1,0 +1,120 @@
+// camloc-bench-localize: time per frame of the learned localizer at its default settings,
+// on the synthetic box room (core/localize/synthetic_room.h) with a freshly initialised
+// EnforceNet (or the model given with --model). Prints the settings, then
+//   summary median_ms=<x> p95_ms=<y>
+// as the last line.
+//
+//   camloc-bench-localize [--frames N] [--model MODEL] [--candidates K] [--iterations I]
+//                         [--threads T]
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/base/parallel.h"
+#include "core/base/timer.h"
+#include "core/geometry/perturb.h"
+#include "core/localize/learned_localizer.h"
+#include "core/localize/synthetic_room.h"
+#include "core/model/pose_net.h"
+
+using namespace camloc;
+
+namespace {
+double Quantile(std::vector<double> v, double q) {  // linear, as numpy.percentile
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const size_t i = static_cast<size_t>(pos);
+  const double f = pos - i;
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  int frames = 40, threads = 0;
+  std::string model_path;
+  localize::LearnedLocalizerOptions options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "error: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--frames") frames = std::atoi(next());
+    else if (a == "--model") model_path = next();
+    else if (a == "--candidates") options.num_candidates = std::atoi(next());
+    else if (a == "--iterations") options.max_iterations = std::atoi(next());
+    else if (a == "--threads") threads = std::atoi(next());
+    else {
+      std::fprintf(stderr, "usage: camloc-bench-localize [--frames N] [--model MODEL] [--candidates K] "
+                           "[--iterations I] [--threads T]\n");
+      return 2;
+    }
+  }
+  if (frames < 1) frames = 1;
+  const Status st = options.Check();
+  if (!st.ok()) {
+    std::fprintf(stderr, "error: %s\n", st.message().c_str());
+    return 2;
+  }
+  model::SetComputeThreads(threads);
+  options.threads = threads;
+
+  Result<model::PoseNet> net = model_path.empty() ? model::PoseNet::Create(model::ModelConfig{})
+                                                  : model::PoseNet::Load(model_path);
+  if (!net.ok()) {
+    std::fprintf(stderr, "error: %s\n", net.message().c_str());
+    return 1;
+  }
+  auto predictor = std::make_shared<localize::PoseNetPredictor>(
+      std::make_shared<const model::PoseNet>(std::move(net).value()));
+  const PointCloud room = localize::MakeSyntheticRoom();
+  auto renderer = std::make_shared<const render::DepthRenderer>(room);
+  const localize::LearnedLocalizer localizer(renderer, predictor, options);
+  const PinholeCamera camera = localize::RoomCameraIntrinsics();
+
+  PoseSampler sampler(7);
+  std::vector<double> ms;
+  int failures = 0;
+  const int warmup = 3;
+  for (int f = 0; f < frames + warmup; ++f) {
+    const Pose gt = localize::RoomCamera({sampler.Uniform(2.5, 5.5), sampler.Uniform(2, 4), sampler.Uniform(1.2, 1.8)},
+                                         sampler.Uniform(-3.14159, 3.14159));
+    auto image = localize::RenderRoomImage(*renderer, camera, gt);
+    if (!image.ok()) {
+      std::fprintf(stderr, "error: %s\n", image.message().c_str());
+      return 1;
+    }
+    localize::Frame frame{*image, camera, f, 0.0};
+    const Pose initial = sampler.Perturb(gt, PerturbationRange::Paper());
+    const Timer t;
+    auto r = localizer.Localize(frame, initial);
+    const double elapsed = t.Millis();
+    if (!r.ok()) {
+      ++failures;
+      std::fprintf(stderr, "frame %d: %s\n", f, r.message().c_str());
+      continue;
+    }
+    if (f >= warmup) ms.push_back(elapsed);
+  }
+  if (ms.empty()) {
+    std::fprintf(stderr, "error: every frame failed\n");
+    return 1;
+  }
+  std::printf("model %s (%s, %dx%d, %lld parameters)\n", model_path.empty() ? "random-init" : model_path.c_str(),
+              predictor->name().c_str(), predictor->input_width(), predictor->input_height(),
+              static_cast<long long>(predictor->net().parameter_count()));
+  std::printf("map synthetic room, %zu points; image %dx%d\n", room.size(), camera.width, camera.height);
+  std::printf("settings K=%d iterations=%d spread=%.2fm/%.1fdeg shrink=%.2f threads=%d (hardware %d)\n",
+              options.num_candidates, options.max_iterations, options.spread_trans_m, options.spread_rot_deg,
+              options.spread_shrink, threads, HardwareThreads());
+  std::printf("frames %zu (after %d warm-up), failures %d\n", ms.size(), warmup, failures);
+  std::printf("summary median_ms=%.2f p95_ms=%.2f\n", Quantile(ms, 0.5), Quantile(ms, 0.95));
+  return 0;
+}

@@ -1,0 +1,207 @@
+#include "core/localize/learned_localizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <opencv2/imgproc.hpp>
+#include <string>
+#include <utility>
+
+#include "core/base/parallel.h"
+#include "core/base/timer.h"
+#include "core/geometry/perturb.h"
+
+namespace camloc::localize {
+
+namespace {
+Status Field(bool ok, const std::string& what) {
+  return ok ? Status::Ok() : Status::Error("learned localizer options: " + what);
+}
+
+uint64_t SplitMix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// The frame's image as the network wants it: BGR at the input size.
+cv::Mat NetworkImage(const cv::Mat& image, int width, int height) {
+  cv::Mat bgr;
+  if (image.channels() == 1)
+    cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
+  else
+    bgr = image;
+  if (bgr.cols == width && bgr.rows == height) return bgr;
+  cv::Mat out;
+  cv::resize(bgr, out, cv::Size(width, height), 0, 0,
+             width < bgr.cols ? cv::INTER_AREA : cv::INTER_LINEAR);
+  return out;
+}
+}  // namespace
+
+uint64_t FrameSeed(uint64_t seed, int64_t frame_index) {
+  return SplitMix64(seed ^ SplitMix64(static_cast<uint64_t>(frame_index)));
+}
+
+Status LearnedLocalizerOptions::Check() const {
+  CAMLOC_RETURN_IF_ERROR(Field(num_candidates >= 1 && num_candidates <= 256,
+                               "num_candidates must be in 1..256, got " + std::to_string(num_candidates)));
+  CAMLOC_RETURN_IF_ERROR(Field(max_iterations >= 1 && max_iterations <= 1000,
+                               "max_iterations must be in 1..1000, got " + std::to_string(max_iterations)));
+  CAMLOC_RETURN_IF_ERROR(Field(std::isfinite(stop_trans_m) && stop_trans_m >= 0, "stop_trans_m must be finite and >= 0"));
+  CAMLOC_RETURN_IF_ERROR(Field(std::isfinite(stop_rot_deg) && stop_rot_deg >= 0, "stop_rot_deg must be finite and >= 0"));
+  CAMLOC_RETURN_IF_ERROR(Field(std::isfinite(spread_trans_m) && spread_trans_m >= 0, "spread_trans_m must be finite and >= 0"));
+  CAMLOC_RETURN_IF_ERROR(Field(std::isfinite(spread_rot_deg) && spread_rot_deg >= 0 && spread_rot_deg <= 90,
+                               "spread_rot_deg must be in [0, 90]"));
+  CAMLOC_RETURN_IF_ERROR(Field(spread_shrink > 0 && spread_shrink <= 1, "spread_shrink must be in (0, 1]"));
+  CAMLOC_RETURN_IF_ERROR(Field(threads >= 0, "threads must be >= 0"));
+  const Status r = render.Check();
+  if (!r.ok()) return Status::Error("learned localizer options: render: " + r.message());
+  return Status::Ok();
+}
+
+int LearnedLocalizerOptions::EffectiveCandidates(bool predictor_has_value) const {
+  return use_value && predictor_has_value ? num_candidates : 1;
+}
+
+LearnedLocalizer::LearnedLocalizer(std::shared_ptr<const render::DepthRenderer> renderer,
+                                   std::shared_ptr<const PosePredictor> predictor,
+                                   const LearnedLocalizerOptions& options)
+    : renderer_(std::move(renderer)), predictor_(std::move(predictor)), options_(options) {
+  CAMLOC_CHECK(renderer_ != nullptr, "LearnedLocalizer needs a renderer");
+  CAMLOC_CHECK(predictor_ != nullptr, "LearnedLocalizer needs a predictor");
+  const Status st = options_.Check();
+  CAMLOC_CHECK(st.ok(), st.message());
+  CAMLOC_CHECK(predictor_->input_width() > 0 && predictor_->input_height() > 0, "predictor input size must be positive");
+}
+
+Result<LocalizationResult> LearnedLocalizer::Localize(const Frame& frame, const Pose& initial,
+                                                      Progress* progress) const {
+  const Timer total;
+  CAMLOC_RETURN_IF_ERROR(CheckFrame(frame));
+  if (!initial.IsFinite())
+    return Result<LocalizationResult>::Error("frame " + std::to_string(frame.index) +
+                                             ": the initial pose is not finite (NaN or infinite values)");
+  if (!renderer_->index_status().ok())
+    return Result<LocalizationResult>::Error("the map cannot be rendered: " + renderer_->index_status().message());
+  if (renderer_->index().empty())
+    return Result<LocalizationResult>::Error("the map is empty: it has no points to render");
+
+  const int w = predictor_->input_width(), h = predictor_->input_height();
+  const PinholeCamera camera = frame.camera.Rescaled(w, h);
+  const cv::Mat rgb = NetworkImage(frame.image, w, h);
+  const bool value_used = options_.use_value && predictor_->has_value();
+  const int k = options_.EffectiveCandidates(predictor_->has_value());
+  const int threads = options_.threads > 0 ? options_.threads : HardwareThreads();
+  render::RenderOptions ropt = options_.render;
+  ropt.intensity = false;
+  // Candidates are rendered in parallel, each on one thread.
+  if (k > 1 && threads > 1) ropt.threads = 1;
+
+  PoseSampler sampler(FrameSeed(options_.seed, frame.index));
+  LocalizationResult res;
+  res.method = name();
+  res.initial = initial;
+  res.world_from_camera = initial;
+  Pose estimate = initial;
+  double spread_t = options_.spread_trans_m, spread_r = options_.spread_rot_deg;
+
+  std::vector<Pose> poses;
+  std::vector<cv::Mat> depths;
+  // Renders `poses` into `depths`; false (with *error) when a render fails.
+  auto render_all = [&](std::string* error) {
+    depths.assign(poses.size(), cv::Mat());
+    std::mutex mu;
+    ParallelFor(static_cast<int64_t>(poses.size()), poses.size() > 1 ? threads : 1,
+                [&](int64_t b, int64_t e, int) {
+                  for (int64_t i = b; i < e; ++i) {
+                    auto r = renderer_->Render(camera, poses[i].Inverse(), ropt);
+                    if (!r.ok()) {
+                      std::lock_guard<std::mutex> lock(mu);
+                      if (error->empty()) *error = r.message();
+                      continue;
+                    }
+                    depths[i] = std::move(r->depth);
+                  }
+                });
+    return error->empty();
+  };
+
+  res.stop_reason = StopReason::kMaxIterations;
+  for (int it = 0; it < options_.max_iterations; ++it) {
+    if (progress && progress->Cancelled()) {
+      res.stop_reason = StopReason::kCancelled;
+      break;
+    }
+    const Timer iter_timer;
+    IterationTrace tr;
+    tr.pose_before = estimate;
+    tr.spread_trans_m = k > 1 ? spread_t : 0.0;
+    tr.spread_rot_deg = k > 1 ? spread_r : 0.0;
+    poses.assign(1, estimate);
+    const PerturbationRange range = PerturbationRange::Symmetric(spread_t, spread_r);
+    for (int j = 1; j < k; ++j) poses.push_back(sampler.Perturb(estimate, range));
+
+    Timer t;
+    std::string error;
+    if (!render_all(&error))
+      return Result<LocalizationResult>::Error("frame " + std::to_string(frame.index) + ", iteration " +
+                                               std::to_string(it) + ": rendering failed: " + error);
+    tr.render_ms = t.Millis();
+    t.Restart();
+    const std::vector<Prediction> pred = predictor_->Predict(rgb, depths, poses);
+    tr.predict_ms = t.Millis();
+    if (pred.size() != poses.size())
+      return Result<LocalizationResult>::Error("the predictor returned " + std::to_string(pred.size()) +
+                                               " predictions for " + std::to_string(poses.size()) + " depth images");
+    res.evaluations += static_cast<int>(poses.size());
+
+    int best = 0;
+    tr.candidates.resize(poses.size());
+    for (size_t j = 0; j < poses.size(); ++j) {
+      CandidateTrace& c = tr.candidates[j];
+      c.world_from_camera = poses[j];
+      c.delta = pred[j].delta();
+      c.corrected = poses[j] * c.delta;
+      c.value = pred[j].has_value ? pred[j].value : kNoValue;
+      if (value_used && std::isfinite(c.value) && !(tr.candidates[best].value >= c.value)) best = static_cast<int>(j);
+    }
+    tr.chosen = best;
+    tr.value = tr.candidates[best].value;
+    tr.pose_after = tr.candidates[best].corrected;
+    if (!tr.pose_after.IsFinite())
+      return Result<LocalizationResult>::Error("frame " + std::to_string(frame.index) + ", iteration " +
+                                               std::to_string(it) + ": the network predicted a non-finite pose update");
+    PoseStep(tr.pose_before, tr.pose_after, &tr.step_trans_m, &tr.step_rot_deg);
+    tr.total_ms = iter_timer.Millis();
+    estimate = tr.pose_after;
+    res.world_from_camera = estimate;
+    res.value = tr.value;
+    const bool converged = tr.step_trans_m < options_.stop_trans_m && tr.step_rot_deg < options_.stop_rot_deg;
+    res.iterations.push_back(std::move(tr));
+    if (progress) progress->Report(it + 1, options_.max_iterations, "localize");
+    if (converged) {
+      res.stop_reason = StopReason::kConverged;
+      break;
+    }
+    spread_t *= options_.spread_shrink;
+    spread_r *= options_.spread_shrink;
+  }
+
+  if (predictor_->has_value() && options_.score_final && !res.iterations.empty()) {
+    poses.assign(1, estimate);
+    std::string error;
+    if (!render_all(&error))
+      return Result<LocalizationResult>::Error("frame " + std::to_string(frame.index) + ": rendering the estimate failed: " + error);
+    const auto pred = predictor_->Predict(rgb, depths, poses);
+    ++res.evaluations;
+    res.value = !pred.empty() && pred[0].has_value ? pred[0].value : kNoValue;
+  } else if (!predictor_->has_value()) {
+    res.value = kNoValue;
+  }
+  res.total_ms = total.Millis();
+  return res;
+}
+
+}  // namespace camloc::localize

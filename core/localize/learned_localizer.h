@@ -1,0 +1,76 @@
+// The learned localizer of EnforceNet (Chen & Wang): iterative pose regression with
+// candidate poses scored by the value head.
+//
+// Each iteration, with the estimate P (world_from_camera):
+//   1. candidates c_0 = P and c_j = P * delta_j (j = 1 .. K-1), delta_j uniform within
+//      +-spread per translation axis (m) and per angle (deg), drawn from a PoseSampler
+//      seeded by options.seed and the frame index (so a run can be repeated exactly);
+//   2. the map is rendered at every candidate at the network's input size
+//      (PinholeCamera::Rescaled), and the network sees all of them in one batch with the
+//      frame's image;
+//   3. the candidate with the highest value V is chosen (c_0 when the value is not used),
+//      and the estimate moves to c_best * dP_best (P_i = P_d * dP);
+//   4. the spread shrinks by spread_shrink; the loop stops when the update moved less than
+//      stop_trans_m and turned less than stop_rot_deg, or after max_iterations.
+// K = 1 (or a network without value head, or use_value = false) is plain iterative
+// regression, the way PoseRegression models are used.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "core/localize/localizer.h"
+#include "core/localize/pose_predictor.h"
+#include "core/render/depth_renderer.h"
+
+namespace camloc::localize {
+
+struct LearnedLocalizerOptions {
+  // Poses the network sees per iteration, the current estimate included (>= 1).
+  int num_candidates = 4;
+  int max_iterations = 3;  // >= 1
+  // Stop when an update moves less than this (m) and turns less than this (deg).
+  double stop_trans_m = 0.01;
+  double stop_rot_deg = 0.1;
+  // Half-width of the candidate distribution in the first iteration, per axis.
+  double spread_trans_m = 0.25;  // metres
+  double spread_rot_deg = 2.5;   // degrees
+  double spread_shrink = 0.5;    // (0, 1]: spread factor from one iteration to the next
+  // Choose candidates by the value head (ignored when the predictor has none: then only
+  // the current estimate is evaluated).
+  bool use_value = true;
+  // Render the final estimate once more to give it its own value (one extra network pass).
+  bool score_final = true;
+  uint64_t seed = 1;
+  // Rendering of the depth images the network sees (size: the network's input size).
+  render::RenderOptions render;
+  int threads = 0;  // threads rendering the candidates (0 = all hardware threads)
+
+  Status Check() const;
+  // K candidates actually evaluated per iteration with a predictor that has (or lacks) a
+  // value head.
+  int EffectiveCandidates(bool predictor_has_value) const;
+};
+
+class LearnedLocalizer : public Localizer {
+ public:
+  // `renderer` holds the map (world frame). Preconditions: non-null arguments, options.Check().
+  LearnedLocalizer(std::shared_ptr<const render::DepthRenderer> renderer,
+                   std::shared_ptr<const PosePredictor> predictor,
+                   const LearnedLocalizerOptions& options = {});
+
+  Result<LocalizationResult> Localize(const Frame& frame, const Pose& initial,
+                                      Progress* progress = nullptr) const override;
+  std::string name() const override { return predictor_->name(); }
+  const LearnedLocalizerOptions& options() const { return options_; }
+
+ private:
+  std::shared_ptr<const render::DepthRenderer> renderer_;
+  std::shared_ptr<const PosePredictor> predictor_;
+  LearnedLocalizerOptions options_;
+};
+
+// Seed of the candidate sampler for a frame: a mix of the options' seed and the index.
+uint64_t FrameSeed(uint64_t seed, int64_t frame_index);
+
+}  // namespace camloc::localize

@@ -1,0 +1,53 @@
+// The network part of the learned localizer, behind an interface so that the iteration can
+// be tested with an oracle and run with any model (EnforceNet, PoseRegression).
+#pragma once
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "core/geometry/pose.h"
+#include "core/model/pose_net.h"
+
+namespace camloc::localize {
+
+using model::Prediction;
+
+class PosePredictor {
+ public:
+  virtual ~PosePredictor() = default;
+
+  // Input size of the network (pixels): the localizer renders depth at this size.
+  virtual int input_width() const = 0;
+  virtual int input_height() const = 0;
+  // True when predictions carry a value (EnforceNet's value head).
+  virtual bool has_value() const = 0;
+  virtual std::string name() const = 0;
+
+  // One prediction per depth image, all paired with `rgb` (CV_8UC3 BGR, already at the input
+  // size). depths[i] (CV_32FC1 metres, 0 = no return, input size) was rendered at
+  // world_from_guess[i]; a network ignores the poses, an oracle uses them. Must be
+  // callable from several threads at once.
+  virtual std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
+                                          const std::vector<Pose>& world_from_guess) const = 0;
+};
+
+// A trained (or freshly initialised) model::PoseNet as a predictor. Defined only when
+// camloc is built with core/model (LibTorch).
+class PoseNetPredictor : public PosePredictor {
+ public:
+  explicit PoseNetPredictor(std::shared_ptr<const model::PoseNet> net);
+  int input_width() const override;
+  int input_height() const override;
+  bool has_value() const override;
+  std::string name() const override;  // "enforcenet" or "poseregression"
+  std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
+                                  const std::vector<Pose>& world_from_guess) const override;
+  const model::PoseNet& net() const { return *net_; }
+
+ private:
+  std::shared_ptr<const model::PoseNet> net_;
+};
+
+}  // namespace camloc::localize

@@ -1,0 +1,11 @@
+camloc_add_test(NAME localize_nelder_mead_test SRCS nelder_mead_test.cc DEPS camloc::localize)
+camloc_add_test(NAME localize_nmi_test SRCS nmi_test.cc DEPS camloc::localize)
+camloc_add_test(NAME localize_learned_localizer_test SRCS learned_localizer_test.cc
+  DEPS camloc::localize camloc::testing)
+camloc_add_test(NAME localize_nmi_localizer_test SRCS nmi_localizer_test.cc
+  DEPS camloc::localize camloc::testing)
+camloc_add_test(NAME localize_trace_io_test SRCS trace_io_test.cc DEPS camloc::localize camloc::testing)
+if(TARGET camloc_model)
+  camloc_add_test(NAME localize_pose_net_predictor_test SRCS pose_net_predictor_test.cc
+    DEPS camloc::localize camloc::model camloc::testing)
+endif()

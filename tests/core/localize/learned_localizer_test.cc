@@ -1,0 +1,311 @@
+#include "core/localize/learned_localizer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <mutex>
+#include <random>
+
+#include "core/geometry/perturb.h"
+#include "core/localize/synthetic_room.h"
+#include "tests/testing/testing.h"
+
+namespace camloc::localize {
+namespace {
+
+using camloc::testing::PoseNear;
+
+// Error of a guess as the oracle's value sees it: metres + radians.
+double GuessError(const Pose& guess, const Pose& truth) {
+  const PoseError e = ComputePoseError(guess, truth);
+  return e.trans_m + e.rot_rad;
+}
+
+// Knows the true pose: predicts dP = guess^-1 * truth, spoiled by an error of
+// `relative_noise` times the guess error (plus a small absolute part), and a value of
+// -GuessError. Records what it was given.
+class OraclePredictor : public PosePredictor {
+ public:
+  OraclePredictor(const Pose& truth, bool with_value, double relative_noise = 0.2, uint64_t seed = 3)
+      : truth_(truth), with_value_(with_value), relative_noise_(relative_noise), rng_(seed) {}
+  int input_width() const override { return 160; }
+  int input_height() const override { return 120; }
+  bool has_value() const override { return with_value_; }
+  std::string name() const override { return "oracle"; }
+  std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
+                                  const std::vector<Pose>& guesses) const override {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++calls_;
+    EXPECT_EQ(depths.size(), guesses.size());
+    EXPECT_EQ(rgb.type(), CV_8UC3);
+    EXPECT_EQ(rgb.cols, 160);
+    EXPECT_EQ(rgb.rows, 120);
+    std::vector<Prediction> out;
+    for (size_t i = 0; i < guesses.size(); ++i) {
+      EXPECT_EQ(depths[i].type(), CV_32FC1);
+      EXPECT_EQ(depths[i].cols, 160);
+      EXPECT_EQ(depths[i].rows, 120);
+      EXPECT_GT(cv::countNonZero(depths[i]), 160 * 120 / 4) << "the room should fill the view";
+      const Pose exact = guesses[i].Inverse() * truth_;
+      const double err = GuessError(guesses[i], truth_);
+      PoseSampler s(rng_());
+      const double tn = relative_noise_ * err + 0.002, rn = RadToDeg(relative_noise_ * err) + 0.02;
+      const Pose noisy = exact * s.SampleDelta(PerturbationRange::Symmetric(tn / std::sqrt(3.0), rn / std::sqrt(3.0)));
+      Prediction p;
+      p.delta_t_m = noisy.translation();
+      p.delta_r_rad = noisy.RotationVector();
+      p.has_value = with_value_;
+      p.value = with_value_ ? -err : 0;
+      out.push_back(p);
+    }
+    return out;
+  }
+  int calls() const { return calls_; }
+
+ private:
+  Pose truth_;
+  bool with_value_;
+  double relative_noise_;
+  mutable std::mt19937_64 rng_;
+  mutable std::mutex mu_;
+  mutable int calls_ = 0;
+};
+
+class LearnedLocalizerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    renderer_ = std::make_shared<const render::DepthRenderer>(MakeSyntheticRoom());
+  }
+  static void TearDownTestSuite() { renderer_.reset(); }
+
+  Frame MakeFrame(const Pose& truth, int64_t index = 0) {
+    Frame f;
+    f.camera = RoomCameraIntrinsics();
+    auto image = RenderRoomImage(*renderer_, f.camera, truth);
+    EXPECT_TRUE(image.ok()) << image.message();
+    f.image = *image;
+    f.index = index;
+    return f;
+  }
+  static Pose Truth(int i) {
+    return RoomCamera({3.0 + 0.2 * i, 2.5 + 0.1 * i, 1.4}, 0.6 * i);
+  }
+
+  static std::shared_ptr<const render::DepthRenderer> renderer_;
+};
+std::shared_ptr<const render::DepthRenderer> LearnedLocalizerTest::renderer_;
+
+TEST_F(LearnedLocalizerTest, ConvergesFromThePaperRange) {
+  PoseSampler sampler(11);
+  for (int i = 0; i < 6; ++i) {
+    const Pose truth = Truth(i);
+    const Pose initial = sampler.Perturb(truth, PerturbationRange::Paper());
+    auto oracle = std::make_shared<OraclePredictor>(truth, true);
+    const LearnedLocalizer localizer(renderer_, oracle);
+    auto r = localizer.Localize(MakeFrame(truth, i), initial);
+    ASSERT_TRUE(r.ok()) << r.message();
+    EXPECT_THAT(r->world_from_camera, PoseNear(truth, 0.3, 0.03)) << "frame " << i;
+    EXPECT_EQ(r->method, "oracle");
+    // The value of the estimate is its own (score_final): minus its error.
+    EXPECT_NEAR(r->value, -GuessError(r->world_from_camera, truth), 1e-9);
+  }
+}
+
+TEST_F(LearnedLocalizerTest, ValuePicksTheBestCandidate) {
+  const Pose truth = Truth(1);
+  PoseSampler sampler(5);
+  const Pose initial = sampler.Perturb(truth, PerturbationRange::Paper());
+  LearnedLocalizerOptions o;
+  o.num_candidates = 8;
+  o.max_iterations = 4;
+  o.stop_trans_m = 0;  // run every iteration
+  o.stop_rot_deg = 0;
+  o.spread_trans_m = 0.5;
+  o.spread_rot_deg = 5;
+  const LearnedLocalizer localizer(renderer_, std::make_shared<OraclePredictor>(truth, true, 0.5), o);
+  auto r = localizer.Localize(MakeFrame(truth), initial);
+  ASSERT_TRUE(r.ok()) << r.message();
+  ASSERT_EQ(r->iterations.size(), 4u);
+  int picked_other_than_current = 0;
+  for (const auto& it : r->iterations) {
+    ASSERT_EQ(it.candidates.size(), 8u);
+    int best = 0;
+    for (int j = 0; j < 8; ++j) {
+      EXPECT_NEAR(it.candidates[j].value, -GuessError(it.candidates[j].world_from_camera, truth), 1e-9);
+      if (GuessError(it.candidates[j].world_from_camera, truth) < GuessError(it.candidates[best].world_from_camera, truth))
+        best = j;
+    }
+    EXPECT_EQ(it.chosen, best);
+    EXPECT_DOUBLE_EQ(it.value, it.candidates[best].value);
+    if (it.chosen != 0) ++picked_other_than_current;
+  }
+  // With a wide spread, some sampled candidate beats the current estimate at least once.
+  EXPECT_GT(picked_other_than_current, 0);
+}
+
+TEST_F(LearnedLocalizerTest, WithoutValueItIsPlainIterativeRegression) {
+  const Pose truth = Truth(2);
+  PoseSampler sampler(6);
+  const Pose initial = sampler.Perturb(truth, PerturbationRange::Paper());
+  auto oracle = std::make_shared<OraclePredictor>(truth, false);
+  LearnedLocalizerOptions o;
+  o.num_candidates = 6;  // ignored: no value to choose by
+  o.max_iterations = 5;
+  EXPECT_EQ(o.EffectiveCandidates(false), 1);
+  const LearnedLocalizer localizer(renderer_, oracle, o);
+  auto r = localizer.Localize(MakeFrame(truth), initial);
+  ASSERT_TRUE(r.ok()) << r.message();
+  for (const auto& it : r->iterations) {
+    ASSERT_EQ(it.candidates.size(), 1u);
+    EXPECT_EQ(it.chosen, 0);
+    EXPECT_TRUE(std::isnan(it.value));
+  }
+  EXPECT_FALSE(r->has_value());
+  EXPECT_EQ(oracle->calls(), static_cast<int>(r->iterations.size()));  // no final scoring pass
+  EXPECT_THAT(r->world_from_camera, PoseNear(truth, 0.3, 0.03));
+}
+
+TEST_F(LearnedLocalizerTest, TraceIsCompleteAndConsistentWithTheResult) {
+  const Pose truth = Truth(3);
+  PoseSampler sampler(8);
+  const Pose initial = sampler.Perturb(truth, PerturbationRange::Paper());
+  LearnedLocalizerOptions o;
+  o.max_iterations = 6;
+  const LearnedLocalizer localizer(renderer_, std::make_shared<OraclePredictor>(truth, true), o);
+  auto r = localizer.Localize(MakeFrame(truth), initial);
+  ASSERT_TRUE(r.ok()) << r.message();
+  ASSERT_FALSE(r->iterations.empty());
+  ASSERT_LE(r->iterations.size(), 6u);
+  EXPECT_THAT(r->initial, PoseNear(initial, 0, 0));
+  EXPECT_THAT(r->iterations.front().pose_before, PoseNear(initial, 0, 0));
+  // The last iteration's pose is the result, bit for bit.
+  EXPECT_EQ(r->iterations.back().pose_after.translation(), r->world_from_camera.translation());
+  EXPECT_EQ(r->iterations.back().pose_after.rotation().coeffs(), r->world_from_camera.rotation().coeffs());
+  int evaluations = 0;
+  for (size_t i = 0; i < r->iterations.size(); ++i) {
+    const auto& it = r->iterations[i];
+    evaluations += static_cast<int>(it.candidates.size());
+    EXPECT_EQ(it.candidates.size(), 4u);
+    EXPECT_THAT(it.candidates[0].world_from_camera, PoseNear(it.pose_before, 0, 0));
+    for (const auto& c : it.candidates) {
+      EXPECT_THAT(c.corrected, PoseNear(c.world_from_camera * c.delta, 1e-9, 1e-12));
+      // Candidates lie within the spread (per axis, so within sqrt(3) times it overall).
+      double t = 0, rdeg = 0;
+      PoseStep(it.pose_before, c.world_from_camera, &t, &rdeg);
+      EXPECT_LE(t, it.spread_trans_m * std::sqrt(3.0) + 1e-9);
+      EXPECT_LE(rdeg, it.spread_rot_deg * std::sqrt(3.0) + 1e-9);
+    }
+    EXPECT_THAT(it.pose_after, PoseNear(it.candidates[it.chosen].corrected, 0, 0));
+    double t = 0, rdeg = 0;
+    PoseStep(it.pose_before, it.pose_after, &t, &rdeg);
+    EXPECT_NEAR(it.step_trans_m, t, 1e-12);
+    EXPECT_NEAR(it.step_rot_deg, rdeg, 1e-9);
+    if (i > 0) {
+      EXPECT_THAT(it.pose_before, PoseNear(r->iterations[i - 1].pose_after, 0, 0));
+      EXPECT_NEAR(it.spread_trans_m, r->iterations[i - 1].spread_trans_m * o.spread_shrink, 1e-12);
+    }
+    EXPECT_GE(it.total_ms, it.render_ms + it.predict_ms - 1e-6);
+  }
+  EXPECT_EQ(r->evaluations, evaluations + 1);  // + the final scoring pass
+  if (r->stop_reason == StopReason::kConverged) {
+    EXPECT_LT(r->iterations.back().step_trans_m, o.stop_trans_m);
+    EXPECT_LT(r->iterations.back().step_rot_deg, o.stop_rot_deg);
+  } else {
+    EXPECT_EQ(r->iterations.size(), 6u);
+  }
+  EXPECT_GE(r->total_ms, 0);
+}
+
+TEST_F(LearnedLocalizerTest, IsRepeatableAndSeededPerFrame) {
+  const Pose truth = Truth(4);
+  const Pose initial = PoseSampler(9).Perturb(truth, PerturbationRange::Paper());
+  auto run = [&](uint64_t seed, int64_t index) {
+    LearnedLocalizerOptions o;
+    o.seed = seed;
+    o.max_iterations = 1;
+    const LearnedLocalizer localizer(renderer_, std::make_shared<OraclePredictor>(truth, true), o);
+    auto r = localizer.Localize(MakeFrame(truth, index), initial);
+    EXPECT_TRUE(r.ok()) << r.message();
+    return r->iterations.at(0).candidates.at(1).world_from_camera;
+  };
+  EXPECT_THAT(run(1, 0), PoseNear(run(1, 0), 0, 0));
+  EXPECT_FALSE(::testing::Matches(PoseNear(run(1, 0), 1e-6, 1e-9))(run(2, 0)));
+  EXPECT_FALSE(::testing::Matches(PoseNear(run(1, 0), 1e-6, 1e-9))(run(1, 1)));
+}
+
+class CancelAfterFirst : public Progress {
+ public:
+  void Report(int64_t done, int64_t, const std::string&) override { reports_ = done; }
+  bool Cancelled() const override { return reports_ >= 1; }
+  int64_t reports_ = 0;
+};
+
+TEST_F(LearnedLocalizerTest, StopsWhenCancelledKeepingWhatIsDone) {
+  const Pose truth = Truth(0);
+  LearnedLocalizerOptions o;
+  o.max_iterations = 5;
+  o.stop_trans_m = o.stop_rot_deg = 0;
+  const LearnedLocalizer localizer(renderer_, std::make_shared<OraclePredictor>(truth, true), o);
+  CancelAfterFirst progress;
+  auto r = localizer.Localize(MakeFrame(truth), PoseSampler(1).Perturb(truth, PerturbationRange::Paper()), &progress);
+  ASSERT_TRUE(r.ok()) << r.message();
+  EXPECT_EQ(r->stop_reason, StopReason::kCancelled);
+  ASSERT_EQ(r->iterations.size(), 1u);
+  EXPECT_THAT(r->world_from_camera, PoseNear(r->iterations[0].pose_after, 0, 0));
+}
+
+TEST_F(LearnedLocalizerTest, MismatchedInputsGiveClearErrors) {
+  const Pose truth = Truth(0);
+  auto oracle = std::make_shared<OraclePredictor>(truth, true);
+  const LearnedLocalizer localizer(renderer_, oracle);
+  Frame frame = MakeFrame(truth);
+
+  Frame small = frame;
+  small.camera = frame.camera.Rescaled(160, 120);
+  auto r = localizer.Localize(small, truth);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("320x240"), std::string::npos) << r.message();
+  EXPECT_NE(r.message().find("160x120"), std::string::npos) << r.message();
+
+  Frame depth_image = frame;
+  depth_image.image = cv::Mat(240, 320, CV_32FC1, cv::Scalar(1));
+  r = localizer.Localize(depth_image, truth);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("8-bit"), std::string::npos) << r.message();
+
+  Frame no_image = frame;
+  no_image.image = cv::Mat();
+  EXPECT_FALSE(localizer.Localize(no_image, truth).ok());
+
+  Pose nan_pose = truth;
+  nan_pose.set_translation(Eigen::Vector3d(std::nan(""), 0, 0));
+  r = localizer.Localize(frame, nan_pose);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("not finite"), std::string::npos) << r.message();
+
+  const LearnedLocalizer empty(std::make_shared<const render::DepthRenderer>(PointCloud{}), oracle);
+  r = empty.Localize(frame, truth);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("empty"), std::string::npos) << r.message();
+  EXPECT_EQ(oracle->calls(), 0);
+}
+
+TEST(LearnedLocalizerOptions, CheckNamesTheBadField) {
+  LearnedLocalizerOptions o;
+  EXPECT_TRUE(o.Check().ok());
+  o.num_candidates = 0;
+  EXPECT_NE(o.Check().message().find("num_candidates"), std::string::npos);
+  o = {};
+  o.spread_shrink = 0;
+  EXPECT_NE(o.Check().message().find("spread_shrink"), std::string::npos);
+  o = {};
+  o.stop_trans_m = std::nan("");
+  EXPECT_NE(o.Check().message().find("stop_trans_m"), std::string::npos);
+  o = {};
+  o.render.near_m = -1;
+  EXPECT_NE(o.Check().message().find("render"), std::string::npos);
+  EXPECT_THROW(LearnedLocalizer(nullptr, nullptr), CheckError);
+}
+
+}  // namespace
+}  // namespace camloc::localize

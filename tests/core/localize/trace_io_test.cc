@@ -1,0 +1,110 @@
+#include "core/localize/trace_io.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "tests/testing/testing.h"
+
+namespace camloc::localize {
+namespace {
+
+using camloc::testing::PoseNear;
+
+LocalizationResult SampleResult() {
+  std::mt19937_64 rng(3);
+  LocalizationResult r;
+  r.method = "enforcenet";
+  r.initial = camloc::testing::RandomPose(rng, 5);
+  r.stop_reason = StopReason::kConverged;
+  r.evaluations = 9;
+  r.total_ms = 12.5;
+  Pose p = r.initial;
+  for (int i = 0; i < 2; ++i) {
+    IterationTrace it;
+    it.pose_before = p;
+    for (int j = 0; j < 4; ++j) {
+      CandidateTrace c;
+      c.world_from_camera = camloc::testing::RandomPose(rng, 5);
+      c.delta = camloc::testing::RandomPose(rng, 0.5);
+      c.corrected = c.world_from_camera * c.delta;
+      c.value = j == 3 ? kNoValue : -0.1 * j;
+      it.candidates.push_back(c);
+    }
+    it.chosen = 1;
+    it.pose_after = it.candidates[1].corrected;
+    it.value = it.candidates[1].value;
+    it.step_trans_m = 0.3;
+    it.step_rot_deg = 1.5;
+    it.spread_trans_m = 0.25;
+    it.spread_rot_deg = 2.5;
+    it.render_ms = 1;
+    it.predict_ms = 2;
+    it.total_ms = 3.5;
+    p = it.pose_after;
+    r.iterations.push_back(it);
+  }
+  r.world_from_camera = p;
+  r.value = -0.05;
+  return r;
+}
+
+TEST(TraceIo, RoundTrips) {
+  const std::string dir = camloc::testing::MakeTempDir("trace_io");
+  const std::string path = dir + "/trace.json";
+  std::vector<FrameTrace> frames{{3, 0.3, SampleResult()}, {4, 0.4, SampleResult()}};
+  frames[1].result.value = kNoValue;
+  ASSERT_TRUE(WriteTraceJson(path, frames).ok());
+  auto back = ReadTraceJson(path);
+  ASSERT_TRUE(back.ok()) << back.message();
+  ASSERT_EQ(back->size(), 2u);
+  for (size_t f = 0; f < 2; ++f) {
+    const auto& a = frames[f].result;
+    const auto& b = (*back)[f].result;
+    EXPECT_EQ((*back)[f].frame, frames[f].frame);
+    EXPECT_DOUBLE_EQ((*back)[f].stamp_s, frames[f].stamp_s);
+    EXPECT_EQ(b.method, a.method);
+    EXPECT_EQ(b.stop_reason, a.stop_reason);
+    EXPECT_EQ(b.evaluations, a.evaluations);
+    EXPECT_THAT(b.initial, PoseNear(a.initial, 1e-9, 1e-12));
+    EXPECT_THAT(b.world_from_camera, PoseNear(a.world_from_camera, 1e-9, 1e-12));
+    EXPECT_EQ(std::isnan(b.value), std::isnan(a.value));
+    ASSERT_EQ(b.iterations.size(), a.iterations.size());
+    for (size_t i = 0; i < a.iterations.size(); ++i) {
+      EXPECT_EQ(b.iterations[i].chosen, 1);
+      EXPECT_DOUBLE_EQ(b.iterations[i].total_ms, 3.5);
+      ASSERT_EQ(b.iterations[i].candidates.size(), 4u);
+      EXPECT_TRUE(std::isnan(b.iterations[i].candidates[3].value));
+      EXPECT_DOUBLE_EQ(b.iterations[i].candidates[2].value, -0.2);
+      EXPECT_THAT(b.iterations[i].candidates[2].delta, PoseNear(a.iterations[i].candidates[2].delta, 1e-9, 1e-12));
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(TraceIo, ErrorsNameTheFileAndTheField) {
+  const std::string dir = camloc::testing::MakeTempDir("trace_io");
+  const std::string path = dir + "/bad.json";
+  std::vector<FrameTrace> frames{{0, 0, SampleResult()}};
+  std::string text = TraceToJson(frames);
+  const auto pos = text.find("\"chosen\"");
+  ASSERT_NE(pos, std::string::npos);
+  text.replace(pos, 8, "\"chosen_\"");
+  std::ofstream(path) << text;
+  auto r = ReadTraceJson(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find(path), std::string::npos) << r.message();
+  EXPECT_NE(r.message().find("$.frames[0].iterations[0]"), std::string::npos) << r.message();
+  EXPECT_NE(r.message().find("chosen"), std::string::npos) << r.message();
+  std::ofstream(path) << "{\"format\": ";
+  r = ReadTraceJson(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("byte"), std::string::npos) << r.message();
+  EXPECT_FALSE(ReadTraceJson(dir + "/missing.json").ok());
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace camloc::localize

@@ -53,6 +53,10 @@ Status RenderOptions::Check() const {
 namespace {
 
 constexpr uint64_t kEmpty = ~uint64_t{0};
+// Automatic threading adds a worker per this many points to test: below it, starting and
+// joining threads (and, on a shared machine, waiting for a descheduled one) costs more
+// than it saves. One thread projects about this many points in 1-2 ms.
+constexpr int64_t kPointsPerAutoThread = 400000;
 
 struct Range {
   uint32_t begin, end;
@@ -366,7 +370,7 @@ RenderResult RenderRanges(const PointCloud& pts, const std::vector<Range>& range
   int threads = opt.threads;
   if (threads == 0)
     threads = static_cast<int>(
-        std::clamp<int64_t>(points_tested / 65536, 1, HardwareThreads()));
+        std::clamp<int64_t>(points_tested / kPointsPerAutoThread, 1, HardwareThreads()));
   threads = std::max(1, threads);
 
   // 1. Projection into the one-pixel canvas z-buffer.

@@ -77,7 +77,7 @@ struct RenderOptions {
   Inpaint inpaint = Inpaint::kNone;
   int inpaint_radius_px = 3;  // 1..64
 
-  int threads = 0;  // 0 = automatic (all hardware threads when enough points are visible)
+  int threads = 0;  // 0 = automatic: one worker per 400 k points to test, at most all cores
   ZBufferMerge zbuffer_merge = ZBufferMerge::kAtomicMin;
   bool cull = true;  // false: test every map point, ignoring the tile index (reference)
 

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <map>
 #include <opencv2/calib3d.hpp>
 #include <random>
@@ -79,16 +80,31 @@ PointCloud MakeGarage(int64_t points) {
   return c;
 }
 
-template <typename F>
-double MedianMs(int repeats, F&& f) {
-  std::vector<double> t;
-  for (int r = 0; r < repeats; ++r) {
-    Timer timer;
-    f();
-    t.push_back(timer.Millis());
-  }
+double ThreadCpuMs() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+double Median(std::vector<double> t) {
   std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
   return t[t.size() / 2];
+}
+
+// Median wall-clock milliseconds; *cpu_ms (optional) receives the median CPU time of the
+// calling thread, which a loaded machine inflates far less (meaningful for 1-thread work).
+template <typename F>
+double MedianMs(int repeats, F&& f, double* cpu_ms = nullptr) {
+  std::vector<double> t, c;
+  for (int r = 0; r < repeats; ++r) {
+    Timer timer;
+    const double c0 = ThreadCpuMs();
+    f();
+    c.push_back(ThreadCpuMs() - c0);
+    t.push_back(timer.Millis());
+  }
+  if (cpu_ms) *cpu_ms = Median(c);
+  return Median(t);
 }
 
 volatile float g_sink = 0;
@@ -134,10 +150,11 @@ int main(int argc, char** argv) {
   std::printf("camloc-bench-render: 640x480 view, far %.0f m, %d hardware threads, medians of %d runs "
               "(PCL %d, naive %d)\n",
               base.far_m, hw, repeats, std::max(3, repeats / 6), 3);
-  std::printf("%6s %9s %9s %9s %9s %9s %9s %9s %8s %9s %9s %9s\n", "map", "ours_1t", "ours_all",
-              "ours_pt", "pcl", "naive", "pcl/ours", "visible", "tested", "memcpy", "160x120",
+  std::printf("%6s %9s %9s %9s %9s %9s %9s %9s %9s %8s %9s %9s %9s\n", "map", "ours_1t", "ours_all",
+              "ours_pt", "ours", "pcl", "naive", "pcl/ours", "visible", "tested", "memcpy", "160x120",
               "build_s");
-  std::map<int, double> ours_all, pcl_ms, small_ms, memcpy_ms;
+  std::map<int, double> ours_all /* automatic threads */, pcl_ms, small_ms, memcpy_ms, cpu_1t, cpu_pcl, cpu_small;
+  std::vector<std::string> cpu_lines;
   for (int m : sizes_m) {
     Timer gen;
     auto cloud = std::make_shared<PointCloud>(MakeGarage(int64_t{m} * 1000000));
@@ -160,10 +177,13 @@ int main(int argc, char** argv) {
       return 1;
     }
     const int64_t visible = probe->points_in_frustum, tested = probe->points_tested;
-    const double t1 = MedianMs(repeats, [&] { g_sink = renderer.Render(cam, camera_from_world, one)->depth.at<float>(0, 0); });
+    double c1 = 0, cs1 = 0, cpcl = 0;
+    const double t1 = MedianMs(repeats, [&] { g_sink = renderer.Render(cam, camera_from_world, one)->depth.at<float>(0, 0); }, &c1);
+    MedianMs(repeats, [&] { g_sink = renderer.Render(cam_small, camera_from_world, one)->depth.at<float>(0, 0); }, &cs1);
     const double ta = MedianMs(repeats, [&] { g_sink = renderer.Render(cam, camera_from_world, all)->depth.at<float>(0, 0); });
     const double tp = MedianMs(repeats, [&] { g_sink = renderer.Render(cam, camera_from_world, pt)->depth.at<float>(0, 0); });
     RenderOptions autoopt = base;
+    const double tauto = MedianMs(repeats, [&] { g_sink = renderer.Render(cam, camera_from_world, autoopt)->depth.at<float>(0, 0); });
     const double ts = MedianMs(repeats, [&] { g_sink = renderer.Render(cam_small, camera_from_world, autoopt)->depth.at<float>(0, 0); });
 
     // memcpy of the visible points' bytes (xyz, 12 bytes a point) from the index.
@@ -190,7 +210,7 @@ int main(int argc, char** argv) {
                                              static_cast<float>(cam.fy), sensor_pose,
                                              pcl::RangeImage::CAMERA_FRAME, 0.0f, 0.0f);
         g_sink = ri.points.empty() ? 0.0f : ri.points[0].range;
-      });
+      }, &cpcl);
     }
 
     // Naive: cv::projectPoints on every point, then a z-buffer loop.
@@ -219,24 +239,34 @@ int main(int argc, char** argv) {
         g_sink = depth.at<float>(0, 0);
       });
     }
-    ours_all[m] = ta;
+    cpu_1t[m] = c1;
+    cpu_pcl[m] = cpcl;
+    cpu_small[m] = cs1;
+    ours_all[m] = tauto;
     pcl_ms[m] = tpcl;
     small_ms[m] = ts;
     memcpy_ms[m] = tm;
-    std::printf("%5dM %9.3f %9.3f %9.3f %9.2f %9.2f %9.1f %9lld %8lld %9.3f %9.3f %9.2f\n", m, t1, ta, tp, tpcl,
-                tnaive, tpcl / ta, static_cast<long long>(visible), static_cast<long long>(tested), tm, ts,
+    std::printf("%5dM %9.3f %9.3f %9.3f %9.3f %9.2f %9.2f %9.1f %9lld %8lld %9.3f %9.3f %9.2f\n", m, t1, ta, tp,
+                tauto, tpcl, tnaive, tpcl / tauto, static_cast<long long>(visible), static_cast<long long>(tested), tm, ts,
                 build_s);
+    char line[256];
+    std::snprintf(line, sizeof(line), "%5dM ours_1t %.3f  pcl %.2f  pcl/ours %.1f  160x120_1t %.3f  (generation %.1f s)",
+                  m, c1, cpcl, cpcl / c1, cs1, gen_s);
+    cpu_lines.push_back(line);
     std::fflush(stdout);
-    (void)gen_s;
   }
   std::printf("times in ms: ours_1t/ours_all = 1 / %d threads (atomic-min z-buffer), ours_pt = %d threads "
-              "with per-thread z-buffers, pcl = pcl::RangeImagePlanar::createFromPointCloudWithFixedSize "
+              "with per-thread z-buffers, ours = automatic threads (the default; used by the summary), pcl = pcl::RangeImagePlanar::createFromPointCloudWithFixedSize "
               "(all points), naive = cv::projectPoints + z-buffer loop (all points), visible = points "
               "drawn-eligible in the view, tested = points of the tiles kept by culling, memcpy = copy of "
               "the visible points' xyz bytes, 160x120 = ours (automatic threads) at network resolution, "
               "build_s = index build in seconds\n",
               hw, hw);
+  std::printf("CPU time of the calling thread, medians in ms (single-threaded work only):\n");
+  for (const auto& l : cpu_lines) std::printf("%s\n", l.c_str());
   auto get = [](const std::map<int, double>& mm, int k) { auto it = mm.find(k); return it == mm.end() ? NAN : it->second; };
+  std::printf("summary_cpu pcl_speedup_4M=%.2f cost_16M_over_1M=%.3f ms_160x120_4M=%.3f\n",
+              get(cpu_pcl, 4) / get(cpu_1t, 4), get(cpu_1t, 16) / get(cpu_1t, 1), get(cpu_small, 4));
   std::printf("summary pcl_speedup_4M=%.2f cost_16M_over_1M=%.3f ms_160x120_4M=%.3f memcpy_fraction_4M=%.3f\n",
               get(pcl_ms, 4) / get(ours_all, 4), get(ours_all, 16) / get(ours_all, 1), get(small_ms, 4),
               get(memcpy_ms, 4) / get(ours_all, 4));

@@ -44,6 +44,13 @@ uint64_t FrameSeed(uint64_t seed, int64_t frame_index) {
   return SplitMix64(seed ^ SplitMix64(static_cast<uint64_t>(frame_index)));
 }
 
+render::RenderOptions LearnedLocalizerOptions::DefaultRenderOptions() {
+  render::RenderOptions r;
+  r.occlusion_filter = true;
+  r.occlusion_window_px = 5;
+  return r;
+}
+
 Status LearnedLocalizerOptions::Check() const {
   CAMLOC_RETURN_IF_ERROR(Field(num_candidates >= 1 && num_candidates <= 256,
                                "num_candidates must be in 1..256, got " + std::to_string(num_candidates)));

@@ -43,9 +43,12 @@ struct LearnedLocalizerOptions {
   bool score_final = true;
   uint64_t seed = 1;
   // Rendering of the depth images the network sees (size: the network's input size).
-  render::RenderOptions render;
+  // Keep it as the training pairs were rendered (core/dataset/pair_sampler.h).
+  render::RenderOptions render = DefaultRenderOptions();
   int threads = 0;  // threads rendering the candidates (0 = all hardware threads)
 
+  // As the training pairs: occlusion filter on, 5-px window, one pixel per point.
+  static render::RenderOptions DefaultRenderOptions();
   Status Check() const;
   // K candidates actually evaluated per iteration with a predictor that has (or lacks) a
   // value head.

@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
   const PinholeCamera camera = localize::RoomCameraIntrinsics();
 
   PoseSampler sampler(7);
-  std::vector<double> ms;
+  std::vector<double> ms, render_ms, predict_ms, iterations;
   int failures = 0;
   const int warmup = 3;
   for (int f = 0; f < frames + warmup; ++f) {
@@ -101,7 +101,16 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "frame %d: %s\n", f, r.message().c_str());
       continue;
     }
-    if (f >= warmup) ms.push_back(elapsed);
+    if (f < warmup) continue;
+    ms.push_back(elapsed);
+    double rm = 0, pm = 0;
+    for (const auto& it : r->iterations) {
+      rm += it.render_ms;
+      pm += it.predict_ms;
+    }
+    render_ms.push_back(rm);
+    predict_ms.push_back(pm);
+    iterations.push_back(static_cast<double>(r->iterations.size()));
   }
   if (ms.empty()) {
     std::fprintf(stderr, "error: every frame failed\n");
@@ -115,6 +124,8 @@ int main(int argc, char** argv) {
               options.num_candidates, options.max_iterations, options.spread_trans_m, options.spread_rot_deg,
               options.spread_shrink, threads, HardwareThreads());
   std::printf("frames %zu (after %d warm-up), failures %d\n", ms.size(), warmup, failures);
+  std::printf("per frame (median): %.1f iterations, rendering %.2f ms, network %.2f ms\n", Quantile(iterations, 0.5),
+              Quantile(render_ms, 0.5), Quantile(predict_ms, 0.5));
   std::printf("summary median_ms=%.2f p95_ms=%.2f\n", Quantile(ms, 0.5), Quantile(ms, 0.95));
   return 0;
 }

@@ -1,0 +1,399 @@
+// `camloc-cli localize`: localize every frame of a sequence in a map.
+//
+//   camloc-cli localize --data SEQDIR [--map MAP.pcd] [--model MODEL]
+//       --method enforcenet|poseregression|nmi --init gt-noise|previous|file:EST.tum
+//       [--trans-noise 0.5 --rot-noise 5] [--seed S] --out est.tum [--trace trace.json]
+//       [--threads N] [--frames A:B]
+//
+// SEQDIR holds images/ (read in name order), calib.yaml and, when there is ground truth,
+// poses.tum (world_from_camera, one line per image). The map defaults to SEQDIR/../map.pcd
+// (the data set layout). Beside --out (STEM.tum) it writes:
+//   STEM.init.txt      the initial poses (TUM), so that a gt-noise run can be repeated
+//   STEM.values.txt    "stamp value" per frame (the value head, or the NMI score)
+//   STEM.iter<n>.tum   the estimates after iteration n (learned methods)
+//   STEM.errors.csv    per-frame errors against poses.tum (when it exists)
+// Ctrl-C stops after the current frame and writes what is done (exit code 130).
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/base/progress.h"
+#include "core/base/timer.h"
+#include "core/eval/frame_errors.h"
+#include "core/eval/statistics.h"
+#include "core/geometry/perturb.h"
+#include "core/io/calibration_io.h"
+#include "core/io/image_io.h"
+#include "core/io/point_cloud_io.h"
+#include "core/io/trajectory_io.h"
+#include "core/localize/learned_localizer.h"
+#include "core/localize/nmi_localizer.h"
+#include "core/localize/trace_io.h"
+#include "core/model/pose_net.h"
+#include "tools/command.h"
+
+namespace camloc::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+CancelFlag g_cancel;
+void OnLocalizeSigint(int) { g_cancel.Cancel(); }
+
+struct LocalizeArgs {
+  std::string data, map, model, method = "enforcenet", init = "gt-noise", out, trace, frames;
+  double trans_noise_m = 0.5, rot_noise_deg = 5.0;
+  uint64_t seed = 1;
+  int threads = 0;
+  int candidates = -1, iterations = -1;  // -1: the localizer's defaults
+  std::string nmi_channel = "auto";
+  bool quiet = false;
+};
+
+// Forwards cancellation only: the per-iteration reports of a frame would garble the
+// per-frame progress line.
+class CancelOnly : public Progress {
+ public:
+  explicit CancelOnly(const Progress* p) : p_(p) {}
+  void Report(int64_t, int64_t, const std::string&) override {}
+  bool Cancelled() const override { return p_->Cancelled(); }
+
+ private:
+  const Progress* p_;
+};
+
+Result<std::pair<int, int>> ParseFrames(const std::string& text, int n) {
+  if (text.empty()) return std::make_pair(0, n);
+  const auto colon = text.find(':');
+  if (colon == std::string::npos)
+    return Result<std::pair<int, int>>::Error("--frames: expected A:B (frames A to B-1; either may be left out), got '" + text + "'");
+  auto num = [&](const std::string& s, int fallback, int* v) {
+    if (s.empty()) {
+      *v = fallback;
+      return true;
+    }
+    char* end = nullptr;
+    const long x = std::strtol(s.c_str(), &end, 10);
+    if (*end != '\0' || x < 0) return false;
+    *v = static_cast<int>(std::min<long>(x, n));
+    return true;
+  };
+  int a = 0, b = n;
+  if (!num(text.substr(0, colon), 0, &a) || !num(text.substr(colon + 1), n, &b))
+    return Result<std::pair<int, int>>::Error("--frames: A and B must be non-negative integers, got '" + text + "'");
+  if (a >= b) return Result<std::pair<int, int>>::Error("--frames " + text + ": selects no frame of the " + std::to_string(n));
+  return std::make_pair(a, b);
+}
+
+std::vector<std::string> ListImages(const std::string& dir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (!e.is_regular_file()) continue;
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff")
+      out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string StemOf(const std::string& out) {
+  const fs::path p(out);
+  if (p.extension() == ".tum" || p.extension() == ".txt") return (p.parent_path() / p.stem()).string();
+  return out;
+}
+
+Status WriteText(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) return Status::Error("cannot open '" + tmp + "' for writing");
+    f << text;
+    f.flush();
+    if (!f) return Status::Error("cannot write '" + tmp + "'");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) return Status::Error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+  return Status::Ok();
+}
+
+std::string Num(double v, int precision = 6) {
+  if (!std::isfinite(v)) return "nan";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+  return buf;
+}
+
+int Run(const LocalizeArgs& a) {
+  const Timer wall;
+  // The sequence.
+  if (!fs::is_directory(a.data)) return Fail("--data " + a.data + ": not a directory");
+  const std::string images_dir = (fs::path(a.data) / "images").string();
+  const std::vector<std::string> images = ListImages(images_dir);
+  if (images.empty()) return Fail(images_dir + ": no images (.png, .jpg, .bmp, .tif)");
+  auto calib = io::ReadCalibration((fs::path(a.data) / "calib.yaml").string());
+  if (!calib.ok()) return Fail(calib.message());
+  const int n = static_cast<int>(images.size());
+  std::optional<Trajectory> gt;
+  const std::string gt_path = (fs::path(a.data) / "poses.tum").string();
+  if (fs::exists(gt_path)) {
+    auto t = io::ReadTrajectory(gt_path, io::TrajectoryFormat::kTum);
+    if (!t.ok()) return Fail(t.message());
+    if (static_cast<int>(t->size()) != n)
+      return Fail(gt_path + ": " + std::to_string(t->size()) + " poses, but " + images_dir + " holds " +
+                  std::to_string(n) + " images; expected one pose per image");
+    gt = std::move(*t);
+  }
+  auto range = ParseFrames(a.frames, n);
+  if (!range.ok()) return Fail(range.message());
+  const auto [first, last] = *range;
+  auto stamp_of = [&](int i) { return gt ? gt->stamps[i] : static_cast<double>(i); };
+
+  // Initial poses.
+  std::optional<Trajectory> init_file;
+  const bool previous = a.init == "previous";
+  if (a.init.rfind("file:", 0) == 0) {
+    auto t = io::ReadTrajectory(a.init.substr(5));
+    if (!t.ok()) return Fail(t.message());
+    init_file = std::move(*t);
+  } else if (a.init != "gt-noise" && !previous) {
+    return Fail("--init: expected gt-noise, previous or file:EST.tum, got '" + a.init + "'");
+  }
+  if (!init_file && !gt)
+    return Fail("--init " + a.init + " needs ground truth (" + gt_path + " is missing); use --init file:EST.tum");
+  if (!(a.trans_noise_m >= 0) || !(a.rot_noise_deg >= 0) || !std::isfinite(a.trans_noise_m) || !std::isfinite(a.rot_noise_deg))
+    return Fail("--trans-noise and --rot-noise must be finite and >= 0");
+  const PerturbationRange noise = PerturbationRange::Symmetric(a.trans_noise_m, a.rot_noise_deg);
+  auto initial_of = [&](int i) -> Result<Pose> {
+    if (init_file) {
+      if (init_file->has_stamps && gt) {
+        auto p = init_file->At(stamp_of(i));
+        if (!p.ok()) return Result<Pose>::Error(a.init.substr(5) + ": no pose for frame " + std::to_string(i) + ": " + p.message());
+        return *p;
+      }
+      if (i >= static_cast<int>(init_file->size()))
+        return Result<Pose>::Error(a.init.substr(5) + ": " + std::to_string(init_file->size()) + " poses, none for frame " + std::to_string(i));
+      return init_file->poses[i];
+    }
+    // Seeded per frame, so a sub-range draws the same perturbations as the whole run.
+    PoseSampler sampler(localize::FrameSeed(a.seed ^ 0x5eedULL, i));
+    return sampler.Perturb(gt->poses[i], noise);
+  };
+
+  // The map and the localizer.
+  const std::string map_path = a.map.empty() ? (fs::path(a.data).parent_path() / "map.pcd").string() : a.map;
+  if (a.map.empty() && !fs::exists(map_path))
+    return Fail("no --map given and " + map_path + " (the data set's map) does not exist");
+  auto cloud = io::ReadPointCloud(map_path);
+  if (!cloud.ok()) return Fail(cloud.message());
+  if (cloud->empty()) return Fail(map_path + ": the map holds no points");
+  auto renderer = std::make_shared<const render::DepthRenderer>(std::move(*cloud));
+  if (!renderer->index_status().ok()) return Fail(map_path + ": " + renderer->index_status().message());
+
+  std::unique_ptr<localize::Localizer> localizer;
+  const bool learned = a.method == "enforcenet" || a.method == "poseregression";
+  if (learned) {
+    if (a.model.empty()) return Fail("--method " + a.method + " needs --model MODEL (a model file written by camloc-cli train)");
+    model::SetComputeThreads(a.threads);
+    auto net = model::PoseNet::Load(a.model);
+    if (!net.ok()) return Fail(net.message());
+    if (a.method == "enforcenet" && !net->config().has_value_head())
+      return Fail(a.model + ": a " + model::ArchitectureName(net->config().arch) +
+                  " model has no value head; use --method poseregression");
+    localize::LearnedLocalizerOptions o;
+    o.use_value = a.method == "enforcenet";
+    if (a.candidates > 0) o.num_candidates = a.candidates;
+    if (a.iterations > 0) o.max_iterations = a.iterations;
+    o.seed = a.seed;
+    o.threads = a.threads;
+    const Status st = o.Check();
+    if (!st.ok()) return Fail(st.message());
+    auto predictor = std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
+    localizer = std::make_unique<localize::LearnedLocalizer>(renderer, predictor, o);
+  } else if (a.method == "nmi") {
+    localize::NmiLocalizerOptions o;
+    auto ch = localize::ParseNmiChannel(a.nmi_channel);
+    if (!ch.ok()) return Fail(ch.message());
+    o.channel = *ch;
+    if (a.iterations > 0) o.levels = a.iterations;
+    o.render.threads = a.threads;
+    const Status st = o.Check();
+    if (!st.ok()) return Fail(st.message());
+    localizer = std::make_unique<localize::NmiLocalizer>(renderer, o);
+  } else {
+    return Fail("--method: expected enforcenet, poseregression or nmi, got '" + a.method + "'");
+  }
+
+  // The frames.
+  g_cancel.Reset();
+  auto old_int = std::signal(SIGINT, OnLocalizeSigint);
+  auto old_term = std::signal(SIGTERM, OnLocalizeSigint);
+  ConsoleProgress progress(&g_cancel, 0.5, !a.quiet);
+  CancelOnly frame_progress(&progress);
+  std::vector<localize::FrameTrace> done;
+  std::vector<Pose> initials;
+  std::string failure;
+  std::optional<Pose> last_estimate;
+  for (int i = first; i < last; ++i) {
+    if (progress.Cancelled()) break;
+    progress.Report(i - first, last - first, "localize " + a.method);
+    auto image = io::ReadColorImage(images[i]);
+    if (!image.ok()) {
+      failure = image.message();
+      break;
+    }
+    Pose initial;
+    if (previous && last_estimate) {
+      initial = *last_estimate;
+    } else {
+      auto p = initial_of(i);
+      if (!p.ok()) {
+        failure = p.message();
+        break;
+      }
+      initial = *p;
+    }
+    localize::Frame frame{std::move(*image), calib->camera, i, stamp_of(i)};
+    auto r = localizer->Localize(frame, initial, &frame_progress);
+    if (!r.ok()) {
+      failure = images[i] + ": " + r.message();
+      break;
+    }
+    if (r->stop_reason == localize::StopReason::kCancelled) break;  // an incomplete frame is dropped
+    last_estimate = r->world_from_camera;
+    initials.push_back(initial);
+    done.push_back({i, stamp_of(i), std::move(*r)});
+  }
+  if (!progress.Cancelled() && failure.empty()) progress.Report(last - first, last - first, "localize " + a.method);
+  progress.Finish();
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
+
+  // Outputs: whatever is done, even after a failure or Ctrl-C.
+  const std::string stem = StemOf(a.out);
+  Trajectory est, init;
+  est.has_stamps = init.has_stamps = true;
+  size_t max_iter = 0;
+  for (size_t k = 0; k < done.size(); ++k) {
+    est.Add(done[k].stamp_s, done[k].result.world_from_camera);
+    init.Add(done[k].stamp_s, initials[k]);
+    max_iter = std::max(max_iter, done[k].result.iterations.size());
+  }
+  std::vector<std::string> written;
+  auto write = [&](const std::string& path, const Status& st) {
+    if (!st.ok()) {
+      std::fprintf(stderr, "error: %s\n", st.message().c_str());
+      return false;
+    }
+    written.push_back(path);
+    return true;
+  };
+  bool ok = write(a.out, io::WriteTrajectory(a.out, est, io::TrajectoryFormat::kTum));
+  ok &= write(stem + ".init.txt", io::WriteTrajectory(stem + ".init.txt", init, io::TrajectoryFormat::kTum));
+  std::ostringstream values;
+  values << "# stamp value (" << (learned ? "value head V, higher is better" : "NMI, higher is better") << ")\n";
+  for (const auto& f : done) values << Num(f.stamp_s, 17) << " " << Num(f.result.value) << "\n";
+  ok &= write(stem + ".values.txt", WriteText(stem + ".values.txt", values.str()));
+  if (learned) {
+    for (size_t it = 0; it < max_iter; ++it) {
+      Trajectory t;
+      for (const auto& f : done) {
+        const auto& its = f.result.iterations;
+        t.Add(f.stamp_s, its.empty() ? f.result.initial : its[std::min(it, its.size() - 1)].pose_after);
+      }
+      const std::string p = stem + ".iter" + std::to_string(it + 1) + ".tum";
+      ok &= write(p, io::WriteTrajectory(p, t, io::TrajectoryFormat::kTum));
+    }
+  }
+  if (!a.trace.empty()) ok &= write(a.trace, localize::WriteTraceJson(a.trace, done));
+
+  std::vector<PoseError> errors;
+  if (gt) {
+    std::vector<Pose> e, g, i0;
+    for (size_t k = 0; k < done.size(); ++k) {
+      e.push_back(done[k].result.world_from_camera);
+      g.push_back(gt->poses[done[k].frame]);
+      i0.push_back(initials[k]);
+    }
+    errors = eval::ComputeFrameErrors(e, g);
+    const auto init_errors = eval::ComputeFrameErrors(i0, g);
+    std::ostringstream csv;
+    csv << "frame,stamp,E_trans_m,E_rot_deg,E_x_m,E_y_m,E_z_m,E_roll_deg,E_pitch_deg,E_yaw_deg,value,"
+           "init_E_trans_m,init_E_rot_deg,iterations,evaluations,stop_reason,time_ms\n";
+    for (size_t k = 0; k < done.size(); ++k) {
+      const PoseError& x = errors[k];
+      const auto& r = done[k].result;
+      csv << done[k].frame << "," << Num(done[k].stamp_s, 17) << "," << Num(x.trans_m) << "," << Num(x.rot_deg()) << ","
+          << Num(x.trans_xyz.x()) << "," << Num(x.trans_xyz.y()) << "," << Num(x.trans_xyz.z()) << ","
+          << Num(RadToDeg(x.rpy_rad.x())) << "," << Num(RadToDeg(x.rpy_rad.y())) << "," << Num(RadToDeg(x.rpy_rad.z()))
+          << "," << Num(r.value) << "," << Num(init_errors[k].trans_m) << "," << Num(init_errors[k].rot_deg()) << ","
+          << r.iterations.size() << "," << r.evaluations << "," << localize::ToString(r.stop_reason) << ","
+          << Num(r.total_ms) << "\n";
+    }
+    ok &= write(stem + ".errors.csv", WriteText(stem + ".errors.csv", csv.str()));
+  }
+
+  // Summary.
+  std::vector<double> ms;
+  for (const auto& f : done) ms.push_back(f.result.total_ms);
+  std::printf("localized %zu of %d frames with %s in %.1f s", done.size(), last - first, localizer->name().c_str(),
+              wall.Seconds());
+  if (!ms.empty()) std::printf(" (median %.1f ms a frame)", eval::Median(ms));
+  std::printf("\n");
+  if (!errors.empty()) {
+    const auto s = eval::SummarizeFrameErrors(errors);
+    std::printf("E_trans median %.3f m, mean %.3f m, p95 %.3f m; E_rot median %.2f deg, mean %.2f deg, p95 %.2f deg\n",
+                s.trans_m.median, s.trans_m.mean, s.trans_m.p95, s.rot_deg.median, s.rot_deg.mean, s.rot_deg.p95);
+  }
+  for (const auto& p : written) std::printf("wrote %s\n", p.c_str());
+  if (!failure.empty()) return Fail(failure);
+  if (!ok) return kExitFailure;
+  if (progress.Cancelled()) {
+    std::fprintf(stderr, "interrupted: %zu frames written\n", done.size());
+    return kExitInterrupted;
+  }
+  return kExitOk;
+}
+
+CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
+  app.description(
+      "Localize every frame of a sequence in a LiDAR map: the learned localizer (EnforceNet, "
+      "PoseRegression) or the NMI baseline. Writes the estimates (TUM) and, beside them, "
+      "STEM.init.txt, STEM.values.txt, STEM.iter<n>.tum and STEM.errors.csv (with ground truth).");
+  auto a = std::make_shared<LocalizeArgs>();
+  app.add_option("--data", a->data, "Sequence folder: images/, calib.yaml, poses.tum (ground truth, optional)")->required();
+  app.add_option("--map", a->map, "Map point cloud (.pcd, .ply, .bin), world frame; default SEQDIR/../map.pcd");
+  app.add_option("--model", a->model, "Model file (learned methods)");
+  app.add_option("--method", a->method, "enforcenet, poseregression or nmi")->capture_default_str();
+  app.add_option("--init", a->init,
+                 "Initial poses: gt-noise (ground truth perturbed, seeded), previous (the previous "
+                 "frame's estimate; the first frame from gt-noise) or file:EST.tum")
+      ->capture_default_str();
+  app.add_option("--trans-noise", a->trans_noise_m, "gt-noise: +- metres per axis")->capture_default_str();
+  app.add_option("--rot-noise", a->rot_noise_deg, "gt-noise: +- degrees per angle")->capture_default_str();
+  app.add_option("--seed", a->seed, "Seed of the gt-noise perturbations and of the candidates")->capture_default_str();
+  app.add_option("--out", a->out, "Estimated trajectory (TUM)")->required();
+  app.add_option("--trace", a->trace, "Per-iteration trace of every frame (JSON)");
+  app.add_option("--threads", a->threads, "Threads for rendering and the network (0 = all)")->capture_default_str();
+  app.add_option("--frames", a->frames, "Frames A:B (A to B-1; either may be left out)");
+  app.add_option("--candidates", a->candidates, "Learned: poses scored per iteration (default 4)");
+  app.add_option("--iterations", a->iterations, "Learned: max iterations (default 3); nmi: coarse-to-fine levels (default 3)");
+  app.add_option("--nmi-channel", a->nmi_channel, "nmi: auto, intensity, depth-edges or both")->capture_default_str();
+  app.add_flag("--quiet", a->quiet, "No progress line");
+  return [a]() { return Run(*a); };
+});
+
+}  // namespace
+}  // namespace camloc::cli

@@ -79,9 +79,13 @@ cv::Mat ComposeOverlay(const cv::Mat& rgb, const cv::Mat& depth, const cv::Mat& 
         cv::divide(1.0, depth, ref, CV_32F);
         ref.setTo(0, ~has);
       }
-      double lo, hi;
-      cv::minMaxLoc(ref, &lo, &hi, nullptr, nullptr, has);
-      if (hi > lo) ref = (ref - lo) / (hi - lo);
+      // Both normalised to [0, 1] over the pixels with map points, so exposure and the
+      // intensity scale of the map do not show as differences.
+      for (cv::Mat* m : {&ref, &gray}) {
+        double lo, hi;
+        cv::minMaxLoc(*m, &lo, &hi, nullptr, nullptr, has);
+        if (hi > lo) *m = (*m - lo) / (hi - lo);
+      }
       cv::Mat diff;
       cv::absdiff(gray, ref, diff);
       diff.setTo(0, ~has);

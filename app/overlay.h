@@ -26,8 +26,9 @@ cv::Mat AddDepthScale(const cv::Mat& color_bgr, double min_depth_m, double max_d
 //  kPoints:       map points (depth > 0) drawn over the image in depth colours, alpha-blended;
 //  kBlend:        the whole depth colour image blended over the image;
 //  kCheckerboard: tiles alternate between the image and the depth colours;
-//  kDifference:   |grey image - normalised rendered intensity| (or inverse depth when no
-//                 intensity is given), where the map has points; black elsewhere.
+//  kDifference:   |grey image - rendered intensity|, both normalised to [0, 1] over the
+//                 pixels with map points (inverse depth stands in when there is no
+//                 intensity); black elsewhere.
 cv::Mat ComposeOverlay(const cv::Mat& rgb, const cv::Mat& depth_m, const cv::Mat& intensity,
                        const OverlayOptions& options);
 

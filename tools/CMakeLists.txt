@@ -6,7 +6,7 @@ target_include_directories(camloc-cli PRIVATE ${CMAKE_BINARY_DIR}/generated ${CA
 target_compile_options(camloc-cli PRIVATE -Wall -Wextra)
 target_link_libraries(camloc-cli PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 # tools depend on core only.
-foreach(module base geometry io map render sim dataset model localize eval annotate calib)
+foreach(module base geometry io map render sim dataset pairs model localize eval annotate calib)
   if(TARGET camloc_${module})
     target_link_libraries(camloc-cli PRIVATE camloc::${module})
   endif()

@@ -6,5 +6,5 @@ camloc_add_library(NAME dataset CORE
 
 # Training pairs rendered on the fly; separate so the data set reader needs no LibTorch.
 camloc_add_library(NAME pairs CORE
-  SRCS pair_sampler.cc
+  SRCS pair_sampler.cc training_set.cc
   PUBLIC_DEPS camloc::dataset camloc::render camloc::model camloc::io)

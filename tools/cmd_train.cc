@@ -1,0 +1,142 @@
+// `camloc-cli train`: trains EnforceNet or PoseRegression on pairs rendered on the fly from
+// a generated data set (see core/dataset/pair_sampler.h and core/model/trainer.h).
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/base/progress.h"
+#include "core/dataset/dataset.h"
+#include "core/dataset/training_set.h"
+#include "core/model/trainer.h"
+#include "tools/command.h"
+
+namespace fs = std::filesystem;
+
+namespace camloc::cli {
+namespace {
+
+CancelFlag g_cancel;
+void OnSigint(int) { g_cancel.Cancel(); }
+
+struct TrainArgs {
+  std::string data, setting = "SPDT-mix", out, arch = "enforcenet", resume, range = "paper";
+  int epochs = 20, threads = 0, workers = 1, batch = 16, stage2 = -1, base_channels = 16;
+  int64_t steps = 500, val_pairs = 256, checkpoint_every = 500;
+  int pairs_per_keyframe = 50;
+  double final_lr_fraction = 1.0;
+  uint64_t seed = 1;
+};
+
+int RunTrain(const TrainArgs& a) {
+  auto dataset = dataset::Dataset::Open(a.data);
+  if (!dataset.ok()) return Fail(dataset.message());
+  dataset::MapCache maps(&*dataset);
+  std::fprintf(stderr, "loading %s keyframes and maps...\n", a.setting.c_str());
+  auto train_set = dataset::LoadKeyframes(*dataset, maps, a.setting, dataset::Part::kTrain);
+  if (!train_set.ok()) return Fail(train_set.message());
+  auto val_set = dataset::LoadKeyframes(*dataset, maps, a.setting, dataset::Part::kVal);
+  if (!val_set.ok()) return Fail(val_set.message());
+
+  dataset::PairSamplerOptions po;
+  if (a.range == "paper") po.range = PerturbationRange::Paper();
+  else if (a.range == "cmrnet") po.range = PerturbationRange::Cmrnet();
+  else return Fail("--range must be paper or cmrnet, got '" + a.range + "'");
+  po.seed = a.seed;
+  po.workers = a.workers;
+  po.pairs_per_keyframe = a.pairs_per_keyframe;
+  dataset::PairSamplerOptions vo = po;
+  vo.seed = a.seed + 1000003;  // validation pairs differ from training pairs
+  vo.augmentation.enabled = false;
+  vo.workers = 0;
+
+  model::TrainOptions o;
+  auto arch = model::ParseArchitecture(a.arch);
+  if (!arch.ok()) return Fail(arch.message());
+  o.model.arch = *arch;
+  o.model.input_width = po.width;
+  o.model.input_height = po.height;
+  o.model.base_channels = a.base_channels;
+  o.model.seed = a.seed;
+  o.batch_size = a.batch;
+  o.epochs = a.epochs;
+  o.steps_per_epoch = a.steps;
+  o.stage2_start_epoch = a.stage2;
+  o.threads = a.threads;
+  o.val_pairs = a.val_pairs;
+  o.checkpoint_every_steps = a.checkpoint_every;
+  o.resume_from = a.resume;
+  o.final_learning_rate_fraction = a.final_lr_fraction;
+  o.output_dir = a.out + ".train";
+  const std::string description = train_set->description + "; perturbation " + a.range + "; seed " +
+                                  std::to_string(a.seed);
+  o.model.training_data = description;
+  if (Status s = o.Check(); !s.ok()) return Fail(s.message());
+  if (Status s = po.Check(); !s.ok()) return Fail(s.message());
+
+  dataset::PairSampler train(train_set->keyframes, train_set->maps, po, description);
+  dataset::PairSampler val(val_set->keyframes, val_set->maps, vo, val_set->description);
+  std::fprintf(stderr, "%s\n%s\ntraining %s, %d epochs x %lld steps, batch %d; output in %s\n",
+               train_set->description.c_str(), val_set->description.c_str(), a.arch.c_str(), a.epochs,
+               static_cast<long long>(a.steps), a.batch, o.output_dir.c_str());
+
+  g_cancel.Reset();
+  std::signal(SIGINT, OnSigint);
+  std::signal(SIGTERM, OnSigint);
+  ConsoleProgress progress(&g_cancel, 1.0);
+  auto summary = model::Train(o, train, &val, &progress);
+  progress.Finish();
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (!summary.ok()) return Fail(summary.message());
+  for (const auto& w : summary->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  if (summary->cancelled) {
+    std::fprintf(stderr, "interrupted at step %lld; checkpoint %s (resume with --resume %s)\n",
+                 static_cast<long long>(summary->steps_done), summary->checkpoint_path.c_str(),
+                 summary->checkpoint_path.c_str());
+    return kExitInterrupted;
+  }
+  std::error_code ec;
+  fs::copy_file(summary->model_path, a.out, fs::copy_options::overwrite_existing, ec);
+  if (ec) return Fail("cannot write " + a.out + ": " + ec.message());
+  std::printf("model %s (%lld parameters), %lld steps in %.0f s, %.1f samples/s\n", a.out.c_str(),
+              static_cast<long long>(summary->parameters), static_cast<long long>(summary->steps_done),
+              summary->train_seconds, summary->samples_per_s);
+  if (!summary->epochs.empty()) {
+    const auto& e = summary->epochs.back();
+    std::printf("validation (last epoch): median translation error %.4f m, median rotation error %.3f deg\n",
+                e.median_trans_err_m, e.median_rot_err_deg);
+  }
+  return kExitOk;
+}
+
+CommandRegistrar registrar("train", 40, [](CLI::App& app) {
+  app.description("Train EnforceNet (or the PoseRegression baseline) on pairs rendered from a data set");
+  auto a = std::make_shared<TrainArgs>();
+  app.add_option("--data", a->data, "Data set root (camloc-cli generate)")->required();
+  app.add_option("--setting", a->setting, "Training setting: SPST|SPDT|SPDTDC|DPDT|ALL - pure|mix")
+      ->capture_default_str();
+  app.add_option("--out", a->out, "Model file to write (training files go to OUT.train/)")->required();
+  app.add_option("--arch", a->arch, "enforcenet | poseregression")->capture_default_str();
+  app.add_option("--epochs", a->epochs, "Epochs")->capture_default_str();
+  app.add_option("--steps", a->steps, "Optimizer steps per epoch")->capture_default_str();
+  app.add_option("--batch", a->batch, "Batch size (the paper: 16)")->capture_default_str();
+  app.add_option("--stage2-epoch", a->stage2, "First epoch training the value head too (-1: half way)")
+      ->capture_default_str();
+  app.add_option("--base-channels", a->base_channels, "Channels of the first convolution")->capture_default_str();
+  app.add_option("--final-lr-fraction", a->final_lr_fraction,
+                 "Learning rate decays linearly to this fraction of 1e-3 (1: constant, as in the paper)")
+      ->capture_default_str();
+  app.add_option("--resume", a->resume, "Checkpoint to continue from");
+  app.add_option("--threads", a->threads, "LibTorch threads (0: all cores)")->capture_default_str();
+  app.add_option("--workers", a->workers, "Pair rendering threads")->capture_default_str();
+  app.add_option("--pairs-per-keyframe", a->pairs_per_keyframe, "Pairs per keyframe in an epoch of the sampler")
+      ->capture_default_str();
+  app.add_option("--range", a->range, "Perturbation range: paper (0.5 m, 5 deg) | cmrnet")->capture_default_str();
+  app.add_option("--val-pairs", a->val_pairs, "Validation pairs per epoch")->capture_default_str();
+  app.add_option("--checkpoint-every", a->checkpoint_every, "Steps between checkpoints")->capture_default_str();
+  app.add_option("--seed", a->seed, "Seed of weights, pairs and augmentation")->capture_default_str();
+  return [a] { return RunTrain(*a); };
+});
+
+}  // namespace
+}  // namespace camloc::cli

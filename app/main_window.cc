@@ -60,8 +60,9 @@ MainWindow::MainWindow(Session* session, JobRunner* jobs, QWidget* parent)
   map_view_ = new widgets::MapView(central);
   central->addWidget(top);
   central->addWidget(map_view_);
-  central->setStretchFactor(0, 1);
-  central->setStretchFactor(1, 1);
+  central->setStretchFactor(0, 2);
+  central->setStretchFactor(1, 3);
+  central->setSizes({380, 560});
   setCentralWidget(central);
 
   // Timeline along the bottom.
@@ -202,6 +203,12 @@ void MainWindow::BuildMenus() {
   view->addSeparator();
   QMenu* size = view->addMenu(tr("Point size"));
   for (int s : {1, 2, 3, 5}) size->addAction(QString::number(s), this, [this, s] { map_view_->SetPointSize(s); });
+  QAction* ceiling = view->addAction(tr("Hide the &ceiling"));
+  ceiling->setCheckable(true);
+  ceiling->setChecked(true);
+  ceiling->setToolTip(tr("Hide map points in the top 30 % of the map's height range"));
+  map_view_->SetHeightClip(0.7);
+  connect(ceiling, &QAction::toggled, this, [this](bool on) { map_view_->SetHeightClip(on ? 0.7 : 1.0); });
   QAction* grid = view->addAction(tr("&Grid"));
   grid->setCheckable(true);
   connect(grid, &QAction::toggled, this, [this](bool on) { map_view_->SetGridVisible(on); map_view_->Render(); });

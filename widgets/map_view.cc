@@ -32,6 +32,7 @@
 #include <vtkInteractorStyleTrackballCamera.h>
 
 #include <algorithm>
+#include <limits>
 #include <map>
 
 namespace camloc::widgets {
@@ -40,14 +41,19 @@ namespace {
 
 constexpr int64_t kLodPoints = 400000;
 
-vtkSmartPointer<vtkPolyData> MakeCloudPolyData(const PointCloud& cloud, int64_t stride) {
-  const int64_t n = (static_cast<int64_t>(cloud.size()) + stride - 1) / stride;
+// Every `stride`-th point with z <= max_z; `source` receives the map index of each vertex.
+vtkSmartPointer<vtkPolyData> MakeCloudPolyData(const PointCloud& cloud, int64_t stride, double max_z,
+                                               std::vector<uint32_t>* source) {
+  source->clear();
+  for (int64_t i = 0; i < static_cast<int64_t>(cloud.size()); i += stride)
+    if (cloud.xyz[i].z() <= max_z) source->push_back(static_cast<uint32_t>(i));
+  const int64_t n = static_cast<int64_t>(source->size());
   auto coords = vtkSmartPointer<vtkFloatArray>::New();
   coords->SetNumberOfComponents(3);
   coords->SetNumberOfTuples(n);
   float* dst = coords->GetPointer(0);
-  for (int64_t i = 0, j = 0; j < n; i += stride, ++j) {
-    const auto& p = cloud.xyz[i];
+  for (int64_t j = 0; j < n; ++j) {
+    const auto& p = cloud.xyz[(*source)[j]];
     dst[3 * j] = p.x();
     dst[3 * j + 1] = p.y();
     dst[3 * j + 2] = p.z();
@@ -86,6 +92,8 @@ struct MapView::Impl {
   vtkSmartPointer<vtkActor> map_actor, lod_actor;
   vtkSmartPointer<vtkPolyData> map_poly, lod_poly;
   int64_t map_stride = 1, lod_stride = 1;
+  std::vector<uint32_t> map_source, lod_source;  // map index of each vertex
+  double clip_fraction = 1.0;                     // of the height range; 1 = show all
   Eigen::Vector3d focus{0, 0, 0};
   double point_size = 2.0;
   std::map<std::string, vtkSmartPointer<vtkActor>> actors;
@@ -93,14 +101,14 @@ struct MapView::Impl {
 
   void Colorize(ColorMode mode) {
     if (!map) return;
-    for (auto [poly, stride] : {std::pair{map_poly, map_stride}, std::pair{lod_poly, lod_stride}}) {
+    for (auto [poly, src] : {std::pair{map_poly, &map_source}, std::pair{lod_poly, &lod_source}}) {
       if (!poly) continue;
       const int64_t n = poly->GetNumberOfPoints();
       auto s = vtkSmartPointer<vtkFloatArray>::New();
       s->SetName("scalar");
       s->SetNumberOfTuples(n);
       for (int64_t j = 0; j < n; ++j) {
-        const int64_t i = j * stride;
+        const int64_t i = (*src)[j];
         float v = 0;
         switch (mode) {
           case ColorMode::kHeight: v = map->xyz[i].z(); break;
@@ -212,8 +220,17 @@ void MapView::SetMap(std::shared_ptr<const PointCloud> map_world) {
   const int64_t n = static_cast<int64_t>(impl_->map->size());
   impl_->map_stride = 1;
   impl_->lod_stride = std::max<int64_t>(1, (n + kLodPoints - 1) / kLodPoints);
-  impl_->map_poly = MakeCloudPolyData(*impl_->map, impl_->map_stride);
-  impl_->lod_poly = impl_->lod_stride == 1 ? impl_->map_poly : MakeCloudPolyData(*impl_->map, impl_->lod_stride);
+  Eigen::Vector3f lo, hi;
+  impl_->map->Bounds(&lo, &hi);
+  const double max_z = impl_->clip_fraction >= 1.0 ? std::numeric_limits<double>::infinity()
+                                                    : lo.z() + impl_->clip_fraction * (hi.z() - lo.z());
+  impl_->map_poly = MakeCloudPolyData(*impl_->map, impl_->map_stride, max_z, &impl_->map_source);
+  if (impl_->lod_stride == 1) {
+    impl_->lod_poly = impl_->map_poly;
+    impl_->lod_source = impl_->map_source;
+  } else {
+    impl_->lod_poly = MakeCloudPolyData(*impl_->map, impl_->lod_stride, max_z, &impl_->lod_source);
+  }
   impl_->map_actor = impl_->MakeCloudActor(impl_->map_poly);
   impl_->lod_actor = impl_->MakeCloudActor(impl_->lod_poly);
   impl_->lod_actor->VisibilityOff();
@@ -224,6 +241,22 @@ void MapView::SetMap(std::shared_ptr<const PointCloud> map_world) {
   impl_->Colorize(color_mode_);
   SetGridVisible(impl_->grid != nullptr);
   ResetView();
+}
+
+void MapView::SetHeightClip(double fraction) {
+  impl_->clip_fraction = fraction;
+  if (!impl_->map) return;
+  auto map = impl_->map;
+  auto* cam = impl_->renderer->GetActiveCamera();
+  double pos[3], focal[3], up[3];
+  cam->GetPosition(pos);
+  cam->GetFocalPoint(focal);
+  cam->GetViewUp(up);
+  SetMap(map);  // rebuilds the actors; keep the user's view
+  cam->SetPosition(pos);
+  cam->SetFocalPoint(focal);
+  cam->SetViewUp(up);
+  Render();
 }
 
 void MapView::ClearMap() {

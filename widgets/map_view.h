@@ -32,6 +32,9 @@ class MapView : public QWidget {
   void SetColorMode(ColorMode mode);
   ColorMode color_mode() const { return color_mode_; }
   void SetPointSize(double pixels);
+  // Hides map points above lo + fraction * (hi - lo) of the map's height range, so the
+  // ceiling of an indoor map does not hide the floor plan (1 = show everything).
+  void SetHeightClip(double fraction);
   // Centre of the "distance to the camera" colouring (world frame).
   void SetFocusPosition(const Eigen::Vector3d& position_world);
 

@@ -95,6 +95,10 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   ASSERT_TRUE(session.map());
   ASSERT_TRUE(session.sequence());
   EXPECT_EQ(session.frame_count(), 5);
+  // The ceiling is hidden by default: some but not all points are shown.
+  EXPECT_GT(window.map_view()->map_points_shown(), 0);
+  EXPECT_LT(window.map_view()->map_points_shown(), static_cast<int64_t>(session.map()->size()));
+  window.map_view()->SetHeightClip(1.0);
   EXPECT_EQ(window.map_view()->map_points_shown(), static_cast<int64_t>(session.map()->size()));
   EXPECT_TRUE(window.map_view()->Has("trajectory/ground truth"));
   EXPECT_TRUE(window.map_view()->Has("frustum/ground truth"));

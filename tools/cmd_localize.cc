@@ -192,6 +192,15 @@ int Run(const LocalizeArgs& a) {
     return sampler.Perturb(gt->poses[i], noise);
   };
 
+  // Output folders exist before any work is done.
+  for (const std::string& path : {a.out, a.trace}) {
+    if (path.empty()) continue;
+    const fs::path dir = fs::path(path).parent_path();
+    std::error_code ec;
+    if (!dir.empty()) fs::create_directories(dir, ec);
+    if (ec) return Fail("cannot create the folder of " + path + ": " + ec.message());
+  }
+
   // The map and the localizer.
   const std::string map_path = a.map.empty() ? (fs::path(a.data).parent_path() / "map.pcd").string() : a.map;
   if (a.map.empty() && !fs::exists(map_path))
@@ -317,7 +326,8 @@ int Run(const LocalizeArgs& a) {
       ok &= write(p, io::WriteTrajectory(p, t, io::TrajectoryFormat::kTum));
     }
   }
-  if (!a.trace.empty()) ok &= write(a.trace, localize::WriteTraceJson(a.trace, done));
+  // NMI traces hold hundreds of simplex updates a frame: their vertices are left out.
+  if (!a.trace.empty()) ok &= write(a.trace, localize::WriteTraceJson(a.trace, done, /*with_candidates=*/learned));
 
   std::vector<PoseError> errors;
   if (gt) {

@@ -44,6 +44,8 @@ Status NmiLocalizerOptions::Check() const {
   if (!(f_tolerance >= 0) || !std::isfinite(f_tolerance)) return err("f_tolerance must be finite and >= 0");
   if (!(x_tolerance_fraction >= 0) || !std::isfinite(x_tolerance_fraction)) return err("x_tolerance_fraction must be finite and >= 0");
   if (min_pixels < 1) return err("min_pixels must be >= 1");
+  if (!(max_offset_trans_m >= 0) || !std::isfinite(max_offset_trans_m)) return err("max_offset_trans_m must be finite and >= 0");
+  if (!(max_offset_rot_deg >= 0) || !(max_offset_rot_deg <= 180)) return err("max_offset_rot_deg must be in [0, 180]");
   const Status r = render.Check();
   if (!r.ok()) return err("render: " + r.message());
   return Status::Ok();
@@ -171,6 +173,12 @@ Result<LocalizationResult> NmiLocalizer::Localize(const Frame& frame, const Pose
   Timer iter_timer;
   std::string error;
   auto objective = [&](const Eigen::VectorXd& y) {
+    const Eigen::VectorXd x = y.cwiseProduct(unit);
+    if ((options_.max_offset_trans_m > 0 && x.head<3>().norm() > options_.max_offset_trans_m) ||
+        (options_.max_offset_rot_deg > 0 && RadToDeg(x.tail<3>().norm()) > options_.max_offset_rot_deg)) {
+      ++res.evaluations;
+      return -kNmiNoOverlap;
+    }
     const Timer t;
     double r_ms = 0;
     auto s = ScorePrepared(p, PoseAt(initial, y, unit), &r_ms);

@@ -44,6 +44,11 @@ struct NmiLocalizerOptions {
   // ... and its vertices lie within this fraction of the level's steps of the best.
   double x_tolerance_fraction = 0.05;
   int min_pixels = 200;  // fewer map pixels: the pose scores kNmiNoOverlap
+  // Search region: poses farther than this from the initial guess (translation norm, m;
+  // rotation angle, deg) score kNmiNoOverlap, so that the search cannot wander off to a
+  // spurious maximum (e.g. through a wall). 0 = unbounded.
+  double max_offset_trans_m = 1.5;
+  double max_offset_rot_deg = 15.0;
   // Rendering of the map; intensity is switched on as the channel needs.
   render::RenderOptions render = DefaultRenderOptions();
 

@@ -79,7 +79,7 @@ std::string TraceToJson(const std::vector<FrameTrace>& frames, bool with_candida
                   {"evaluations", r.evaluations}, {"total_ms", r.total_ms}, {"iterations", std::move(its)}});
   }
   out["frames"] = std::move(fr);
-  return out.dump(1);
+  return out.dump();
 }
 
 Status WriteTraceJson(const std::string& path, const std::vector<FrameTrace>& frames, bool with_candidates) {

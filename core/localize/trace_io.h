@@ -11,6 +11,7 @@
 //       "candidates": [{"pose": POSE, "value": -0.2, "delta": POSE, "corrected": POSE}, ...]}]}]}
 // POSE = {"t": [x, y, z], "q": [qx, qy, qz, qw]}: world_from_camera (delta: dP, the depth
 // camera's frame), metres, Hamilton quaternion. NaN values are written as null.
+// Without candidates (with_candidates = false) every "candidates" array is empty.
 #pragma once
 
 #include <string>

@@ -45,6 +45,8 @@ Status RefineOptions::Check() const {
   if (!(step_trans_m > 0) || !(step_rot_deg > 0)) return Status::Error("refine: steps must be positive");
   if (!(coarse_scale >= 0 && coarse_scale < 1)) return Status::Error("refine: coarse_scale must be in [0, 1)");
   if (!(coarse_blur_px >= 0)) return Status::Error("refine: coarse_blur_px must be >= 0");
+  if (!(max_change_trans_m > 0) || !(max_change_rot_deg > 0))
+    return Status::Error("refine: the trust region (max_change_*) must be positive");
   return Status::Ok();
 }
 
@@ -96,8 +98,8 @@ Result<Sweep2D> SweepAxes(const AlignmentScorer& scorer, const Pose& center, Axi
 namespace {
 
 // One Nelder-Mead run from `initial`.
-RefineResult RefineOnce(const AlignmentScorer& scorer, const Pose& initial, const RefineOptions& options,
-                        Progress* progress) {
+RefineResult RefineOnce(const AlignmentScorer& scorer, const Pose& initial, const Pose& anchor,
+                        const RefineOptions& options, Progress* progress) {
   Timer timer;
   RefineResult res;
   res.initial = initial;
@@ -135,7 +137,11 @@ RefineResult RefineOnce(const AlignmentScorer& scorer, const Pose& initial, cons
   auto f = [&](const Eigen::VectorXd& x) {
     ++evals;
     if (progress) progress->Report(evals, options.max_evaluations, "refining extrinsic");
-    return -scorer.Score(ApplyCorrection(initial, to_correction(x)));
+    const Pose candidate = ApplyCorrection(initial, to_correction(x));
+    const ExtrinsicError from_anchor = CompareExtrinsics(candidate, anchor);
+    if (from_anchor.trans_m > options.max_change_trans_m || from_anchor.rot_deg > options.max_change_rot_deg)
+      return std::numeric_limits<double>::infinity();
+    return -scorer.Score(candidate);
   };
   const localize::NelderMeadResult r =
       localize::MinimizeNelderMead(f, x0, step, nm, {}, progress ? &cancel_only : nullptr);
@@ -168,7 +174,7 @@ RefineResult RefineExtrinsic(const AlignmentScorer& scorer, const Pose& initial,
   total.refined = initial;
   total.score_before = total.score_after = scorer.Score(initial);
   auto run = [&](RefineOptions o) {
-    RefineResult r = RefineOnce(scorer, total.refined, o, progress);
+    RefineResult r = RefineOnce(scorer, total.refined, initial, o, progress);
     total.evaluations += r.evaluations;
     total.converged = r.converged;
     total.cancelled = total.cancelled || r.cancelled;

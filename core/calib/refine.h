@@ -47,6 +47,10 @@ struct RefineOptions {
   // Nelder-Mead is restarted from its best point with a fresh simplex of half the size
   // this many times (a collapsed simplex stalls on the score's small plateaus).
   int restarts = 2;
+  // Trust region: candidates farther than this from the starting extrinsic score -inf. A
+  // single scan's score can peak far from the truth; this keeps a refinement local.
+  double max_change_trans_m = 0.25;
+  double max_change_rot_deg = 4.0;
   // Coarse-to-fine: before the full-resolution stage, a stage on an image scaled by
   // coarse_scale with coarse_blur_px blur (0 = no coarse stage). Needs the image: set by
   // RefineExtrinsic's image overload.

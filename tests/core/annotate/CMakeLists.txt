@@ -3,3 +3,9 @@ camloc_add_test(NAME annotate_annotation_json_test SRCS annotation_json_test.cc 
 camloc_add_test(NAME annotate_annotation_store_test SRCS annotation_store_test.cc DEPS camloc::annotate camloc::testing)
 camloc_add_test(NAME annotate_atomic_save_test SRCS atomic_save_test.cc DEPS camloc::annotate camloc::testing)
 camloc_add_test(NAME annotate_suggestions_test SRCS suggestions_test.cc DEPS camloc::annotate camloc::testing)
+# `camloc-cli annotations` end to end.
+if(TARGET camloc-cli)
+  camloc_add_test(NAME annotate_cli_test SRCS cli_test.cc DEPS camloc::annotate camloc::testing)
+  target_compile_definitions(annotate_cli_test PRIVATE CAMLOC_CLI_PATH="$<TARGET_FILE:camloc-cli>")
+  add_dependencies(annotate_cli_test camloc-cli)
+endif()

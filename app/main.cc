@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "app/controllers/frame_view_controller.h"
+#include "app/controllers/localizer_controller.h"
 #include "app/controllers/open_controller.h"
 #include "app/job_runner.h"
 #include "app/main_window.h"
@@ -66,6 +67,11 @@ int main(int argc, char** argv) {
     session.SetFrame(cli.value(frame_opt).toInt());
     window.frame_view()->Refresh();
     if (!jobs.WaitForIdle(600000)) return 3;
+    if (cli.isSet(localize_opt)) {
+      window.localizer_controller()->Reset();
+      window.localizer_controller()->Run();
+      if (!jobs.WaitForIdle(600000)) return 3;
+    }
     QApplication::processEvents();
     const bool ok = window.SaveScreenshot(cli.value(shot_opt), cli.value(pane_opt));
     return ok && errors == 0 ? 0 : 1;

@@ -26,6 +26,7 @@
 #include <QVBoxLayout>
 
 #include "app/controllers/frame_view_controller.h"
+#include "app/controllers/localizer_controller.h"
 #include "app/controllers/map_view_controller.h"
 #include "app/controllers/open_controller.h"
 #include "app/controllers/plots_controller.h"
@@ -34,6 +35,7 @@
 #include "app/session.h"
 #include "widgets/error_plots.h"
 #include "widgets/image_pane.h"
+#include "widgets/localizer_panel.h"
 #include "widgets/map_view.h"
 #include "widgets/timeline.h"
 #include "widgets/view_options.h"
@@ -80,6 +82,12 @@ MainWindow::MainWindow(Session* session, JobRunner* jobs, QWidget* parent)
   seq_dock->setWidget(sequences_);
   addDockWidget(Qt::LeftDockWidgetArea, seq_dock);
 
+  auto* loc_panel = localizer_panel_ = new widgets::LocalizerPanel(this);
+  auto* loc_dock = new QDockWidget(tr("Localizer"), this);
+  loc_dock->setObjectName("localizer");
+  loc_dock->setWidget(loc_panel);
+  addDockWidget(Qt::LeftDockWidgetArea, loc_dock);
+
   plots_ = new widgets::ErrorPlots(this);
   auto* plot_dock = new QDockWidget(tr("Errors"), this);
   plot_dock->setObjectName("plots");
@@ -114,6 +122,7 @@ MainWindow::MainWindow(Session* session, JobRunner* jobs, QWidget* parent)
   map_ctl_ = new MapViewController(session_, map_view_, this);
   timeline_ctl_ = new TimelineController(session_, timeline_, this);
   plots_ctl_ = new PlotsController(session_, plots_, this);
+  localizer_ctl_ = new LocalizerController(session_, jobs_, loc_panel, view_options_, this);
 
   connect(session_, &Session::Log, this, &MainWindow::AppendLog);
   connect(session_, &Session::FrameChanged, this, &MainWindow::UpdateStatus);

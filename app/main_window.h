@@ -18,6 +18,7 @@ class ImagePane;
 class Timeline;
 class ErrorPlots;
 class ViewOptions;
+class LocalizerPanel;
 }  // namespace camloc::widgets
 
 namespace camloc::app {
@@ -29,6 +30,7 @@ class FrameViewController;
 class MapViewController;
 class TimelineController;
 class PlotsController;
+class LocalizerController;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -39,11 +41,13 @@ class MainWindow : public QMainWindow {
   OpenController* open_controller() const { return open_; }
   FrameViewController* frame_view() const { return frame_view_; }
   TimelineController* timeline_controller() const { return timeline_ctl_; }
+  LocalizerController* localizer_controller() const { return localizer_ctl_; }
   widgets::MapView* map_view() const { return map_view_; }
   widgets::ImagePane* rgb_pane() const { return rgb_; }
   widgets::ImagePane* depth_pane() const { return depth_; }
   widgets::ImagePane* overlay_pane() const { return overlay_; }
   widgets::ErrorPlots* plots() const { return plots_; }
+  widgets::LocalizerPanel* localizer_panel() const { return localizer_panel_; }
 
   // pane: all | rgb | depth | overlay | map. False (with a log message) on failure.
   bool SaveScreenshot(const QString& path, const QString& pane = "all");
@@ -67,11 +71,13 @@ class MainWindow : public QMainWindow {
   MapViewController* map_ctl_ = nullptr;
   TimelineController* timeline_ctl_ = nullptr;
   PlotsController* plots_ctl_ = nullptr;
+  LocalizerController* localizer_ctl_ = nullptr;
 
   widgets::MapView* map_view_ = nullptr;
   widgets::ImagePane *rgb_ = nullptr, *depth_ = nullptr, *overlay_ = nullptr;
   widgets::Timeline* timeline_ = nullptr;
   widgets::ErrorPlots* plots_ = nullptr;
+  widgets::LocalizerPanel* localizer_panel_ = nullptr;
   widgets::ViewOptions* view_options_ = nullptr;
   QPlainTextEdit* log_ = nullptr;
   QListWidget* sequences_ = nullptr;

@@ -24,6 +24,7 @@ struct TrainArgs {
   int64_t steps = 500, val_pairs = 256, checkpoint_every = 500;
   int pairs_per_keyframe = 50;
   double final_lr_fraction = 1.0;
+  double lr = 1e-3;
   uint64_t seed = 1;
 };
 
@@ -66,6 +67,7 @@ int RunTrain(const TrainArgs& a) {
   o.checkpoint_every_steps = a.checkpoint_every;
   o.resume_from = a.resume;
   o.final_learning_rate_fraction = a.final_lr_fraction;
+  o.learning_rate = a.lr;
   o.output_dir = a.out + ".train";
   const std::string description = train_set->description + "; perturbation " + a.range + "; seed " +
                                   std::to_string(a.seed);
@@ -123,8 +125,9 @@ CommandRegistrar registrar("train", 40, [](CLI::App& app) {
   app.add_option("--stage2-epoch", a->stage2, "First epoch training the value head too (-1: half way)")
       ->capture_default_str();
   app.add_option("--base-channels", a->base_channels, "Channels of the first convolution")->capture_default_str();
+  app.add_option("--lr", a->lr, "RMSProp learning rate (the paper: 1e-3)")->capture_default_str();
   app.add_option("--final-lr-fraction", a->final_lr_fraction,
-                 "Learning rate decays linearly to this fraction of 1e-3 (1: constant, as in the paper)")
+                 "Learning rate decays linearly to this fraction of --lr (1: constant, as in the paper)")
       ->capture_default_str();
   app.add_option("--resume", a->resume, "Checkpoint to continue from");
   app.add_option("--threads", a->threads, "LibTorch threads (0: all cores)")->capture_default_str();

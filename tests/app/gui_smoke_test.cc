@@ -9,6 +9,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "app/controllers/frame_view_controller.h"
+#include "app/controllers/localizer_controller.h"
+#include "widgets/localizer_panel.h"
 #include "app/controllers/open_controller.h"
 #include "app/controllers/timeline_controller.h"
 #include "app/job_runner.h"
@@ -118,6 +120,28 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   EXPECT_GT(window.frame_view()->renders_done(), renders);
   EXPECT_NE(window.rgb_pane()->image(), first_rgb);
+
+  // One localizer step (NMI needs no model): an iteration appears in the table, in the
+  // frame poses and in the 3-D view, and the depth pane shows it.
+  window.localizer_panel()->SetMethod("nmi");
+  const int before_step = window.frame_view()->renders_done();
+  window.localizer_controller()->Step();
+  ASSERT_TRUE(jobs.WaitForIdle(120000));
+  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  ASSERT_EQ(window.localizer_controller()->iterations().size(), 1u);
+  EXPECT_TRUE(session.FramePose("initial guess").has_value());
+  EXPECT_TRUE(session.FramePose("iteration 1").has_value());
+  EXPECT_EQ(window.localizer_panel()->iteration_rows(), 2);  // initial guess + 1
+  EXPECT_TRUE(window.map_view()->Has("frustum/iteration 1"));
+  EXPECT_TRUE(window.map_view()->Has("frustum/initial guess"));
+  EXPECT_GT(window.frame_view()->renders_done(), before_step);
+  // Without a model the learned method says what is missing and nothing breaks.
+  window.localizer_panel()->SetMethod("enforcenet");
+  window.localizer_controller()->Step();
+  ASSERT_TRUE(jobs.WaitForIdle(30000));
+  ASSERT_FALSE(errors.empty());
+  EXPECT_NE(errors.back().indexOf("needs a model"), -1) << errors.back().toStdString();
+  errors.clear();
 
   // The 3-D view is not blank.
   EXPECT_GT(ImageStdDev(window.map_view()->Grab()), 3.0);

@@ -1,0 +1,343 @@
+#include "app/controllers/localizer_controller.h"
+
+#include <QFileDialog>
+#include <QFileInfo>
+#include <cmath>
+#include <limits>
+
+#include "app/job_runner.h"
+#include "app/session.h"
+#include "core/geometry/perturb.h"
+#include "core/io/image_io.h"
+#include "core/io/trajectory_io.h"
+#include "core/localize/learned_localizer.h"
+#include "core/localize/nmi_localizer.h"
+#include "core/localize/pose_predictor.h"
+#include "core/model/pose_net.h"
+#include "widgets/localizer_panel.h"
+#include "widgets/view_options.h"
+
+namespace camloc::app {
+
+namespace {
+QString PoseText(const Pose& p) {
+  const Eigen::Vector3d t = p.translation();
+  const Eigen::Vector3d rpy = RollPitchYawFromQuaternion(p.rotation()) * (180.0 / M_PI);
+  return QStringLiteral("%1 %2 %3 | %4 %5 %6")
+      .arg(t.x(), 0, 'f', 3).arg(t.y(), 0, 'f', 3).arg(t.z(), 0, 'f', 3)
+      .arg(rpy[0], 0, 'f', 2).arg(rpy[1], 0, 'f', 2).arg(rpy[2], 0, 'f', 2);
+}
+}  // namespace
+
+LocalizerController::LocalizerController(Session* session, JobRunner* jobs, widgets::LocalizerPanel* panel,
+                                         widgets::ViewOptions* view_options, QObject* parent)
+    : QObject(parent), session_(session), jobs_(jobs), panel_(panel), view_options_(view_options) {
+  connect(panel_, &widgets::LocalizerPanel::StepRequested, this, &LocalizerController::Step);
+  connect(panel_, &widgets::LocalizerPanel::RunRequested, this, &LocalizerController::Run);
+  connect(panel_, &widgets::LocalizerPanel::ResetRequested, this, &LocalizerController::Reset);
+  connect(panel_, &widgets::LocalizerPanel::RunSequenceRequested, this, &LocalizerController::RunSequence);
+  connect(panel_, &widgets::LocalizerPanel::CancelRequested, this, [this] {
+    if (sequence_job_ >= 0) jobs_->Cancel(sequence_job_);
+  });
+  connect(panel_, &widgets::LocalizerPanel::SaveRequested, this, &LocalizerController::Save);
+  connect(panel_, &widgets::LocalizerPanel::IterationSelected, this, &LocalizerController::SelectIteration);
+  connect(session_, &Session::ModelChanged, this, &LocalizerController::LoadModel);
+  connect(jobs_, &JobRunner::JobFinished, this, [this](int id, const QString&, bool, const QString&) {
+    if (id != sequence_job_) return;
+    busy_ = false;
+    sequence_job_ = -1;
+    panel_->SetBusy(false);
+  });
+  connect(session_, &Session::FrameChanged, this, [this] {
+    initial_.reset();
+    iterations_.clear();
+    ShowIterations();
+  });
+  connect(session_, &Session::SequenceChanged, this, [this] {
+    initial_.reset();
+    iterations_.clear();
+    ShowIterations();
+  });
+}
+
+void LocalizerController::LoadModel() {
+  const QString path = session_->model_path();
+  jobs_->Start(tr("load model %1").arg(QFileInfo(path).fileName()), [this, path](Progress&) -> JobRunner::Continuation {
+    auto net = model::PoseNet::Load(path.toStdString());
+    if (!net.ok()) throw std::runtime_error(net.message());
+    auto shared = std::make_shared<const model::PoseNet>(std::move(*net));
+    return [this, shared, path] {
+      net_ = shared;
+      Q_EMIT session_->Log(0, tr("model %1: %2, %3 parameters, input %4x%5")
+                                   .arg(path, QString::fromStdString(model::ArchitectureName(shared->config().arch)))
+                                   .arg(shared->parameter_count()).arg(shared->config().input_width)
+                                   .arg(shared->config().input_height));
+    };
+  });
+}
+
+Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLocalizer(int single_iteration) const {
+  using R = Result<std::shared_ptr<const localize::Localizer>>;
+  auto renderer = session_->renderer();
+  if (!renderer) return R::Error("no map is open");
+  const QString method = panel_->values().method;
+  if (method == "nmi") {
+    localize::NmiLocalizerOptions o;
+    if (single_iteration >= 0) {
+      o.step_trans_m *= std::pow(o.level_shrink, single_iteration);
+      o.step_rot_deg *= std::pow(o.level_shrink, single_iteration);
+      o.levels = 1;
+    }
+    return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::NmiLocalizer>(renderer, o));
+  }
+  if (!net_) return R::Error("the " + method.toStdString() + " method needs a model: File > Open model");
+  const bool is_enforcenet = net_->config().has_value_head();
+  if ((method == "enforcenet") != is_enforcenet)
+    return R::Error("the open model is a " + model::ArchitectureName(net_->config().arch) + " model, not " +
+                    method.toStdString());
+  localize::LearnedLocalizerOptions o;
+  o.seed = static_cast<uint64_t>(panel_->values().seed);
+  if (single_iteration >= 0) {
+    o.spread_trans_m *= std::pow(o.spread_shrink, single_iteration);
+    o.spread_rot_deg *= std::pow(o.spread_shrink, single_iteration);
+    o.max_iterations = 1;
+    o.seed += static_cast<uint64_t>(single_iteration) * 7919;
+  }
+  auto predictor = std::make_shared<const localize::PoseNetPredictor>(net_);
+  return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(renderer, predictor, o));
+}
+
+Result<localize::Frame> LocalizerController::LoadFrame(const SequenceData* seq, int frame) {
+  if (!seq || frame < 0 || frame >= static_cast<int>(seq->size())) return Result<localize::Frame>::Error("no frame");
+  auto img = io::ReadColorImage(seq->image_paths[frame]);
+  if (!img.ok()) return img.status();
+  localize::Frame f;
+  f.image = *img;
+  f.camera = seq->calib.camera;
+  f.index = frame;
+  if (frame < static_cast<int>(seq->gt.stamps.size())) f.stamp_s = seq->gt.stamps[frame];
+  if (Status s = localize::CheckFrame(f); !s.ok()) return Result<localize::Frame>::Error(seq->image_paths[frame] + ": " + s.message());
+  return f;
+}
+
+std::optional<Pose> LocalizerController::MakeInitialGuess(int frame) const {
+  const auto v = panel_->values();
+  if (v.init_mode == 2) {
+    const auto& m = v.manual;
+    return Pose::FromRollPitchYaw(DegToRad(m[3]), DegToRad(m[4]), DegToRad(m[5]), Eigen::Vector3d(m[0], m[1], m[2]));
+  }
+  if (v.init_mode == 1) {
+    for (const auto& [name, est] : session_->estimates())
+      if (frame > 0 && frame - 1 < static_cast<int>(est.world_from_camera.size()) && est.world_from_camera[frame - 1])
+        return *est.world_from_camera[frame - 1];
+    // Without a previous estimate fall through to ground truth + noise.
+  }
+  auto gt = session_->GroundTruth(frame);
+  if (!gt) return std::nullopt;
+  // Seeded per frame, so the same seed gives the same guess for the same frame.
+  PoseSampler sampler(static_cast<uint64_t>(v.seed) * 1000003ULL + static_cast<uint64_t>(frame));
+  return sampler.Perturb(*gt, PerturbationRange::Symmetric(v.trans_noise_m, v.rot_noise_deg));
+}
+
+void LocalizerController::Reset() {
+  initial_ = MakeInitialGuess(session_->frame());
+  iterations_.clear();
+  if (!initial_) Q_EMIT session_->Log(2, tr("no initial guess: this frame has no ground truth; set one by hand"));
+  ShowIterations();
+}
+
+void LocalizerController::Step() {
+  if (busy_) return;
+  if (!initial_) Reset();
+  if (!initial_) return;
+  auto loc = MakeLocalizer(static_cast<int>(iterations_.size()));
+  if (!loc.ok()) {
+    Q_EMIT session_->Log(2, QString::fromStdString(loc.message()));
+    return;
+  }
+  auto frame = LoadFrame(session_->sequence().get(), session_->frame());
+  if (!frame.ok()) {
+    Q_EMIT session_->Log(2, QString::fromStdString(frame.message()));
+    return;
+  }
+  const Pose start = iterations_.empty() ? *initial_ : iterations_.back().pose_after;
+  busy_ = true;
+  panel_->SetBusy(true);
+  const int at_frame = session_->frame();
+  auto localizer = *loc;
+  auto f = *frame;
+  jobs_->Start(tr("localizer step"), [this, localizer, f, start, at_frame](Progress& p) -> JobRunner::Continuation {
+    auto r = localizer->Localize(f, start, &p);
+    return [this, r, at_frame] {
+      busy_ = false;
+      panel_->SetBusy(false);
+      if (!r.ok()) {
+        Q_EMIT session_->Log(2, QString::fromStdString(r.message()));
+        return;
+      }
+      if (session_->frame() != at_frame) return;  // the user moved on
+      if (!r->iterations.empty()) iterations_.push_back(r->iterations.front());
+      ShowIterations();
+      SelectIteration(static_cast<int>(iterations_.size()) - 1);
+    };
+  });
+}
+
+void LocalizerController::Run() {
+  if (busy_) return;
+  if (!initial_) Reset();
+  if (!initial_) return;
+  auto loc = MakeLocalizer(-1);
+  if (!loc.ok()) {
+    Q_EMIT session_->Log(2, QString::fromStdString(loc.message()));
+    return;
+  }
+  auto frame = LoadFrame(session_->sequence().get(), session_->frame());
+  if (!frame.ok()) {
+    Q_EMIT session_->Log(2, QString::fromStdString(frame.message()));
+    return;
+  }
+  busy_ = true;
+  panel_->SetBusy(true);
+  const int at_frame = session_->frame();
+  auto localizer = *loc;
+  auto f = *frame;
+  const Pose start = *initial_;
+  jobs_->Start(tr("localize frame %1").arg(at_frame), [this, localizer, f, start, at_frame](Progress& p) -> JobRunner::Continuation {
+    auto r = localizer->Localize(f, start, &p);
+    return [this, r, at_frame] {
+      busy_ = false;
+      panel_->SetBusy(false);
+      if (!r.ok()) {
+        Q_EMIT session_->Log(2, QString::fromStdString(r.message()));
+        return;
+      }
+      if (session_->frame() != at_frame) return;
+      iterations_ = r->iterations;
+      panel_->SetStatus(tr("%1 after %2 iterations, %3 ms")
+                            .arg(QString::fromStdString(localize::ToString(r->stop_reason)))
+                            .arg(r->iterations.size()).arg(r->total_ms, 0, 'f', 1));
+      ShowIterations();
+      SelectIteration(static_cast<int>(iterations_.size()) - 1);
+    };
+  });
+}
+
+void LocalizerController::RunSequence() {
+  if (busy_) return;
+  auto seq = session_->sequence();
+  if (!seq) {
+    Q_EMIT session_->Log(2, tr("open a sequence first"));
+    return;
+  }
+  auto loc = MakeLocalizer(-1);
+  if (!loc.ok()) {
+    Q_EMIT session_->Log(2, QString::fromStdString(loc.message()));
+    return;
+  }
+  busy_ = true;
+  panel_->SetBusy(true);
+  const auto values = panel_->values();
+  auto localizer = *loc;
+  const bool previous = values.init_mode == 1;
+  sequence_job_ = jobs_->Start(tr("localize %1 (%2)").arg(QString::fromStdString(seq->name), values.method),
+      [this, localizer, seq, values, previous](Progress& p) -> JobRunner::Continuation {
+    Estimate est;
+    est.name = values.method.toStdString();
+    est.world_from_camera.resize(seq->size());
+    est.value.assign(seq->size(), std::numeric_limits<double>::quiet_NaN());
+    std::optional<Pose> last;
+    const int n = static_cast<int>(seq->size());
+    for (int i = 0; i < n && !p.Cancelled(); ++i) {
+      p.Report(i, n, "localizing frame " + std::to_string(i));
+      auto frame = LoadFrame(seq.get(), i);
+      if (!frame.ok()) throw std::runtime_error(frame.message());
+      std::optional<Pose> init;
+      if (previous && last) init = last;
+      else if (i < static_cast<int>(seq->gt.size())) {
+        PoseSampler sampler(static_cast<uint64_t>(values.seed) * 1000003ULL + static_cast<uint64_t>(i));
+        init = sampler.Perturb(seq->gt.poses[i], PerturbationRange::Symmetric(values.trans_noise_m, values.rot_noise_deg));
+      }
+      if (!init) throw std::runtime_error("frame " + std::to_string(i) + " has no ground truth to perturb");
+      auto r = localizer->Localize(*frame, *init, nullptr);
+      if (!r.ok()) throw std::runtime_error("frame " + std::to_string(i) + ": " + r.message());
+      est.world_from_camera[i] = r->world_from_camera;
+      est.value[i] = r->value;
+      last = r->world_from_camera;
+    }
+    p.Report(n, n, "done");
+    return [this, est] {
+      session_->SetEstimate(est);
+      Q_EMIT session_->Log(0, tr("estimate '%1' added").arg(QString::fromStdString(est.name)));
+    };
+  });
+}
+
+void LocalizerController::ShowIterations() {
+  session_->RemoveFramePosesWithPrefix("initial guess");
+  session_->RemoveFramePosesWithPrefix("iteration");
+  session_->RemoveFramePosesWithPrefix("candidate");
+  std::vector<widgets::IterationRow> rows;
+  auto gt = session_->GroundTruth(session_->frame());
+  auto row_for = [&](const Pose& p, double value, double ms, const QString& step) {
+    widgets::IterationRow r;
+    r.pose = PoseText(p);
+    r.step = step;
+    r.value = value;
+    r.ms = ms;
+    if (gt) {
+      const PoseError e = ComputePoseError(p, *gt);
+      r.error_m = e.trans_m;
+      r.error_deg = e.rot_deg();
+    }
+    return r;
+  };
+  if (initial_) {
+    rows.push_back(row_for(*initial_, std::numeric_limits<double>::quiet_NaN(), 0, QString()));
+    session_->SetFramePose("initial guess", *initial_);
+  }
+  for (size_t k = 0; k < iterations_.size(); ++k) {
+    const auto& it = iterations_[k];
+    rows.push_back(row_for(it.pose_after, it.value, it.total_ms,
+                           QStringLiteral("%1 cm, %2°").arg(it.step_trans_m * 100, 0, 'f', 1).arg(it.step_rot_deg, 0, 'f', 2)));
+    session_->SetFramePose("iteration " + std::to_string(k + 1), it.pose_after);
+  }
+  panel_->SetIterations(rows);
+  Q_EMIT Updated();
+}
+
+void LocalizerController::SelectIteration(int k) {
+  session_->RemoveFramePosesWithPrefix("candidate");
+  if (k < 0) {
+    view_options_->SelectPose("initial guess");
+    return;
+  }
+  if (k >= static_cast<int>(iterations_.size())) return;
+  const auto& it = iterations_[k];
+  for (size_t c = 0; c < it.candidates.size(); ++c)
+    session_->SetFramePose("candidate " + std::to_string(c), it.candidates[c].world_from_camera);
+  view_options_->SelectPose("iteration " + std::to_string(k + 1));
+  panel_->SelectIteration(k + 1);
+}
+
+void LocalizerController::Save() {
+  if (session_->estimates().empty()) {
+    Q_EMIT session_->Log(1, tr("no estimated trajectory to save: run the sequence first"));
+    return;
+  }
+  const QString path = QFileDialog::getSaveFileName(nullptr, tr("Save estimated trajectory"), "estimate.tum",
+                                                    tr("TUM (*.tum *.txt);;KITTI (*.kitti)"));
+  if (path.isEmpty()) return;
+  auto seq = session_->sequence();
+  const Estimate& est = session_->estimates().begin()->second;
+  Trajectory t;
+  for (size_t i = 0; i < est.world_from_camera.size(); ++i)
+    if (est.world_from_camera[i])
+      t.Add(i < seq->gt.stamps.size() ? seq->gt.stamps[i] : static_cast<double>(i), *est.world_from_camera[i]);
+  const auto fmt = path.endsWith(".kitti") ? io::TrajectoryFormat::kKitti : io::TrajectoryFormat::kTum;
+  const Status s = io::WriteTrajectory(path.toStdString(), t, fmt);
+  if (!s.ok()) Q_EMIT session_->Log(2, QString::fromStdString(s.message()));
+  else Q_EMIT session_->Log(0, tr("saved %1 poses to %2").arg(t.size()).arg(path));
+}
+
+}  // namespace camloc::app

@@ -1,0 +1,67 @@
+// Interactive localization of the current frame (Step, Run, Reset, stepping through the
+// iterations in every view) and localization of the whole sequence in the background.
+#pragma once
+
+#include <QObject>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "core/localize/localizer.h"
+
+namespace camloc::model {
+class PoseNet;
+}
+namespace camloc::widgets {
+class LocalizerPanel;
+class ViewOptions;
+}  // namespace camloc::widgets
+
+namespace camloc::app {
+
+class Session;
+class JobRunner;
+struct SequenceData;
+
+class LocalizerController : public QObject {
+  Q_OBJECT
+
+ public:
+  LocalizerController(Session* session, JobRunner* jobs, widgets::LocalizerPanel* panel,
+                      widgets::ViewOptions* view_options, QObject* parent = nullptr);
+
+  void Reset();
+  void Step();
+  void Run();
+  void RunSequence();
+  bool busy() const { return busy_; }
+  const std::vector<localize::IterationTrace>& iterations() const { return iterations_; }
+  std::optional<Pose> initial() const { return initial_; }
+  bool model_loaded() const { return static_cast<bool>(net_); }
+
+ Q_SIGNALS:
+  void Updated();
+
+ private:
+  // A localizer for the panel's method; `iteration` scales the learned localizer's spread
+  // and the NMI step for a single Step; -1 = the full schedule.
+  Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(int single_iteration) const;
+  static Result<localize::Frame> LoadFrame(const SequenceData* seq, int frame);
+  std::optional<Pose> MakeInitialGuess(int frame) const;
+  void ShowIterations();
+  void SelectIteration(int k);
+  void LoadModel();
+  void Save();
+
+  Session* session_;
+  JobRunner* jobs_;
+  widgets::LocalizerPanel* panel_;
+  widgets::ViewOptions* view_options_;
+  std::shared_ptr<const model::PoseNet> net_;
+  std::optional<Pose> initial_;
+  std::vector<localize::IterationTrace> iterations_;
+  bool busy_ = false;
+  int sequence_job_ = -1;
+};
+
+}  // namespace camloc::app

@@ -1,0 +1,158 @@
+#include "widgets/localizer_panel.h"
+
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPushButton>
+#include <QSignalBlocker>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <cmath>
+
+namespace camloc::widgets {
+
+LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
+  auto* v = new QVBoxLayout(this);
+  auto* form = new QFormLayout();
+  method_ = new QComboBox(this);
+  method_->addItems({"enforcenet", "poseregression", "nmi"});
+  method_->setToolTip(tr("enforcenet / poseregression need a model (File > Open model); nmi needs none"));
+  form->addRow(tr("Method"), method_);
+  init_ = new QComboBox(this);
+  init_->addItems({tr("ground truth + noise"), tr("previous estimate"), tr("by hand")});
+  form->addRow(tr("Initial guess"), init_);
+  auto* noise = new QHBoxLayout();
+  trans_noise_ = new QDoubleSpinBox(this);
+  trans_noise_->setRange(0, 5);
+  trans_noise_->setSingleStep(0.1);
+  trans_noise_->setValue(0.5);
+  trans_noise_->setSuffix(" m");
+  rot_noise_ = new QDoubleSpinBox(this);
+  rot_noise_->setRange(0, 45);
+  rot_noise_->setValue(5);
+  rot_noise_->setSuffix(QString::fromUtf8(" °"));
+  seed_ = new QSpinBox(this);
+  seed_->setRange(0, 1000000);
+  seed_->setValue(1);
+  seed_->setPrefix(tr("seed "));
+  noise->addWidget(trans_noise_);
+  noise->addWidget(rot_noise_);
+  noise->addWidget(seed_);
+  form->addRow(tr("Noise (±)"), noise);
+  auto* manual = new QGridLayout();
+  const char* labels[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  for (int i = 0; i < 6; ++i) {
+    manual_[i] = new QDoubleSpinBox(this);
+    manual_[i]->setRange(i < 3 ? -10000 : -180, i < 3 ? 10000 : 180);
+    manual_[i]->setDecimals(i < 3 ? 3 : 2);
+    manual_[i]->setSingleStep(i < 3 ? 0.05 : 0.5);
+    manual_[i]->setPrefix(QString(labels[i]) + " ");
+    manual->addWidget(manual_[i], i / 3, i % 3);
+  }
+  form->addRow(tr("By hand"), manual);
+  v->addLayout(form);
+
+  auto* buttons = new QHBoxLayout();
+  step_ = new QPushButton(tr("Step"), this);
+  step_->setToolTip(tr("One iteration from the current estimate"));
+  run_ = new QPushButton(tr("Run"), this);
+  run_->setToolTip(tr("Iterate from the initial guess until it converges"));
+  reset_ = new QPushButton(tr("Reset"), this);
+  reset_->setToolTip(tr("Draw a new initial guess and clear the iterations"));
+  buttons->addWidget(step_);
+  buttons->addWidget(run_);
+  buttons->addWidget(reset_);
+  v->addLayout(buttons);
+
+  table_ = new QTableWidget(0, 6, this);
+  table_->setHorizontalHeaderLabels({tr("iter"), tr("pose x y z | r p y"), tr("step"), tr("value"), tr("error"), tr("ms")});
+  table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
+  table_->verticalHeader()->hide();
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setSelectionMode(QAbstractItemView::SingleSelection);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  v->addWidget(table_, 1);
+
+  auto* seq = new QHBoxLayout();
+  run_seq_ = new QPushButton(tr("Run sequence"), this);
+  run_seq_->setToolTip(tr("Localize every frame in the background"));
+  cancel_ = new QPushButton(tr("Cancel"), this);
+  cancel_->setEnabled(false);
+  save_ = new QPushButton(tr("Save trajectory..."), this);
+  seq->addWidget(run_seq_);
+  seq->addWidget(cancel_);
+  seq->addWidget(save_);
+  v->addLayout(seq);
+  status_ = new QLabel(this);
+  status_->setWordWrap(true);
+  v->addWidget(status_);
+
+  connect(step_, &QPushButton::clicked, this, &LocalizerPanel::StepRequested);
+  connect(run_, &QPushButton::clicked, this, &LocalizerPanel::RunRequested);
+  connect(reset_, &QPushButton::clicked, this, &LocalizerPanel::ResetRequested);
+  connect(run_seq_, &QPushButton::clicked, this, &LocalizerPanel::RunSequenceRequested);
+  connect(cancel_, &QPushButton::clicked, this, &LocalizerPanel::CancelRequested);
+  connect(save_, &QPushButton::clicked, this, &LocalizerPanel::SaveRequested);
+  connect(table_, &QTableWidget::currentCellChanged, this,
+          [this](int row, int, int, int) { Q_EMIT IterationSelected(row - 1); });
+}
+
+LocalizerPanelValues LocalizerPanel::values() const {
+  LocalizerPanelValues v;
+  v.method = method_->currentText();
+  v.init_mode = init_->currentIndex();
+  v.trans_noise_m = trans_noise_->value();
+  v.rot_noise_deg = rot_noise_->value();
+  v.seed = seed_->value();
+  for (int i = 0; i < 6; ++i) v.manual[i] = manual_[i]->value();
+  return v;
+}
+
+void LocalizerPanel::SetMethod(const QString& method) {
+  const int i = method_->findText(method);
+  if (i >= 0) method_->setCurrentIndex(i);
+}
+
+void LocalizerPanel::SetManualPose(const std::array<double, 6>& p) {
+  for (int i = 0; i < 6; ++i) {
+    QSignalBlocker b(manual_[i]);
+    manual_[i]->setValue(p[i]);
+  }
+}
+
+void LocalizerPanel::SetIterations(const std::vector<IterationRow>& rows) {
+  QSignalBlocker b(table_);
+  table_->setRowCount(static_cast<int>(rows.size()));
+  for (int r = 0; r < static_cast<int>(rows.size()); ++r) {
+    const IterationRow& row = rows[r];
+    auto set = [&](int c, const QString& t) { table_->setItem(r, c, new QTableWidgetItem(t)); };
+    set(0, r == 0 ? tr("init") : QString::number(r));
+    set(1, row.pose);
+    set(2, row.step);
+    set(3, std::isfinite(row.value) ? QString::number(row.value, 'f', 3) : QStringLiteral("–"));
+    set(4, row.error_m >= 0 ? QStringLiteral("%1 cm, %2°").arg(row.error_m * 100, 0, 'f', 1).arg(row.error_deg, 0, 'f', 2)
+                            : QStringLiteral("–"));
+    set(5, QString::number(row.ms, 'f', 1));
+  }
+}
+
+void LocalizerPanel::SelectIteration(int row) {
+  QSignalBlocker b(table_);
+  table_->selectRow(row + 1);
+}
+
+int LocalizerPanel::iteration_rows() const { return table_->rowCount(); }
+
+void LocalizerPanel::SetBusy(bool busy) {
+  for (QPushButton* b : {step_, run_, reset_, run_seq_}) b->setEnabled(!busy);
+  cancel_->setEnabled(busy);
+}
+
+void LocalizerPanel::SetStatus(const QString& text) { status_->setText(text); }
+
+}  // namespace camloc::widgets

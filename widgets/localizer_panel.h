@@ -1,0 +1,70 @@
+// The localizer dock: method, initial guess, Step / Run / Reset, the table of iterations,
+// and the whole-sequence run. A view: values in through setters, intents out as signals.
+#pragma once
+
+#include <QWidget>
+#include <array>
+#include <vector>
+
+class QComboBox;
+class QDoubleSpinBox;
+class QSpinBox;
+class QPushButton;
+class QTableWidget;
+class QLabel;
+
+namespace camloc::widgets {
+
+struct LocalizerPanelValues {
+  QString method;           // "enforcenet", "poseregression", "nmi"
+  int init_mode = 0;        // 0 ground truth + noise, 1 previous estimate, 2 by hand
+  double trans_noise_m = 0.5;
+  double rot_noise_deg = 5.0;
+  int seed = 1;
+  std::array<double, 6> manual{};  // x y z (m), roll pitch yaw (deg), world_from_camera
+};
+
+struct IterationRow {
+  QString pose;      // "x y z | r p y"
+  QString step;      // "12.3 cm, 0.84 deg"
+  double value = 0;  // NaN when none
+  double error_m = -1, error_deg = -1;  // < 0 when there is no ground truth
+  double ms = 0;
+};
+
+class LocalizerPanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit LocalizerPanel(QWidget* parent = nullptr);
+  LocalizerPanelValues values() const;
+  void SetMethod(const QString& method);
+  void SetManualPose(const std::array<double, 6>& xyz_rpy_deg);
+  void SetIterations(const std::vector<IterationRow>& rows);
+  void SelectIteration(int row);
+  void SetBusy(bool busy);
+  void SetStatus(const QString& text);
+  int iteration_rows() const;
+
+ Q_SIGNALS:
+  void StepRequested();
+  void RunRequested();
+  void ResetRequested();
+  void RunSequenceRequested();
+  void CancelRequested();
+  void SaveRequested();
+  void IterationSelected(int row);  // -1: the initial guess row
+
+ private:
+  QComboBox* method_;
+  QComboBox* init_;
+  QDoubleSpinBox* trans_noise_;
+  QDoubleSpinBox* rot_noise_;
+  QSpinBox* seed_;
+  std::array<QDoubleSpinBox*, 6> manual_{};
+  QPushButton *step_, *run_, *reset_, *run_seq_, *cancel_, *save_;
+  QTableWidget* table_;
+  QLabel* status_;
+};
+
+}  // namespace camloc::widgets

@@ -53,17 +53,14 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://localhost/camloc")
 set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)  # xz takes minutes on the LibTorch-sized binaries
-# Runtime libraries of Debian 12 (bookworm), one package per linked library family.
+# Runtime packages (Debian 12, bookworm) of the libraries the binaries link directly; libraries
+# those pull in (pcl_common, Boost, TBB, ...) come with these packages' own dependencies.
 set(CAMLOC_DEB_DEPENDS
-    libc6 libgcc-s1 libstdc++6 libgomp1
+    libc6 libgcc-s1 libstdc++6
     libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libopencv-photo406
-    libopencv-calib3d406
-    libpcl-common1.13 libpcl-io1.13
-    libembree3-3 libtbb12
-    libtorch1.13
-    libspdlog1.10 libfmt9)
+    libpcl-io1.13 libembree3-3 libtorch1.13)
 if(CAMLOC_BUILD_GUI)
-  list(APPEND CAMLOC_DEB_DEPENDS libqt5core5a libqt5gui5 libqt5widgets5 libqt5charts5 libqt5svg5
+  list(APPEND CAMLOC_DEB_DEPENDS libqt5core5a libqt5gui5 libqt5widgets5 libqt5charts5
        libvtk9.1 libvtk9.1-qt)
 endif()
 string(REPLACE ";" ", " CPACK_DEBIAN_PACKAGE_DEPENDS "${CAMLOC_DEB_DEPENDS}")

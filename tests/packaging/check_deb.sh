@@ -26,37 +26,44 @@ echo "check_deb: Depends: $DEPENDS"
 [ "$(dpkg-deb -f "$DEB" Package)" = camloc ] || fail "package name is not camloc"
 
 # --- contents -------------------------------------------------------------------------
-dpkg-deb -c "$DEB" >"$TMP/contents"
+dpkg-deb -c "$DEB" | awk '{print $NF}' >"$TMP/contents"
 need=(./usr/bin/camloc-cli ./usr/share/applications/camloc.desktop
       ./usr/share/icons/hicolor/scalable/apps/camloc.svg)
 if [ "$WITH_GUI" = 1 ]; then need+=(./usr/bin/camloc ./usr/share/icons/hicolor/256x256/apps/camloc.png); fi
 for f in "${need[@]}"; do
-  awk '{print $NF}' "$TMP/contents" | grep -qx -- "$f" || fail "$f is not in the package"
+  grep -qxF -- "$f" "$TMP/contents" || fail "$f is not in the package"
 done
 SRC=$(grep '^CMAKE_HOME_DIRECTORY' "$BUILD/CMakeCache.txt" | cut -d= -f2)
 if [ -n "$SRC" ] && [ -d "$SRC/resources" ] && [ -n "$(ls -A "$SRC/resources")" ]; then
   for f in $(cd "$SRC/resources" && find . -type f | sed 's|^\./||'); do
-    awk '{print $NF}' "$TMP/contents" | grep -qx -- "./usr/share/camloc/$f" || fail "resource $f is not in the package"
+    grep -qxF -- "./usr/share/camloc/$f" "$TMP/contents" || fail "resource $f is not in the package"
   done
 fi
 
-# --- unpack and check every linked library's package is declared ----------------------
+# --- unpack; Depends must be exactly the packages of the libraries the binaries link ----
 ROOT="$TMP/root"
 dpkg-deb -x "$DEB" "$ROOT"
+ldconfig -p >"$TMP/ldcache"
 for bin in "$ROOT"/usr/bin/*; do
   for so in $(readelf -d "$bin" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p'); do
-    path=$(ldconfig -p | awk -v so="$so" '$1 == so && /x86-64/ {print $NF; exit}')
+    path=$(awk -v so="$so" '$1 == so && /x86-64/ {print $NF; exit}' "$TMP/ldcache")
     [ -n "$path" ] || fail "$(basename "$bin") links $so, which the system does not have"
     pkg=""
     for p in "$path" "$(readlink -f "$path")" "/usr$path" "${path#/usr}"; do
-      pkg=$(dpkg -S "$p" 2>/dev/null | head -1 | cut -d: -f1) && [ -n "$pkg" ] && break
+      pkg=$(dpkg -S "$p" 2>/dev/null | sed -n '1s/:.*//p' || true)
+      [ -n "$pkg" ] && break
     done
     [ -n "$pkg" ] || fail "no Debian package owns $path ($so)"
-    echo "$DEPENDS" | tr ',' '\n' | sed 's/ *(.*//; s/^ *//' | grep -qx -- "$pkg" ||
+    echo "$DEPENDS" | tr ',' '\n' | sed 's/ *(.*//; s/^ *//' >"$TMP/depends"
+    grep -qxF -- "$pkg" "$TMP/depends" ||
       fail "$(basename "$bin") links $so from package $pkg, which Depends does not list"
+    echo "$pkg" >>"$TMP/linked"
   done
 done
-echo "check_deb: every linked library's package is in Depends"
+for pkg in $(cat "$TMP/depends"); do
+  grep -qxF -- "$pkg" "$TMP/linked" || fail "Depends lists $pkg, but no binary links a library of it"
+done
+echo "check_deb: Depends is exactly the packages of the linked libraries"
 if command -v desktop-file-validate >/dev/null; then
   desktop-file-validate "$ROOT/usr/share/applications/camloc.desktop" || fail "desktop entry invalid"
 fi
@@ -66,11 +73,12 @@ CLI="$ROOT/usr/bin/camloc-cli"
 version=$("$CLI" --version)
 want=$(grep '^CMAKE_PROJECT_VERSION:' "$BUILD/CMakeCache.txt" | cut -d= -f2)
 [ "$version" = "camloc $want" ] || fail "camloc-cli --version printed '$version', expected 'camloc $want'"
-"$CLI" --help | grep -q "Exit codes" || fail "camloc-cli --help does not document exit codes"
+"$CLI" --help >"$TMP/help"
+grep -q "Exit codes" "$TMP/help" || fail "camloc-cli --help does not document exit codes"
 if "$CLI" render --help >/dev/null 2>&1; then
   "$CLI" render --map "$REAL/kitti_object/velodyne/000001.bin" --calib "$REAL/kitti_object/calib/000001.txt" \
-      --width 1242 --height 375 --out "$TMP/depth.png" --quiet ||
-    fail "camloc-cli render from the package failed"
+      --width 1242 --height 375 --out "$TMP/depth.png" --quiet 2>"$TMP/render.err" ||
+    fail "camloc-cli render from the package failed: $(cat "$TMP/render.err")"
   [ -s "$TMP/depth.png" ] || fail "render wrote no depth image"
   [ "$(head -c 8 "$TMP/depth.png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] ||
     fail "render output is not a PNG"

@@ -188,6 +188,9 @@ Result<AnnotationSet> AnnotationsFromJson(const std::string& text, const std::st
     if (p != std::string::npos) what = what.substr(p);
     return Result<AnnotationSet>::Error(source + ": not valid JSON at byte " + std::to_string(offset) +
                                         " (" + LineColumn(text, offset) + "): " + what);
+  } catch (const json::exception& e) {  // e.g. a number out of range
+    *kind = LoadErrorKind::kMalformed;
+    return Result<AnnotationSet>::Error(source + ": not valid JSON: " + e.what());
   }
   try {
     return ParseRoot(root, source, kind);

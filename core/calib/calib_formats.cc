@@ -38,6 +38,8 @@ Result<json> ParseJsonFile(const std::string& path) {
   } catch (const json::parse_error& e) {
     return Result<json>::Error(path + ": not valid JSON at byte " +
                                std::to_string(e.byte > 0 ? e.byte - 1 : 0) + ": " + e.what());
+  } catch (const json::exception& e) {  // e.g. a number out of range
+    return Result<json>::Error(path + ": not valid JSON: " + e.what());
   }
 }
 

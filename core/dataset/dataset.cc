@@ -21,6 +21,8 @@ Result<json> ReadJson(const std::string& path) {
     return json::parse(f);
   } catch (const json::parse_error& e) {
     return Result<json>::Error(path + ": not valid JSON at byte " + std::to_string(e.byte));
+  } catch (const json::exception& e) {  // e.g. a number out of range
+    return Result<json>::Error(path + ": not valid JSON: " + e.what());
   }
 }
 }  // namespace

@@ -157,6 +157,8 @@ Result<Splits> ReadSplitsJson(const std::string& path) {
     j = json::parse(f);
   } catch (const json::parse_error& e) {
     return Result<Splits>::Error(path + ": not valid JSON at byte " + std::to_string(e.byte) + ": " + e.what());
+  } catch (const json::exception& e) {  // e.g. a number out of range
+    return Result<Splits>::Error(path + ": not valid JSON: " + e.what());
   }
   Splits s;
   try {

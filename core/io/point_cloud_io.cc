@@ -263,9 +263,9 @@ struct Converter {
 Status ReadPcdBinary(const std::string& path, std::istream& in, const PcdHeader& h,
                      size_t file_size, const Converter& conv, PointCloud* cloud,
                      size_t* dropped, Progress* progress) {
+  const size_t have = file_size > h.data_offset ? file_size - h.data_offset : 0;
   const size_t need = h.points * h.point_step;
-  const size_t have = file_size - h.data_offset;
-  if (have < need)
+  if (h.point_step > 0 && h.points > have / h.point_step)
     return Status::Error(path + ": truncated: " + std::to_string(h.points) + " points of " +
                          std::to_string(h.point_step) + " bytes need " + std::to_string(need) +
                          " bytes after the header (byte offset " + std::to_string(h.data_offset) +
@@ -404,7 +404,14 @@ Result<PointCloud> ReadPcd(const std::string& path, PointCloudFileInfo* info, Pr
   Converter conv{&h->fields, FindLayout(h->fields), false};
   conv.with_intensity = conv.layout.intensity >= 0 && h->fields[conv.layout.intensity].count == 1;
   PointCloud cloud;
-  cloud.reserve(h->points, conv.with_intensity);
+  // Reserve no more than the file can hold, so a header that announces billions of points
+  // gives a "truncated" error below instead of an allocation failure.
+  const size_t payload = file_size > h->data_offset ? file_size - h->data_offset : 0;
+  const size_t step = std::max<size_t>(1, h->point_step);
+  const size_t most = h->data == "binary" ? payload / step
+              : h->data == "ascii"  ? payload / 2
+                                    : payload / step * 100;  // LZF expands at most ~90x
+  cloud.reserve(std::min(h->points, most), conv.with_intensity);
   size_t dropped = 0;
   Status st;
   if (h->data == "binary")

@@ -111,6 +111,8 @@ Result<std::vector<FrameTrace>> ReadTraceJson(const std::string& path) {
     j = json::parse(ss.str());
   } catch (const json::parse_error& e) {
     return Result<std::vector<FrameTrace>>::Error(path + ": not valid JSON at byte " + std::to_string(e.byte) + ": " + e.what());
+  } catch (const json::exception& e) {  // e.g. a number out of range
+    return Result<std::vector<FrameTrace>>::Error(path + ": not valid JSON: " + e.what());
   }
   const Reader rd{path};
   std::vector<FrameTrace> frames;

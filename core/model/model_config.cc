@@ -107,6 +107,8 @@ Result<ModelConfig> ModelConfigFromJson(const std::string& text, const std::stri
   } catch (const json::parse_error& e) {
     return Result<ModelConfig>::Error(source + ": model config is not valid JSON at byte " +
                                       std::to_string(e.byte) + ": " + e.what());
+  } catch (const json::exception& e) {  // e.g. a number out of range
+    return Result<ModelConfig>::Error(source + ": model config is not valid JSON: " + e.what());
   }
   if (!j.is_object()) return Result<ModelConfig>::Error(source + ": model config must be a JSON object");
   CAMLOC_RETURN_IF_ERROR(CheckKeys(

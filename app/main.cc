@@ -3,6 +3,10 @@
 //          [--localize] [--screenshot out.png [--pane all|rgb|depth|overlay|map]]
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QDir>
+#include <QFileInfo>
+#include <QMessageBox>
+#include <QStandardPaths>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
@@ -14,6 +18,7 @@
 #include "app/job_runner.h"
 #include "app/main_window.h"
 #include "app/session.h"
+#include "core/base/resources.h"
 #include "tools/version.h"
 
 using namespace camloc::app;
@@ -46,10 +51,32 @@ int main(int argc, char** argv) {
   window.show();
 
   const QStringList args = cli.positionalArguments();
-  if (cli.isSet(model_opt)) window.open_controller()->OpenModel(cli.value(model_opt));
+  if (cli.isSet(model_opt)) {
+    window.open_controller()->OpenModel(cli.value(model_opt));
+  } else {
+    // The bundled model, from the build tree or the installed share/camloc.
+    const QString bundled = QString::fromStdString(camloc::ResourcePath("models/enforcenet.pt"));
+    if (QFileInfo::exists(bundled)) window.open_controller()->OpenModel(bundled);
+  }
   if (!args.isEmpty()) window.open_controller()->Open(args.front(), cli.value(seq_opt));
 
   const bool headless = cli.isSet(shot_opt);
+  if (args.isEmpty() && !headless) {
+    // Started with no data: offer the demo garage (generated once, then reused).
+    const QString dir = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/demo";
+    if (QFileInfo::exists(dir + "/splits.json")) {
+      window.open_controller()->Open(dir);
+    } else {
+      QTimer::singleShot(0, &window, [&window, dir] {
+        if (QMessageBox::question(&window, "camloc",
+                                  QObject::tr("Nothing is open. Generate the demo garage (about 2 minutes) into\n%1\nand open it?").arg(dir)) ==
+            QMessageBox::Yes) {
+          QDir().mkpath(dir);
+          window.open_controller()->GenerateDemo(dir);
+        }
+      });
+    }
+  }
   if (headless) {
     // Load, go to the frame, render, capture, exit. Errors make the exit code non-zero.
     int errors = 0;

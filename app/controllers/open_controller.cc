@@ -7,6 +7,7 @@
 #include "app/job_runner.h"
 #include "app/loaders.h"
 #include "app/session.h"
+#include "core/dataset/generate.h"
 #include "core/io/point_cloud_io.h"
 #include "core/io/trajectory_io.h"
 #include "core/render/depth_renderer.h"
@@ -126,6 +127,18 @@ void OpenController::OpenModel(const QString& path) {
   }
   session_->SetModelPath(path);
   AddRecent(path);
+}
+
+void OpenController::GenerateDemo(const QString& dir) {
+  jobs_->Start(tr("generate the demo garage"), [this, dir](Progress& progress) -> JobRunner::Continuation {
+    auto options = dataset::GenerateOptions::Preset("demo");
+    if (!options.ok()) throw std::runtime_error(options.message());
+    options->out_dir = dir.toStdString();
+    auto report = dataset::GenerateDataset(*options, &progress);
+    if (!report.ok()) throw std::runtime_error(report.message());
+    if (progress.Cancelled()) return {};
+    return [this, dir] { Open(dir); };
+  });
 }
 
 QStringList OpenController::RecentFiles() const {

@@ -1,5 +1,5 @@
 // `camloc-cli annotations list|export --sequence DIR`: the failure-case annotations of a
-// sequence (its annotations.json, see docs/readme/annotate.md), listed as a table or
+// sequence (its annotations.json, see the README, "Failure-case annotations"), listed as a table or
 // exported as JSON or CSV, optionally filtered.
 #include <cstdio>
 #include <filesystem>

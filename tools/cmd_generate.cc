@@ -25,7 +25,7 @@ struct Args {
 CommandRegistrar registrar("generate", 10, [](CLI::App& app) {
   app.description(
       "Generate a synthetic data set: procedural garages, a VLP-16-like LiDAR survey map per garage, and "
-      "ray-traced camera sequences with ground-truth poses (layout in docs/readme/sim.md). The same seed "
+      "ray-traced camera sequences with ground-truth poses (layout in the README, section 'Synthetic garages'). The same seed "
       "gives the same bytes; a rerun skips sequences already complete; Ctrl-C leaves no half-written sequence.");
   auto a = std::make_shared<Args>();
   app.add_option("--preset", a->preset, "demo (1 garage, 2 times, 2 trajectories, 2 mountings, 100 frames), "

@@ -1,4 +1,4 @@
-// The annotations.json sidecar (schema in docs/readme/annotate.md) and CSV export.
+// The annotations.json sidecar (schema in the README, "Failure-case annotations") and CSV export.
 //
 //   {
 //     "version": 1,

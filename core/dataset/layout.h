@@ -1,4 +1,4 @@
-// The on-disk layout of a camloc data set (see docs/readme/sim.md):
+// The on-disk layout of a camloc data set (see the README, "Synthetic garages"):
 //
 //   ROOT/splits.json                          settings and their train/val/test sequences
 //   ROOT/G<i>/map.pcd                         the garage's LiDAR map (world frame)

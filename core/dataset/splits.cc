@@ -166,7 +166,9 @@ Result<Splits> ReadSplitsJson(const std::string& path) {
       return Result<Splits>::Error(path + ": field 'format': expected \"camloc-splits\"");
     s.train_fraction = j.at("fractions").at("train").get<double>();
     s.val_fraction = j.at("fractions").at("val").get<double>();
-    for (const auto& [name, v] : j.at("sequences").items()) {
+    for (const auto& item : j.at("sequences").items()) {
+      const std::string& name = item.key();
+      const json& v = item.value();
       SequenceParts p;
       p.frames = v.at("frames").get<int>();
       auto range = [&](const char* key) {

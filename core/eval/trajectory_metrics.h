@@ -1,6 +1,6 @@
 // Trajectory metrics with evo's definitions (github.com/MichaelGrupp/evo), so that
 // `camloc-cli eval` and `evo_ape` / `evo_rpe` give the same numbers on the same files.
-// Each function names the evo source it follows; docs/readme/eval.md lists them.
+// Each function names the evo source it follows; the README, "Evaluation", lists them.
 //
 // Poses are world_from_body (TUM / KITTI / EuRoC convention); "ref" is the ground truth,
 // "est" the estimate, as evo's traj_ref and traj_est.

@@ -1,5 +1,6 @@
 #include "core/io/calibration_io.h"
 
+#include <cstdint>
 #include <Eigen/LU>
 #include <cmath>
 #include <map>
@@ -85,7 +86,7 @@ Result<Eigen::MatrixXd> ReadYamlMatrix(const std::string& path, const cv::FileNo
     rows = 1;
     cols = static_cast<int>(values.size());
   }
-  if (rows * cols != static_cast<int>(values.size()))
+  if (rows < 1 || cols < 1 || static_cast<int64_t>(rows) * cols != static_cast<int64_t>(values.size()))
     return Result<Eigen::MatrixXd>::Error(where + ": " + std::to_string(values.size()) +
                                           " values for a " + std::to_string(rows) + "x" +
                                           std::to_string(cols) + " matrix");

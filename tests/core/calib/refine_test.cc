@@ -24,7 +24,7 @@ struct Frame {
 
 // KITTI object frame 000002 (1242x375) with its calibration, which serves as ground truth.
 // (On frame 000001 the single-scan scores peak about 1-3 degrees away from the given
-// calibration; see docs/readme/calib.md.)
+// calibration; see the README, "Calibration debugging".)
 const Frame& Kitti() {
   static const Frame f = [] {
     Frame fr;

@@ -146,11 +146,15 @@ void LocalizerController::Reset() {
   ShowIterations();
 }
 
-void LocalizerController::Step() {
+void LocalizerController::Step() { LocalizeCurrentFrame(/*single_step=*/true); }
+
+void LocalizerController::Run() { LocalizeCurrentFrame(/*single_step=*/false); }
+
+void LocalizerController::LocalizeCurrentFrame(bool single_step) {
   if (busy_) return;
   if (!initial_) Reset();
   if (!initial_) return;
-  auto loc = MakeLocalizer(static_cast<int>(iterations_.size()));
+  auto loc = MakeLocalizer(single_step ? static_cast<int>(iterations_.size()) : -1);
   if (!loc.ok()) {
     Q_EMIT session_->Log(2, QString::fromStdString(loc.message()));
     return;
@@ -160,15 +164,17 @@ void LocalizerController::Step() {
     Q_EMIT session_->Log(2, QString::fromStdString(frame.message()));
     return;
   }
-  const Pose start = iterations_.empty() ? *initial_ : iterations_.back().pose_after;
+  // A step goes on from the last iteration; a run starts again from the initial guess.
+  const Pose start = single_step && !iterations_.empty() ? iterations_.back().pose_after : *initial_;
   busy_ = true;
   panel_->SetBusy(true);
   const int at_frame = session_->frame();
   auto localizer = *loc;
   auto f = *frame;
-  jobs_->Start(tr("localizer step"), [this, localizer, f, start, at_frame](Progress& p) -> JobRunner::Continuation {
+  const QString name = single_step ? tr("localizer step") : tr("localize frame %1").arg(at_frame);
+  jobs_->Start(name, [this, localizer, f, start, at_frame, single_step](Progress& p) -> JobRunner::Continuation {
     auto r = localizer->Localize(f, start, &p);
-    return [this, r, at_frame] {
+    return [this, r, at_frame, single_step] {
       busy_ = false;
       panel_->SetBusy(false);
       if (!r.ok()) {
@@ -176,47 +182,14 @@ void LocalizerController::Step() {
         return;
       }
       if (session_->frame() != at_frame) return;  // the user moved on
-      if (!r->iterations.empty()) iterations_.push_back(r->iterations.front());
-      ShowIterations();
-      SelectIteration(static_cast<int>(iterations_.size()) - 1);
-    };
-  });
-}
-
-void LocalizerController::Run() {
-  if (busy_) return;
-  if (!initial_) Reset();
-  if (!initial_) return;
-  auto loc = MakeLocalizer(-1);
-  if (!loc.ok()) {
-    Q_EMIT session_->Log(2, QString::fromStdString(loc.message()));
-    return;
-  }
-  auto frame = LoadFrame(session_->sequence().get(), session_->frame());
-  if (!frame.ok()) {
-    Q_EMIT session_->Log(2, QString::fromStdString(frame.message()));
-    return;
-  }
-  busy_ = true;
-  panel_->SetBusy(true);
-  const int at_frame = session_->frame();
-  auto localizer = *loc;
-  auto f = *frame;
-  const Pose start = *initial_;
-  jobs_->Start(tr("localize frame %1").arg(at_frame), [this, localizer, f, start, at_frame](Progress& p) -> JobRunner::Continuation {
-    auto r = localizer->Localize(f, start, &p);
-    return [this, r, at_frame] {
-      busy_ = false;
-      panel_->SetBusy(false);
-      if (!r.ok()) {
-        Q_EMIT session_->Log(2, QString::fromStdString(r.message()));
-        return;
+      if (single_step) {
+        if (!r->iterations.empty()) iterations_.push_back(r->iterations.front());
+      } else {
+        iterations_ = r->iterations;
+        panel_->SetStatus(tr("%1 after %2 iterations, %3 ms")
+                              .arg(QString::fromStdString(localize::ToString(r->stop_reason)))
+                              .arg(r->iterations.size()).arg(r->total_ms, 0, 'f', 1));
       }
-      if (session_->frame() != at_frame) return;
-      iterations_ = r->iterations;
-      panel_->SetStatus(tr("%1 after %2 iterations, %3 ms")
-                            .arg(QString::fromStdString(localize::ToString(r->stop_reason)))
-                            .arg(r->iterations.size()).arg(r->total_ms, 0, 'f', 1));
       ShowIterations();
       SelectIteration(static_cast<int>(iterations_.size()) - 1);
     };

@@ -46,6 +46,8 @@ class LocalizerController : public QObject {
   // A localizer for the panel's method; `iteration` scales the learned localizer's spread
   // and the NMI step for a single Step; -1 = the full schedule.
   Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(int single_iteration) const;
+  // One iteration from the current estimate (Step) or a full run from the initial guess.
+  void LocalizeCurrentFrame(bool single_step);
   static Result<localize::Frame> LoadFrame(const SequenceData* seq, int frame);
   std::optional<Pose> MakeInitialGuess(int frame) const;
   void ShowIterations();

@@ -19,7 +19,7 @@ CancelFlag g_cancel;
 void OnSigint(int) { g_cancel.Cancel(); }
 
 struct TrainArgs {
-  std::string data, setting = "SPDT-mix", out, arch = "enforcenet", resume, range = "paper";
+  std::string data, setting = "SPDT-mix", out, arch = "enforcenet", resume, range = "paper", eval_part = "val";
   int epochs = 20, threads = 0, workers = 1, batch = 16, stage2 = -1, base_channels = 16;
   int64_t steps = 500, val_pairs = 256, checkpoint_every = 500;
   int pairs_per_keyframe = 50;
@@ -35,7 +35,10 @@ int RunTrain(const TrainArgs& a) {
   std::fprintf(stderr, "loading %s keyframes and maps...\n", a.setting.c_str());
   auto train_set = dataset::LoadKeyframes(*dataset, maps, a.setting, dataset::Part::kTrain);
   if (!train_set.ok()) return Fail(train_set.message());
-  auto val_set = dataset::LoadKeyframes(*dataset, maps, a.setting, dataset::Part::kVal);
+  if (a.eval_part != "val" && a.eval_part != "test")
+    return Fail("--eval-part must be val or test, got '" + a.eval_part + "'");
+  auto val_set = dataset::LoadKeyframes(*dataset, maps, a.setting,
+                                        a.eval_part == "test" ? dataset::Part::kTest : dataset::Part::kVal);
   if (!val_set.ok()) return Fail(val_set.message());
 
   dataset::PairSamplerOptions po;
@@ -136,6 +139,10 @@ CommandRegistrar registrar("train", 40, [](CLI::App& app) {
       ->capture_default_str();
   app.add_option("--range", a->range, "Perturbation range: paper (0.5 m, 5 deg) | cmrnet")->capture_default_str();
   app.add_option("--val-pairs", a->val_pairs, "Validation pairs per epoch")->capture_default_str();
+  app.add_option("--eval-part", a->eval_part,
+                 "Split evaluated after each epoch into validation.csv: val | test (test: the ablation's "
+                 "test-pose-loss curve)")
+      ->capture_default_str();
   app.add_option("--checkpoint-every", a->checkpoint_every, "Steps between checkpoints")->capture_default_str();
   app.add_option("--seed", a->seed, "Seed of weights, pairs and augmentation")->capture_default_str();
   return [a] { return RunTrain(*a); };

@@ -3,6 +3,7 @@ camloc_add_test(NAME eval_frame_errors_test SRCS frame_errors_test.cc DEPS camlo
 camloc_add_test(NAME eval_trajectory_metrics_test SRCS trajectory_metrics_test.cc DEPS camloc::eval camloc::testing)
 camloc_add_test(NAME eval_paper_table_test SRCS paper_table_test.cc DEPS camloc::eval camloc::testing)
 camloc_add_test(NAME eval_evo_fixture_test SRCS evo_fixture_test.cc DEPS camloc::eval camloc::io camloc::testing)
+camloc_add_test(NAME eval_curve_plot_test SRCS curve_plot_test.cc DEPS camloc::eval camloc::io camloc::testing)
 camloc_add_test(NAME eval_results_test SRCS results_test.cc DEPS camloc::eval camloc::io camloc::testing)
 # End-to-end: runs the camloc-cli binary on files the test writes.
 if(TARGET camloc-cli)

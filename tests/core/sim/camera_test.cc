@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/geometry/perturb.h"
+#include "core/render/depth_renderer.h"
 #include "core/sim/lidar.h"
 #include "core/sim/paths.h"
 
@@ -86,47 +87,42 @@ TEST_F(CameraTest, SameSeedSameBytesForAnyThreadCount) {
   EXPECT_GT(cv::norm(a, c, cv::NORM_L1), 0.0);  // another frame seed, other noise
 }
 
-// Occlusion-aware projection of the map: the map's depth edges (where a point's
-// neighbours in the image lie more than 1 m behind it) against the image's Canny edges.
-// Returns the mean distance in pixels from a map edge to the nearest image edge.
-double EdgeDistance(const PointCloud& map, const RayScene& scene, const PinholeCamera& cam, const cv::Mat& image,
-                    const Pose& world_from_camera) {
+// The map's depth edges as the renderer draws them (occlusion-filtered, gaps filled from
+// the nearest drawn pixel): pixels in front of a depth jump of more than 1 m and 20 % to
+// one of their 4-neighbours. Returns the median distance in pixels from those edge pixels
+// to the nearest Canny edge of the image (a median chamfer distance), or a huge value
+// when the view has too few depth edges to say.
+double MedianEdgeDistance(const render::DepthRenderer& renderer, const PinholeCamera& cam, const cv::Mat& image,
+                          const Pose& world_from_camera) {
   cv::Mat gray, edges, dist;
   cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
   cv::GaussianBlur(gray, gray, cv::Size(3, 3), 0);
   cv::Canny(gray, edges, 30, 80);
   cv::Mat inv = 255 - edges;
   cv::distanceTransform(inv, dist, cv::DIST_L2, 3);
-  cv::Mat depth(cam.height, cam.width, CV_32F, cv::Scalar(0));
-  const Pose cam_from_world = world_from_camera.Inverse();
-  const Eigen::Vector3f o = world_from_camera.translation().cast<float>();
-  for (const auto& pw : map.xyz) {
-    const Eigen::Vector3d pc = cam_from_world * pw.cast<double>();
-    Eigen::Vector2d uv;
-    if (pc.z() < 0.3 || !cam.ProjectToImage(pc, &uv)) continue;
-    const Eigen::Vector3f d = (pw - o).normalized();
-    const float range = (pw - o).norm();
-    if (scene.IntersectOne(o, d, range + 1.0f).t < range - 0.2f) continue;  // hidden
-    float& z = depth.at<float>(static_cast<int>(std::lround(uv.y())), static_cast<int>(std::lround(uv.x())));
-    if (z == 0 || pc.z() < z) z = static_cast<float>(pc.z());
-  }
-  double sum = 0;
-  int n = 0;
-  for (int y = 3; y < cam.height - 3; ++y)
-    for (int x = 3; x < cam.width - 3; ++x) {
+  render::RenderOptions ro;
+  ro.occlusion_filter = true;
+  ro.inpaint = render::Inpaint::kNearest;
+  ro.inpaint_radius_px = 2;
+  ro.near_m = 0.3;
+  auto r = renderer.Render(cam, world_from_camera.Inverse(), ro);
+  if (!r.ok()) return 1e9;
+  const cv::Mat& depth = r->depth;
+  std::vector<float> d;
+  for (int y = 1; y < cam.height - 1; ++y)
+    for (int x = 1; x < cam.width - 1; ++x) {
       const float z = depth.at<float>(y, x);
       if (z <= 0) continue;
       bool edge = false;
-      for (int dy = -3; dy <= 3 && !edge; ++dy)
-        for (int dx = -3; dx <= 3 && !edge; ++dx) {
-          const float q = depth.at<float>(y + dy, x + dx);
-          edge = q > z + 1.0f;
-        }
-      if (!edge) continue;
-      sum += dist.at<float>(y, x);
-      ++n;
+      for (auto [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        const float q = depth.at<float>(y + dy, x + dx);
+        if (q > z + 1.0f && q > 1.2f * z) edge = true;
+      }
+      if (edge) d.push_back(dist.at<float>(y, x));
     }
-  return n > 20 ? sum / n : 1e9;
+  if (d.size() < 20) return 1e9;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
 }
 
 TEST_F(CameraTest, MapEdgesFallOnImageEdgesAtTheTruePoseOnly) {
@@ -135,17 +131,19 @@ TEST_F(CameraTest, MapEdgesFallOnImageEdgesAtTheTruePoseOnly) {
   so.seed = 3;
   auto survey = RunSurvey(*worlds_[0], *scenes_[0], so);
   ASSERT_TRUE(survey.ok());
+  render::DepthRenderer renderer(survey->map);
   CameraRenderer r(*worlds_[0], scenes_[0], CameraRenderOptions());
+  const PinholeCamera cam(250, 250, 159.5, 119.5, 320, 240);
   PoseSampler sampler(17);
   double truth = 0, perturbed = 0;
   int frames = 0;
   for (int f : {1, 3, 5, 7}) {
     const Pose pose = vehicle_.poses[f] * ForwardCamera();
-    const cv::Mat img = r.Render(cam_, pose, f);
-    const double t = EdgeDistance(survey->map, *scenes_[0], cam_, img, pose);
+    const cv::Mat img = r.Render(cam, pose, f);
+    const double t = MedianEdgeDistance(renderer, cam, img, pose);
     double p = 0;
     for (int k = 0; k < 3; ++k)
-      p += EdgeDistance(survey->map, *scenes_[0], cam_, img, sampler.Perturb(pose, PerturbationRange::Symmetric(0.5, 5.0))) / 3;
+      p += MedianEdgeDistance(renderer, cam, img, sampler.Perturb(pose, PerturbationRange::Symmetric(0.5, 5.0))) / 3;
     if (t > 1e8 || p > 1e8) continue;  // a frame without depth edges
     truth += t;
     perturbed += p;
@@ -156,11 +154,12 @@ TEST_F(CameraTest, MapEdgesFallOnImageEdgesAtTheTruePoseOnly) {
   perturbed /= frames;
   RecordProperty("edge_distance_true_px", std::to_string(truth));
   RecordProperty("edge_distance_perturbed_px", std::to_string(perturbed));
-  std::printf("mean distance from map depth edges to image edges: %.2f px at the true pose, %.2f px at "
-              "poses perturbed by up to 0.5 m and 5 deg\n", truth, perturbed);
-  // Map points sit within a voxel (0.1 m) of the surface: at 160x120 that is about 1-3 px.
-  EXPECT_LT(truth, 4.0);
-  EXPECT_GT(perturbed, 1.6 * truth);
+  std::printf("median distance from map depth edges to image edges (320x240): %.2f px at the true pose, %.2f px "
+              "at poses perturbed by up to 0.5 m and 5 deg (%.1fx)\n", truth, perturbed, perturbed / truth);
+  // Map points sit within a voxel (0.1 m) of the surface and the edge test marks the
+  // pixel in front of a jump: about 1-2 px at 320x240.
+  EXPECT_LT(truth, 3.0);
+  EXPECT_GT(perturbed, 3.0 * truth);
 }
 
 TEST(CameraOptionsTest, BadOptionsAreRejected) {

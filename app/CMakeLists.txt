@@ -17,9 +17,10 @@ add_library(camloc_app STATIC
   controllers/map_view_controller.h controllers/map_view_controller.cc
   controllers/timeline_controller.h controllers/timeline_controller.cc
   controllers/plots_controller.h controllers/plots_controller.cc
-  controllers/localizer_controller.h controllers/localizer_controller.cc)
+  controllers/localizer_controller.h controllers/localizer_controller.cc
+  controllers/annotation_controller.h controllers/annotation_controller.cc)
 target_include_directories(camloc_app PUBLIC ${CAMLOC_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(camloc_app PUBLIC camloc::app_logic camloc::widgets camloc::io camloc::render camloc::localize camloc::model camloc::dataset camloc::geometry)
+target_link_libraries(camloc_app PUBLIC camloc::app_logic camloc::widgets camloc::io camloc::render camloc::localize camloc::model camloc::dataset camloc::annotate camloc::geometry)
 target_compile_options(camloc_app PRIVATE -Wall -Wextra)
 add_library(camloc::app ALIAS camloc_app)
 

@@ -25,6 +25,7 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 
+#include "app/controllers/annotation_controller.h"
 #include "app/controllers/frame_view_controller.h"
 #include "app/controllers/localizer_controller.h"
 #include "app/controllers/map_view_controller.h"
@@ -33,6 +34,7 @@
 #include "app/controllers/timeline_controller.h"
 #include "app/job_runner.h"
 #include "app/session.h"
+#include "widgets/annotation_panel.h"
 #include "widgets/error_plots.h"
 #include "widgets/image_pane.h"
 #include "widgets/localizer_panel.h"
@@ -94,6 +96,14 @@ MainWindow::MainWindow(Session* session, JobRunner* jobs, QWidget* parent)
   plot_dock->setWidget(plots_);
   addDockWidget(Qt::RightDockWidgetArea, plot_dock);
 
+  annotation_panel_ = new widgets::AnnotationPanel(this);
+  auto* ann_dock = new QDockWidget(tr("Annotations"), this);
+  ann_dock->setObjectName("annotations");
+  ann_dock->setWidget(annotation_panel_);
+  addDockWidget(Qt::LeftDockWidgetArea, ann_dock);
+  tabifyDockWidget(loc_dock, ann_dock);
+  loc_dock->raise();
+
   log_ = new QPlainTextEdit(this);
   log_->setReadOnly(true);
   log_->setMaximumBlockCount(5000);
@@ -123,6 +133,7 @@ MainWindow::MainWindow(Session* session, JobRunner* jobs, QWidget* parent)
   timeline_ctl_ = new TimelineController(session_, timeline_, this);
   plots_ctl_ = new PlotsController(session_, plots_, this);
   localizer_ctl_ = new LocalizerController(session_, jobs_, loc_panel, view_options_, this);
+  annotation_ctl_ = new AnnotationController(session_, annotation_panel_, timeline_, this);
 
   connect(session_, &Session::Log, this, &MainWindow::AppendLog);
   connect(session_, &Session::FrameChanged, this, &MainWindow::UpdateStatus);
@@ -198,6 +209,11 @@ void MainWindow::BuildMenus() {
   file->addSeparator();
   file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
 
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  edit->addAction(tr("&Undo annotation edit"), annotation_ctl_, &AnnotationController::Undo, QKeySequence::Undo);
+  edit->addAction(tr("&Redo annotation edit"), annotation_ctl_, &AnnotationController::Redo, QKeySequence::Redo);
+  edit->addAction(tr("&Suggest failure frames"), annotation_ctl_, [this] { annotation_ctl_->Suggest(); });
+
   QMenu* view = menuBar()->addMenu(tr("&View"));
   auto* color_group = new QActionGroup(this);
   const char* modes[] = {"Colour by &height", "Colour by &intensity", "Colour by &distance to camera"};
@@ -238,7 +254,10 @@ void MainWindow::BuildMenus() {
   help->addAction(tr("&Keys"), this, [this] {
     QMessageBox::information(this, tr("Keys"),
                              tr("Space: play / pause\nLeft / Right: previous / next frame\n"
-                                "R: reset the 3-D view\nCtrl+O: open"));
+                                "R: reset the 3-D view\nCtrl+O: open\n\nAnnotations:\n"
+                                "1-9: toggle the first nine tags of the current frame\nM: bookmark\n"
+                                "A / D / S: accept / dismiss / skip the suggestion under review\n"
+                                "Ctrl+Z / Ctrl+Shift+Z: undo / redo"));
   });
 }
 

@@ -19,6 +19,7 @@ class Timeline;
 class ErrorPlots;
 class ViewOptions;
 class LocalizerPanel;
+class AnnotationPanel;
 }  // namespace camloc::widgets
 
 namespace camloc::app {
@@ -31,6 +32,7 @@ class MapViewController;
 class TimelineController;
 class PlotsController;
 class LocalizerController;
+class AnnotationController;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -48,6 +50,8 @@ class MainWindow : public QMainWindow {
   widgets::ImagePane* overlay_pane() const { return overlay_; }
   widgets::ErrorPlots* plots() const { return plots_; }
   widgets::LocalizerPanel* localizer_panel() const { return localizer_panel_; }
+  widgets::AnnotationPanel* annotation_panel() const { return annotation_panel_; }
+  AnnotationController* annotation_controller() const { return annotation_ctl_; }
 
   // pane: all | rgb | depth | overlay | map. False (with a log message) on failure.
   bool SaveScreenshot(const QString& path, const QString& pane = "all");
@@ -72,12 +76,14 @@ class MainWindow : public QMainWindow {
   TimelineController* timeline_ctl_ = nullptr;
   PlotsController* plots_ctl_ = nullptr;
   LocalizerController* localizer_ctl_ = nullptr;
+  AnnotationController* annotation_ctl_ = nullptr;
 
   widgets::MapView* map_view_ = nullptr;
   widgets::ImagePane *rgb_ = nullptr, *depth_ = nullptr, *overlay_ = nullptr;
   widgets::Timeline* timeline_ = nullptr;
   widgets::ErrorPlots* plots_ = nullptr;
   widgets::LocalizerPanel* localizer_panel_ = nullptr;
+  widgets::AnnotationPanel* annotation_panel_ = nullptr;
   widgets::ViewOptions* view_options_ = nullptr;
   QPlainTextEdit* log_ = nullptr;
   QListWidget* sequences_ = nullptr;

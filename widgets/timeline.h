@@ -23,6 +23,7 @@ class Timeline : public QWidget {
   void SetTimeLabel(const QString& text);
   // Frames to mark on the slider (annotations, worst frames).
   void SetMarks(const std::vector<int>& frames);
+  const std::vector<int>& marks() const { return marks_; }
   int frame() const;
   double rate_hz() const;
 

@@ -69,8 +69,8 @@ Status SuggestOptions::Check() const {
   if (!(trans_threshold_m > 0) || !(rot_threshold_deg > 0))
     return Status::Error("suggestions: thresholds must be positive (trans " + std::to_string(trans_threshold_m) +
                          " m, rot " + std::to_string(rot_threshold_deg) + " deg)");
-  if (!std::isfinite(confidence_threshold) || confidence_threshold <= 0)
-    return Status::Error("suggestions: confidence threshold must be positive and finite");
+  if (!std::isfinite(confidence_threshold))
+    return Status::Error("suggestions: confidence threshold must be finite");
   if (merge_gap < 0) return Status::Error("suggestions: merge_gap must be >= 0");
   return Status::Ok();
 }
@@ -101,8 +101,14 @@ std::vector<Suggestion> SuggestFromConfidences(const std::vector<ConfidenceSampl
   for (const auto& s : samples) {
     CAMLOC_CHECK(s.frame >= 0, "frame ", s.frame);
     if (!std::isfinite(s.confidence) || s.confidence >= o.confidence_threshold) continue;
-    // Badness grows as confidence falls: threshold / confidence (infinite at 0, capped).
-    const double b = s.confidence > 0 ? std::min(o.confidence_threshold / s.confidence, 1e6) : 1e6;
+    // Badness grows as confidence falls. A positive threshold: threshold / confidence
+    // (infinite at 0, capped). A negative one (EnforceNet's value head estimates minus the
+    // pose loss, so its outputs are negative): confidence / threshold. Zero: 1 - confidence.
+    const double t = o.confidence_threshold;
+    double b;
+    if (t > 0) b = s.confidence > 0 ? std::min(t / s.confidence, 1e6) : 1e6;
+    else if (t < 0) b = std::min(s.confidence / t, 1e6);
+    else b = std::min(1.0 - s.confidence, 1e6);
     c.push_back({s.frame, s.confidence, b,
                  Format("confidence %.3f < %.3f", s.confidence, o.confidence_threshold)});
   }

@@ -30,6 +30,7 @@ struct SuggestOptions {
   double trans_threshold_m = 0.5;   // errors: a frame fails when trans_m > this ...
   double rot_threshold_deg = 5.0;   // ... or rot_deg > this
   double confidence_threshold = 0.5;  // confidences: a frame fails when confidence < this
+                                      // (any finite value; EnforceNet's value is <= 0)
   int merge_gap = 1;                // frames between candidates still joined into one run (>= 0)
   bool skip_annotated = true;       // no suggestion for runs already holding an annotation
   bool skip_dismissed = true;       // ... or whose worst frame was dismissed before

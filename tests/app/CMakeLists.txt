@@ -14,3 +14,11 @@ else()
   add_test(NAME app_gui_smoke_test COMMAND $<TARGET_FILE:app_gui_smoke_test>)
 endif()
 set_tests_properties(app_gui_smoke_test PROPERTIES TIMEOUT 300 LABELS gui)
+
+# The annotations dock and its controller, on Qt's offscreen platform (no OpenGL).
+find_package(Qt5 5.15 REQUIRED COMPONENTS Test)
+add_executable(app_annotation_controller_test annotation_controller_test.cc)
+target_link_libraries(app_annotation_controller_test PRIVATE camloc::app camloc::testing GTest::gtest Qt5::Test)
+set_target_properties(app_annotation_controller_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME app_annotation_controller_test COMMAND $<TARGET_FILE:app_annotation_controller_test>)
+set_tests_properties(app_annotation_controller_test PROPERTIES TIMEOUT 120 LABELS gui)

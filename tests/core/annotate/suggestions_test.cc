@@ -68,6 +68,25 @@ TEST(Suggestions, FromConfidences) {
   EXPECT_THAT(s[1].reason, HasSubstr("confidence 0.300 < 0.500"));
 }
 
+TEST(Suggestions, NegativeValueHeadThresholds) {
+  // EnforceNet's value estimates minus the pose loss: -1 is good, -9 bad.
+  std::vector<ConfidenceSample> c;
+  for (int i = 0; i < 10; ++i) c.push_back({i, -1.0});
+  c[2].confidence = -9.0;
+  c[6].confidence = -3.0;
+  SuggestOptions o;
+  o.confidence_threshold = -2.0;
+  o.merge_gap = 0;
+  const auto s = SuggestFromConfidences(c, o);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].frame, 2);
+  EXPECT_EQ(s[0].severity, kSeverityHigh);  // -9 / -2 = 4.5
+  EXPECT_EQ(s[1].frame, 6);
+  EXPECT_EQ(s[1].severity, kSeverityLow);   // 1.5
+  o.confidence_threshold = NAN;
+  EXPECT_FALSE(o.Check().ok());
+}
+
 TEST(Suggestions, BadOptionsAreCheckErrors) {
   SuggestOptions o;
   o.trans_threshold_m = 0;

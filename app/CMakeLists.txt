@@ -2,9 +2,9 @@
 # feature, MainWindow (docks and actions). Logic without Qt lives in camloc_app_logic.
 set(CMAKE_AUTOMOC ON)
 
-add_library(camloc_app_logic STATIC overlay.h overlay.cc)
+add_library(camloc_app_logic STATIC overlay.h overlay.cc picking.h picking.cc)
 target_include_directories(camloc_app_logic PUBLIC ${CAMLOC_SOURCE_DIR})
-target_link_libraries(camloc_app_logic PUBLIC ${OpenCV_LIBS})
+target_link_libraries(camloc_app_logic PUBLIC camloc::geometry ${OpenCV_LIBS})
 add_library(camloc::app_logic ALIAS camloc_app_logic)
 
 add_library(camloc_app STATIC
@@ -18,7 +18,8 @@ add_library(camloc_app STATIC
   controllers/timeline_controller.h controllers/timeline_controller.cc
   controllers/plots_controller.h controllers/plots_controller.cc
   controllers/localizer_controller.h controllers/localizer_controller.cc
-  controllers/annotation_controller.h controllers/annotation_controller.cc)
+  controllers/annotation_controller.h controllers/annotation_controller.cc
+  controllers/pick_controller.h controllers/pick_controller.cc)
 target_include_directories(camloc_app PUBLIC ${CAMLOC_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(camloc_app PUBLIC camloc::app_logic camloc::widgets camloc::io camloc::render camloc::localize camloc::model camloc::dataset camloc::annotate camloc::geometry)
 target_compile_options(camloc_app PRIVATE -Wall -Wextra)

@@ -30,6 +30,7 @@
 #include "app/controllers/localizer_controller.h"
 #include "app/controllers/map_view_controller.h"
 #include "app/controllers/open_controller.h"
+#include "app/controllers/pick_controller.h"
 #include "app/controllers/plots_controller.h"
 #include "app/controllers/timeline_controller.h"
 #include "app/job_runner.h"
@@ -123,6 +124,9 @@ MainWindow::MainWindow(Session* session, JobRunner* jobs, QWidget* parent)
   job_cancel_->setVisible(false);
   statusBar()->addWidget(status_files_, 1);
   statusBar()->addWidget(status_frame_, 1);
+  status_pick_ = new QLabel(this);
+  status_pick_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  statusBar()->addWidget(status_pick_, 2);
   statusBar()->addPermanentWidget(job_progress_);
   statusBar()->addPermanentWidget(job_cancel_);
 
@@ -134,6 +138,8 @@ MainWindow::MainWindow(Session* session, JobRunner* jobs, QWidget* parent)
   plots_ctl_ = new PlotsController(session_, plots_, this);
   localizer_ctl_ = new LocalizerController(session_, jobs_, loc_panel, view_options_, this);
   annotation_ctl_ = new AnnotationController(session_, annotation_panel_, timeline_, this);
+  pick_ctl_ = new PickController(session_, view_options_, map_view_, {rgb_, depth_, overlay_}, this);
+  connect(pick_ctl_, &PickController::InfoChanged, status_pick_, &QLabel::setText);
 
   connect(session_, &Session::Log, this, &MainWindow::AppendLog);
   connect(session_, &Session::FrameChanged, this, &MainWindow::UpdateStatus);
@@ -257,7 +263,10 @@ void MainWindow::BuildMenus() {
                                 "R: reset the 3-D view\nCtrl+O: open\n\nAnnotations:\n"
                                 "1-9: toggle the first nine tags of the current frame\nM: bookmark\n"
                                 "A / D / S: accept / dismiss / skip the suggestion under review\n"
-                                "Ctrl+Z / Ctrl+Shift+Z: undo / redo"));
+                                "Ctrl+Z / Ctrl+Shift+Z: undo / redo\n\nPicking:\n"
+                                "double-click a map point in 3-D: pick it (A, then B: their distance)\n"
+                                "hover over an image: the map point drawn there is marked in 3-D\n"
+                                "Esc: clear the picks"));
   });
 }
 
@@ -340,6 +349,7 @@ void MainWindow::keyPressEvent(QKeyEvent* e) {
     case Qt::Key_Space: timeline_ctl_->TogglePlay(); return;
     case Qt::Key_Left: timeline_ctl_->Step(-1); return;
     case Qt::Key_Right: timeline_ctl_->Step(1); return;
+    case Qt::Key_Escape: pick_ctl_->ClearPicks(); return;
     default: QMainWindow::keyPressEvent(e);
   }
 }

@@ -33,6 +33,7 @@ class TimelineController;
 class PlotsController;
 class LocalizerController;
 class AnnotationController;
+class PickController;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -52,6 +53,7 @@ class MainWindow : public QMainWindow {
   widgets::LocalizerPanel* localizer_panel() const { return localizer_panel_; }
   widgets::AnnotationPanel* annotation_panel() const { return annotation_panel_; }
   AnnotationController* annotation_controller() const { return annotation_ctl_; }
+  PickController* pick_controller() const { return pick_ctl_; }
 
   // pane: all | rgb | depth | overlay | map. False (with a log message) on failure.
   bool SaveScreenshot(const QString& path, const QString& pane = "all");
@@ -77,6 +79,7 @@ class MainWindow : public QMainWindow {
   PlotsController* plots_ctl_ = nullptr;
   LocalizerController* localizer_ctl_ = nullptr;
   AnnotationController* annotation_ctl_ = nullptr;
+  PickController* pick_ctl_ = nullptr;
 
   widgets::MapView* map_view_ = nullptr;
   widgets::ImagePane *rgb_ = nullptr, *depth_ = nullptr, *overlay_ = nullptr;
@@ -89,6 +92,7 @@ class MainWindow : public QMainWindow {
   QListWidget* sequences_ = nullptr;
   QLabel* status_files_ = nullptr;
   QLabel* status_frame_ = nullptr;
+  QLabel* status_pick_ = nullptr;
   QProgressBar* job_progress_ = nullptr;
   QToolButton* job_cancel_ = nullptr;
   QMenu* recent_menu_ = nullptr;

@@ -194,6 +194,10 @@ AnnotationPanel::AnnotationPanel(QWidget* parent) : QWidget(parent) {
   SetUndoState(false, {}, false, {});
 }
 
+AnnotationPanel::~AnnotationPanel() {
+  if (note_timer_->isActive()) CommitNote();
+}
+
 void AnnotationPanel::SetVocabulary(const QStringList& tags) {
   updating_ = true;
   std::set<QString> checked;

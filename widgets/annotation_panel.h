@@ -43,6 +43,7 @@ class AnnotationPanel : public QWidget {
 
  public:
   explicit AnnotationPanel(QWidget* parent = nullptr);
+  ~AnnotationPanel() override;  // sends a note still being typed
 
   void SetVocabulary(const QStringList& tags);
   // The editor shows `frame`'s annotation; enabled = a sequence is open.

@@ -68,7 +68,28 @@ void ImagePane::paintEvent(QPaintEvent*) {
     return;
   }
   p.setRenderHint(QPainter::SmoothPixmapTransform);
-  p.drawImage(ImageRect(), image_);
+  const QRect r = ImageRect();
+  p.drawImage(r, image_);
+  p.setRenderHint(QPainter::Antialiasing);
+  for (const ImageMarker& m : markers_) {
+    // Pixel centres are at integer coordinates: pixel (0, 0) covers [-0.5, 0.5).
+    const QPointF at(r.x() + (m.xy.x() + 0.5) * r.width() / image_.width(),
+                     r.y() + (m.xy.y() + 0.5) * r.height() / image_.height());
+    p.setPen(QPen(QColor(0, 0, 0), 4));
+    p.drawEllipse(at, 7, 7);
+    p.setPen(QPen(m.color, 2));
+    p.drawEllipse(at, 7, 7);
+    p.drawLine(at + QPointF(-11, 0), at + QPointF(-4, 0));
+    p.drawLine(at + QPointF(4, 0), at + QPointF(11, 0));
+    p.drawLine(at + QPointF(0, -11), at + QPointF(0, -4));
+    p.drawLine(at + QPointF(0, 4), at + QPointF(0, 11));
+    if (!m.label.isEmpty()) p.drawText(at + QPointF(10, -10), m.label);
+  }
+}
+
+void ImagePane::SetMarkers(const std::vector<ImageMarker>& markers) {
+  markers_ = markers;
+  update();
 }
 
 void ImagePane::mouseMoveEvent(QMouseEvent* e) {

@@ -3,13 +3,23 @@
 
 #include <QImage>
 #include <QString>
+#include <QColor>
+#include <QPointF>
 #include <QWidget>
+#include <vector>
 #include <opencv2/core.hpp>
 
 namespace camloc::widgets {
 
 // 8-bit BGR or grey cv::Mat -> QImage (deep copy).
 QImage ToQImage(const cv::Mat& bgr_or_gray);
+
+// A mark drawn over the image (a picked map point), in image pixel coordinates.
+struct ImageMarker {
+  QPointF xy;
+  QColor color;
+  QString label;
+};
 
 class ImagePane : public QWidget {
   Q_OBJECT
@@ -20,6 +30,8 @@ class ImagePane : public QWidget {
   void SetImage(const cv::Mat& bgr_or_gray) { SetImage(ToQImage(bgr_or_gray)); }
   void SetCaption(const QString& caption);
   void Clear();
+  void SetMarkers(const std::vector<ImageMarker>& markers);
+  const std::vector<ImageMarker>& markers() const { return markers_; }
   const QImage& image() const { return image_; }
   QString title() const { return title_; }
 
@@ -37,6 +49,7 @@ class ImagePane : public QWidget {
   QRect ImageRect() const;
   QString title_, caption_;
   QImage image_;
+  std::vector<ImageMarker> markers_;
 };
 
 }  // namespace camloc::widgets

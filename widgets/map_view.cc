@@ -97,7 +97,8 @@ struct MapView::Impl {
   Eigen::Vector3d focus{0, 0, 0};
   double point_size = 2.0;
   std::map<std::string, vtkSmartPointer<vtkActor>> actors;
-  vtkNew<vtkCallbackCommand> start_cb, end_cb;
+  vtkNew<vtkCallbackCommand> start_cb, end_cb, click_cb;
+  vtkNew<vtkPointPicker> picker;
 
   void Colorize(ColorMode mode) {
     if (!map) return;
@@ -208,10 +209,42 @@ MapView::MapView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl
   impl_->window->GetInteractor()->AddObserver(vtkCommand::StartInteractionEvent, impl_->start_cb);
   impl_->window->GetInteractor()->AddObserver(vtkCommand::EndInteractionEvent, impl_->end_cb);
 
+  // Picking: a left double-click picks the nearest drawn map point.
+  impl_->picker->SetTolerance(0.004);  // of the window diagonal: a few pixels
+  impl_->click_cb->SetClientData(this);
+  impl_->click_cb->SetCallback([](vtkObject* caller, unsigned long, void* data, void*) {
+    auto* view = static_cast<MapView*>(data);
+    auto* iren = static_cast<vtkRenderWindowInteractor*>(caller);
+    if (iren->GetRepeatCount() < 1) return;
+    const int* pos = iren->GetEventPosition();  // VTK display coordinates, origin bottom left
+    const int h = view->impl_->window->GetSize()[1];
+    const double ratio = view->devicePixelRatioF();
+    const int qx = static_cast<int>(pos[0] / ratio), qy = static_cast<int>((h - 1 - pos[1]) / ratio);
+    if (auto index = view->PickPoint(qx, qy)) {
+      const auto& p = view->impl_->map->xyz[static_cast<size_t>(*index)];
+      Q_EMIT view->PointPicked(p.cast<double>(), *index);
+    }
+  });
+  impl_->window->GetInteractor()->AddObserver(vtkCommand::LeftButtonPressEvent, impl_->click_cb, 1.0);
+
   setMinimumSize(320, 240);
 }
 
 MapView::~MapView() = default;
+
+std::optional<int64_t> MapView::PickPoint(int x, int y) {
+  if (!impl_->map_actor || !impl_->map || !impl_->map_actor->GetVisibility()) return std::nullopt;
+  const double ratio = devicePixelRatioF();
+  const int h = impl_->window->GetSize()[1];
+  const double dx = x * ratio, dy = h - 1 - y * ratio;
+  impl_->picker->InitializePickList();
+  impl_->picker->AddPickList(impl_->map_actor);
+  impl_->picker->PickFromListOn();
+  if (!impl_->picker->Pick(dx, dy, 0, impl_->renderer)) return std::nullopt;
+  const vtkIdType id = impl_->picker->GetPointId();
+  if (id < 0 || static_cast<size_t>(id) >= impl_->map_source.size()) return std::nullopt;
+  return static_cast<int64_t>(impl_->map_source[static_cast<size_t>(id)]);
+}
 
 void MapView::SetMap(std::shared_ptr<const PointCloud> map_world) {
   ClearMap();

@@ -7,6 +7,7 @@
 #include <QImage>
 #include <QWidget>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,10 @@ class MapView : public QWidget {
   int64_t lod_points_shown() const;
   void Render();
   QImage Grab();
+  // The map point drawn nearest to widget pixel (x, y) (Qt coordinates, origin top left),
+  // within a few pixels; its index in the map given to SetMap. A left double-click does
+  // this and emits PointPicked.
+  std::optional<int64_t> PickPoint(int x, int y);
 
  Q_SIGNALS:
   // A map point picked with a left double-click (world frame).

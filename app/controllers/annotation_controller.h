@@ -5,6 +5,7 @@
 #pragma once
 
 #include <QObject>
+#include <QPointer>
 #include <QString>
 #include <memory>
 #include <optional>
@@ -52,7 +53,7 @@ class AnnotationController : public QObject {
   void Edit(F&& f, const QString& what);
 
   Session* session_;
-  widgets::AnnotationPanel* panel_;
+  QPointer<widgets::AnnotationPanel> panel_;  // may go before this controller does
   widgets::Timeline* timeline_;
   std::unique_ptr<annotate::AnnotationStore> store_;
   std::optional<annotate::SuggestionReview> review_;

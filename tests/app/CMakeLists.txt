@@ -1,4 +1,5 @@
 camloc_add_test(NAME app_overlay_test SRCS overlay_test.cc DEPS camloc::app_logic)
+camloc_add_test(NAME app_picking_test SRCS picking_test.cc DEPS camloc::app_logic camloc::render)
 
 # GUI smoke tests open real windows with OpenGL: run under Xvfb.
 find_package(VTK REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2)

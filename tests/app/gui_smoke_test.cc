@@ -11,7 +11,10 @@
 #include "app/controllers/frame_view_controller.h"
 #include "app/controllers/localizer_controller.h"
 #include "widgets/localizer_panel.h"
+#include "app/controllers/annotation_controller.h"
 #include "app/controllers/open_controller.h"
+#include "app/controllers/pick_controller.h"
+#include "widgets/annotation_panel.h"
 #include "app/controllers/timeline_controller.h"
 #include "app/job_runner.h"
 #include "app/main_window.h"
@@ -142,6 +145,52 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   ASSERT_FALSE(errors.empty());
   EXPECT_NE(errors.back().indexOf("needs a model"), -1) << errors.back().toStdString();
   errors.clear();
+
+  // Picking: the map point picked in 3-D is marked in the image panes where it projects.
+  PickController* pick = window.pick_controller();
+  auto nearest = [&](const Eigen::Vector3d& q) {
+    int64_t best = -1;
+    double bd = 1e9;
+    for (size_t i = 0; i < session.map()->size(); ++i) {
+      const double d = (session.map()->xyz[i].cast<double>() - q).norm();
+      if (d < bd) bd = d, best = static_cast<int64_t>(i);
+    }
+    return best;
+  };
+  const int64_t ia = nearest({20, 6, 1.5}), ib = nearest({20, 9, 1.5});
+  pick->PickMapPoint(ia);
+  ASSERT_EQ(window.rgb_pane()->markers().size(), 1u);
+  EXPECT_TRUE(window.map_view()->Has("pick/a"));
+  {
+    ASSERT_TRUE(pick->ViewedPose().has_value());
+    PickedPoint expected;
+    expected.world = session.map()->xyz[ia].cast<double>();
+    ProjectPick(session.sequence()->calib.camera, *pick->ViewedPose(), &expected);
+    ASSERT_TRUE(expected.pixel.has_value());
+    const QPointF at = window.rgb_pane()->markers()[0].xy;
+    EXPECT_NEAR(at.x(), expected.pixel->x(), 1e-6);
+    EXPECT_NEAR(at.y(), expected.pixel->y(), 1e-6);
+  }
+  pick->PickMapPoint(ib);
+  ASSERT_TRUE(pick->measurement().distance_m().has_value());
+  EXPECT_NEAR(*pick->measurement().distance_m(),
+              (session.map()->xyz[ia] - session.map()->xyz[ib]).cast<double>().norm(), 1e-9);
+  EXPECT_NE(pick->info().indexOf("A-B"), -1) << pick->info().toStdString();
+  // Hovering over the image centre finds the wall 16 m ahead and marks it in 3-D.
+  pick->HoverPixel(80, 60);
+  ASSERT_TRUE(pick->hovered().has_value());
+  EXPECT_NEAR(pick->hovered()->world.x(), 20.0, 0.3);
+  EXPECT_TRUE(window.map_view()->Has("pick/hover"));
+  pick->HoverPixel(-1, -1);
+  EXPECT_FALSE(window.map_view()->Has("pick/hover"));
+  pick->ClearPicks();
+  EXPECT_TRUE(window.rgb_pane()->markers().empty());
+
+  // The annotations dock writes the sidecar beside the open sequence.
+  ASSERT_NE(window.annotation_controller()->store(), nullptr);
+  Q_EMIT window.annotation_panel()->TagToggled("low texture", true);
+  EXPECT_TRUE(fs::exists(session.sequence()->dir + "/annotations.json"));
+  EXPECT_TRUE(window.annotation_controller()->store()->set().Get(session.frame()).HasTag("low texture"));
 
   // The 3-D view is not blank.
   EXPECT_GT(ImageStdDev(window.map_view()->Grab()), 3.0);

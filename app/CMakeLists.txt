@@ -7,6 +7,13 @@ target_include_directories(camloc_app_logic PUBLIC ${CAMLOC_SOURCE_DIR})
 target_link_libraries(camloc_app_logic PUBLIC ${OpenCV_LIBS})
 add_library(camloc::app_logic ALIAS camloc_app_logic)
 
+# The calibration debugger's state (rig, edit history, scores, overlay), without Qt.
+add_library(camloc_calib_session STATIC calib_session.h calib_session.cc)
+target_include_directories(camloc_calib_session PUBLIC ${CAMLOC_SOURCE_DIR})
+target_link_libraries(camloc_calib_session PUBLIC camloc::app_logic camloc::calib camloc::io PRIVATE camloc::render)
+target_compile_options(camloc_calib_session PRIVATE -Wall -Wextra)
+add_library(camloc::calib_session ALIAS camloc_calib_session)
+
 add_library(camloc_app STATIC
   session.h session.cc
   job_runner.h job_runner.cc
@@ -17,9 +24,11 @@ add_library(camloc_app STATIC
   controllers/map_view_controller.h controllers/map_view_controller.cc
   controllers/timeline_controller.h controllers/timeline_controller.cc
   controllers/plots_controller.h controllers/plots_controller.cc
-  controllers/localizer_controller.h controllers/localizer_controller.cc)
+  controllers/localizer_controller.h controllers/localizer_controller.cc
+  calibration_window.h calibration_window.cc
+  controllers/calibration_controller.h controllers/calibration_controller.cc)
 target_include_directories(camloc_app PUBLIC ${CAMLOC_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(camloc_app PUBLIC camloc::app_logic camloc::widgets camloc::io camloc::render camloc::localize camloc::model camloc::dataset camloc::geometry)
+target_link_libraries(camloc_app PUBLIC camloc::app_logic camloc::calib_session camloc::widgets camloc::io camloc::render camloc::localize camloc::model camloc::dataset camloc::geometry)
 target_compile_options(camloc_app PRIVATE -Wall -Wextra)
 add_library(camloc::app ALIAS camloc_app)
 

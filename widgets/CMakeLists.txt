@@ -10,7 +10,8 @@ add_library(camloc_widgets STATIC
   timeline.h timeline.cc
   error_plots.h error_plots.cc
   view_options.h view_options.cc
-  localizer_panel.h localizer_panel.cc)
+  localizer_panel.h localizer_panel.cc
+  calibration_panel.h calibration_panel.cc)
 add_library(camloc::widgets ALIAS camloc_widgets)
 target_include_directories(camloc_widgets PUBLIC ${CAMLOC_SOURCE_DIR})
 # Boost/PCL headers use `signals` as an identifier.

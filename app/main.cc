@@ -1,6 +1,9 @@
 // camloc: the inspection GUI.
 //   camloc [PATH] [--sequence NAME] [--model MODEL] [--frame N]
 //          [--localize] [--screenshot out.png [--pane all|rgb|depth|overlay|map]]
+//   camloc --calibrate --calib-image IMG --calib-scan SCAN --calib CALIB [--calib-extrinsic JSON]
+//          [--kitti-camera N] [--calib-perturb "dx dy dz dr dp dy"] [--calib-sweep AXIS[,AXIS]]
+//          [--screenshot out.png]   (the calibration debugger)
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QDir>
@@ -12,16 +15,84 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <cstdio>
 
+#include "app/calibration_window.h"
+#include "app/controllers/calibration_controller.h"
 #include "app/controllers/frame_view_controller.h"
 #include "app/controllers/localizer_controller.h"
 #include "app/controllers/open_controller.h"
 #include "app/job_runner.h"
 #include "app/main_window.h"
 #include "app/session.h"
+#include "widgets/calibration_panel.h"
 #include "core/base/resources.h"
 #include "tools/version.h"
 
 using namespace camloc::app;
+
+namespace {
+// The calibration debugger alone: open the rig; with --screenshot, wait for it, capture, exit.
+struct CalibStart {
+  QString perturb;  // "dx dy dz droll dpitch dyaw": start from the calibration corrected by this
+  QString sweep;    // "yaw" or "yaw,pitch": run this sweep once open (±2 deg / ±0.2 m)
+};
+
+int RunCalibrationDebugger(QApplication& qapp, const CalibRigPaths& paths, const QString& screenshot,
+                           const CalibStart& start) {
+  JobRunner jobs;
+  CalibrationWindow window(&jobs);
+  window.show();
+  int errors = 0;
+  const bool headless = !screenshot.isEmpty();
+  QObject::connect(window.controller(), &CalibrationController::Log, [&errors, headless](int level, const QString& msg) {
+    if (headless || level >= 2)
+      std::fprintf(stderr, "%s: %s\n", level >= 2 ? "error" : level == 1 ? "warning" : "info", qPrintable(msg));
+    if (level >= 2) ++errors;
+  });
+  // Parsed before anything is opened, so a typo fails at once.
+  camloc::calib::Correction perturb;
+  if (!start.perturb.isEmpty()) {
+    const QStringList v = start.perturb.split(' ', Qt::SkipEmptyParts);
+    bool ok = v.size() == 6;
+    for (int i = 0; ok && i < 6; ++i) perturb.values(i) = v[i].toDouble(&ok);
+    if (!ok) {
+      std::fprintf(stderr, "error: --calib-perturb: expected six numbers \"dx dy dz droll dpitch dyaw\" (m, deg), got '%s'\n",
+                   qPrintable(start.perturb));
+      return 2;
+    }
+  }
+  camloc::widgets::CalibSweepSettings sweep;
+  if (!start.sweep.isEmpty()) {
+    const QStringList axes = start.sweep.split(',');
+    camloc::calib::Axis a, b;
+    if (axes.size() > 2 || !camloc::calib::ParseAxis(axes[0].toStdString(), &a) ||
+        (axes.size() == 2 && !camloc::calib::ParseAxis(axes[1].toStdString(), &b))) {
+      std::fprintf(stderr, "error: --calib-sweep: expected one or two of x, y, z, roll, pitch, yaw (e.g. yaw or yaw,pitch), got '%s'\n",
+                   qPrintable(start.sweep));
+      return 2;
+    }
+    sweep.axis_a = static_cast<int>(a);
+    sweep.half_range_a = camloc::calib::IsRotation(a) ? 2.0 : 0.2;
+    if (axes.size() == 2) {
+      sweep.axis_b = static_cast<int>(b);
+      sweep.half_range_b = camloc::calib::IsRotation(b) ? 2.0 : 0.2;
+      sweep.steps = 21;
+    }
+    window.panel()->SetSweepSettings(sweep);
+  }
+  QObject::connect(window.controller(), &CalibrationController::Opened, window.controller(), [&] {
+    if (!start.perturb.isEmpty()) window.controller()->SetCorrection(perturb, "--calib-perturb");
+    if (!start.sweep.isEmpty()) window.controller()->Sweep();
+  });
+  window.controller()->Open(paths);
+  if (!headless) return qapp.exec();
+  if (!jobs.WaitForIdle(600000)) return 3;
+  QApplication::processEvents();
+  if (!jobs.WaitForIdle(600000)) return 3;
+  QApplication::processEvents();
+  if (!window.controller()->session().is_open()) return 1;
+  return window.SaveScreenshot(screenshot) && errors == 0 ? 0 : 1;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   // VTK's OpenGL surface format must be the default before QApplication exists.
@@ -42,8 +113,30 @@ int main(int argc, char** argv) {
   QCommandLineOption localize_opt("localize", "Localize the shown frame before the screenshot.");
   QCommandLineOption shot_opt("screenshot", "Render the window (or --pane) to a PNG and exit.", "png");
   QCommandLineOption pane_opt("pane", "all, rgb, depth, overlay or map.", "pane", "all");
-  for (auto* o : {&seq_opt, &model_opt, &frame_opt, &localize_opt, &shot_opt, &pane_opt}) cli.addOption(*o);
+  QCommandLineOption calibrate_opt("calibrate", "Open the calibration debugger (camera-LiDAR extrinsic) on one rig.");
+  QCommandLineOption calib_image_opt("calib-image", "Calibration debugger: the camera image.", "image");
+  QCommandLineOption calib_scan_opt("calib-scan", "Calibration debugger: the LiDAR scan (.bin, .pcd, .ply; LiDAR frame).", "scan");
+  QCommandLineOption calib_opt("calib", "Calibration debugger: calib.yaml, KITTI calib.txt or OpenCalib *-intrinsic.json.", "calib");
+  QCommandLineOption calib_ext_opt("calib-extrinsic", "Calibration debugger: OpenCalib extrinsic JSON (default: found beside --calib).", "json");
+  QCommandLineOption kitti_cam_opt("kitti-camera", "Calibration debugger: KITTI camera P0..P3.", "n", "2");
+  QCommandLineOption calib_perturb_opt("calib-perturb", "Calibration debugger: start from the calibration corrected by "
+                                       "\"dx dy dz droll dpitch dyaw\" (m, deg, camera frame); Blink shows the given one.", "six numbers");
+  QCommandLineOption calib_sweep_opt("calib-sweep", "Calibration debugger: sweep this axis (or two, \"yaw,pitch\") once open.", "axes");
+  for (auto* o : {&seq_opt, &model_opt, &frame_opt, &localize_opt, &shot_opt, &pane_opt, &calibrate_opt, &calib_image_opt,
+                  &calib_scan_opt, &calib_opt, &calib_ext_opt, &kitti_cam_opt, &calib_perturb_opt, &calib_sweep_opt})
+    cli.addOption(*o);
   cli.process(qapp);
+
+  if (cli.isSet(calibrate_opt)) {
+    CalibRigPaths paths;
+    paths.image = cli.value(calib_image_opt).toStdString();
+    paths.scan = cli.value(calib_scan_opt).toStdString();
+    paths.calib = cli.value(calib_opt).toStdString();
+    paths.extrinsic = cli.value(calib_ext_opt).toStdString();
+    paths.kitti_camera = cli.value(kitti_cam_opt).toInt();
+    const CalibStart start{cli.value(calib_perturb_opt), cli.value(calib_sweep_opt)};
+    return RunCalibrationDebugger(qapp, paths, cli.isSet(shot_opt) ? cli.value(shot_opt) : QString(), start);
+  }
 
   Session session;
   JobRunner jobs;

@@ -25,6 +25,7 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 
+#include "app/calibration_window.h"
 #include "app/controllers/frame_view_controller.h"
 #include "app/controllers/localizer_controller.h"
 #include "app/controllers/map_view_controller.h"
@@ -233,6 +234,9 @@ void MainWindow::BuildMenus() {
     map_view_->Render();
   });
   view->addAction(tr("&Reset view"), this, [this] { map_view_->ResetView(); }, QKeySequence(Qt::Key_R));
+
+  QMenu* tools = menuBar()->addMenu(tr("&Tools"));
+  tools->addAction(tr("&Calibration debugger..."), this, [this] { CalibrationWindow::OpenWithDialogs(jobs_, this); });
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&Keys"), this, [this] {

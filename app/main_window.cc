@@ -26,6 +26,7 @@
 #include <QVBoxLayout>
 
 #include "app/controllers/annotation_controller.h"
+#include "app/calibration_window.h"
 #include "app/controllers/frame_view_controller.h"
 #include "app/controllers/localizer_controller.h"
 #include "app/controllers/map_view_controller.h"
@@ -255,6 +256,9 @@ void MainWindow::BuildMenus() {
     map_view_->Render();
   });
   view->addAction(tr("&Reset view"), this, [this] { map_view_->ResetView(); }, QKeySequence(Qt::Key_R));
+
+  QMenu* tools = menuBar()->addMenu(tr("&Tools"));
+  tools->addAction(tr("&Calibration debugger..."), this, [this] { CalibrationWindow::OpenWithDialogs(jobs_, this); });
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&Keys"), this, [this] {

@@ -464,6 +464,19 @@ void MapView::SetGridVisible(bool on) {
 
 void MapView::SetAxesVisible(bool on) { impl_->axes->SetVisibility(on); }
 
+void MapView::Orbit(double degrees) {
+  auto* cam = impl_->renderer->GetActiveCamera();
+  cam->Azimuth(degrees);
+  impl_->renderer->ResetCameraClippingRange();
+}
+
+void MapView::SetInteracting(bool interacting) {
+  if (!impl_->map_actor) return;
+  const bool lod = interacting && impl_->map_stride != impl_->lod_stride;
+  impl_->map_actor->SetVisibility(!lod);
+  impl_->lod_actor->SetVisibility(lod);
+}
+
 void MapView::ResetView() {
   auto* cam = impl_->renderer->GetActiveCamera();
   if (impl_->map) {

@@ -58,6 +58,12 @@ class MapView : public QWidget {
   void SetGridVisible(bool on);
   void SetAxesVisible(bool on);
   void ResetView();
+  // Turns the 3-D camera about the vertical through its focal point (scripted views,
+  // benchmarks); the next Render shows it.
+  void Orbit(double degrees);
+  // What the interactor does while the mouse moves the camera (true: the decimated cloud
+  // is drawn) and when it stops (false: the full one). For scripted views and benchmarks.
+  void SetInteracting(bool interacting);
   // Places the 3-D camera behind and above a world_from_camera pose.
   void LookFrom(const Pose& world_from_camera);
   void SetFollowCamera(bool on) { follow_ = on; }

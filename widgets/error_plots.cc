@@ -16,7 +16,7 @@ namespace camloc::widgets {
 ErrorPlots::ErrorPlots(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  auto* tabs = new QTabWidget(this);
+  auto* tabs = tabs_ = new QTabWidget(this);
   layout->addWidget(tabs);
   const char* titles[kNumCharts] = {"translation error (m)", "rotation error (deg)",
                                     "|x|, |y|, |z| error (m)", "|roll|, |pitch|, |yaw| error (deg)",
@@ -37,6 +37,10 @@ ErrorPlots::ErrorPlots(QWidget* parent) : QWidget(parent) {
     c.view->setRenderHint(QPainter::Antialiasing);
     tabs->addTab(c.view, tab_names[i]);
   }
+}
+
+void ErrorPlots::ShowChart(Chart chart) {
+  if (tabs_) tabs_->setCurrentIndex(static_cast<int>(chart));
 }
 
 void ErrorPlots::SetSeries(Chart chart, const QString& name, const std::vector<int>& frames,

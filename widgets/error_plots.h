@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+class QTabWidget;
+
 namespace QtCharts {
 class QChartView;
 class QChart;
@@ -29,6 +31,9 @@ class ErrorPlots : public QWidget {
   void ClearAll();
   void SetCursor(int frame);
   int series_count(Chart chart) const;
+  // Brings chart `chart`'s tab to the front.
+  void ShowChart(Chart chart);
+  QtCharts::QChartView* chart_view(Chart chart) const { return charts_[chart].view; }
 
  Q_SIGNALS:
   void FrameClicked(int frame);
@@ -42,6 +47,7 @@ class ErrorPlots : public QWidget {
   };
   ChartParts charts_[kNumCharts];
   int cursor_ = -1;
+  QTabWidget* tabs_ = nullptr;
 };
 
 }  // namespace camloc::widgets

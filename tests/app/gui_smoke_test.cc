@@ -3,6 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QMimeData>
+#include <QTest>
+#include <QUrl>
+#include <QtCharts/QChart>
+#include <QtCharts/QChartView>
+#include "widgets/error_plots.h"
 #include <QSurfaceFormat>
 #include <QVTKOpenGLNativeWidget.h>
 #include <filesystem>
@@ -192,6 +200,30 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   EXPECT_TRUE(fs::exists(session.sequence()->dir + "/annotations.json"));
   EXPECT_TRUE(window.annotation_controller()->store()->set().Get(session.frame()).HasTag("low texture"));
 
+  // The error plots: an estimate appears as a series, and clicking its point of frame 3
+  // moves every view to frame 3.
+  {
+    Estimate est;
+    est.name = "test-estimate";
+    for (size_t i = 0; i < session.sequence()->gt.size(); ++i)
+      est.world_from_camera.push_back(session.sequence()->gt.poses[i] *
+                                      Pose(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.05 * (i + 1), 0, 0)));
+    session.SetEstimate(est);
+    QApplication::processEvents();
+    ASSERT_GE(window.plots()->series_count(widgets::ErrorPlots::kTranslation), 1);
+    window.plots()->ShowChart(widgets::ErrorPlots::kTranslation);
+    QApplication::processEvents();
+    auto* view = window.plots()->chart_view(widgets::ErrorPlots::kTranslation);
+    QtCharts::QAbstractSeries* series = nullptr;
+    for (auto* sr : view->chart()->series())
+      if (sr->name() == "test-estimate") series = sr;
+    ASSERT_NE(series, nullptr);
+    const QPoint at = view->mapFromScene(view->chart()->mapToPosition(QPointF(3, 0.05 * 4), series));
+    session.SetFrame(0);
+    QTest::mouseClick(view->viewport(), Qt::LeftButton, Qt::NoModifier, at);
+    EXPECT_EQ(session.frame(), 3);
+  }
+
   // The 3-D view is not blank.
   EXPECT_GT(ImageStdDev(window.map_view()->Grab()), 3.0);
   // A screenshot of the window is written.
@@ -219,11 +251,22 @@ TEST(GuiSmokeTest, BadFileIsReportedAndTheWindowStaysUsable) {
   ASSERT_TRUE(jobs.WaitForIdle(30000));
   EXPECT_EQ(failures, 1);
   EXPECT_FALSE(session.map());
-  // Still usable: a good dataset opens afterwards.
+  // Still usable: a good dataset opens afterwards, dropped on the window as from a file
+  // manager.
   const std::string root = MakeDataset();
-  window.open_controller()->Open(QString::fromStdString(root));
+  QMimeData mime;
+  mime.setUrls({QUrl::fromLocalFile(QString::fromStdString(root))});
+  QDragEnterEvent enter(QPoint(300, 300), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(&window, &enter);
+  EXPECT_TRUE(enter.isAccepted());
+  QDropEvent drop(QPointF(300, 300), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(&window, &drop);
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  QApplication::processEvents();
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   EXPECT_TRUE(session.map());
+  ASSERT_TRUE(session.sequence());
+  EXPECT_EQ(session.sequence()->size(), 5u);
   fs::remove_all(root);
   fs::remove_all(dir);
 }

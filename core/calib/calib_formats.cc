@@ -1,3 +1,4 @@
+#include "core/base/json_int.h"
 #include "core/calib/calib_formats.h"
 
 #include <Eigen/LU>
@@ -90,7 +91,7 @@ Result<Eigen::MatrixXd> MatrixField(const std::string& where, const json& param,
   if (m.contains("rows") && m.contains("cols")) {
     if (!m["rows"].is_number_integer() || !m["cols"].is_number_integer())
       return Result<Eigen::MatrixXd>::Error(w + ": rows and cols must be integers");
-    const int r = m["rows"].get<int>(), c = m["cols"].get<int>();
+    const int r = JsonInt<int>(m["rows"]), c = JsonInt<int>(m["cols"]);
     if (r < 0 || c < 0 || static_cast<size_t>(r) * c != values.size())
       return Result<Eigen::MatrixXd>::Error(w + ": " + std::to_string(values.size()) + " values for a " +
                                             std::to_string(r) + "x" + std::to_string(c) + " matrix");
@@ -155,8 +156,8 @@ Result<Intrinsic> ReadIntrinsic(const std::string& path) {
     if (!p.contains("img_dist_w") || !p.contains("img_dist_h") || !p["img_dist_w"].is_number_integer() ||
         !p["img_dist_h"].is_number_integer())
       return Result<Intrinsic>::Error(where + ": /param/img_dist_w and img_dist_h must both be integers");
-    w = p["img_dist_w"].get<int>();
-    h = p["img_dist_h"].get<int>();
+    w = JsonInt<int>(p["img_dist_w"]);
+    h = JsonInt<int>(p["img_dist_h"]);
     if (w <= 0 || h <= 0)
       return Result<Intrinsic>::Error(where + ": image size " + std::to_string(w) + "x" + std::to_string(h) +
                                       " must be positive");

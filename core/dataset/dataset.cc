@@ -1,3 +1,4 @@
+#include "core/base/json_int.h"
 #include "core/dataset/dataset.h"
 
 #include <algorithm>
@@ -61,7 +62,7 @@ Result<Dataset> Dataset::Open(const std::string& root) {
       g.width_m = meta->at("width_m").get<double>();
       g.depth_m = meta->at("depth_m").get<double>();
       g.height_m = meta->at("height_m").get<double>();
-      g.map_points = meta->at("map").at("points").get<size_t>();
+      g.map_points = JsonInt<size_t>(meta->at("map").at("points"));
     } catch (const json::exception& e) {
       return Result<Dataset>::Error("data set: " + meta_path + ": " + e.what());
     }
@@ -81,9 +82,9 @@ Result<Dataset> Dataset::Open(const std::string& root) {
       si.name = SequenceName(*id);
       si.dir = sdir.string();
       try {
-        si.frames = sm->at("frames").get<int>();
-        si.width = sm->at("image_width").get<int>();
-        si.height = sm->at("image_height").get<int>();
+        si.frames = JsonInt<int>(sm->at("frames"));
+        si.width = JsonInt<int>(sm->at("image_width"));
+        si.height = JsonInt<int>(sm->at("image_height"));
       } catch (const json::exception& e) {
         return Result<Dataset>::Error("data set: " + smeta_path + ": " + e.what());
       }

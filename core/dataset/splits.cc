@@ -1,3 +1,4 @@
+#include "core/base/json_int.h"
 #include "core/dataset/splits.h"
 
 #include <algorithm>
@@ -170,10 +171,10 @@ Result<Splits> ReadSplitsJson(const std::string& path) {
       const std::string& name = item.key();
       const json& v = item.value();
       SequenceParts p;
-      p.frames = v.at("frames").get<int>();
+      p.frames = JsonInt<int>(v.at("frames"));
       auto range = [&](const char* key) {
         const auto& a = v.at(key);
-        return FrameRange{a.at(0).get<int>(), a.at(1).get<int>()};
+        return FrameRange{JsonInt<int>(a.at(0)), JsonInt<int>(a.at(1))};
       };
       p.train = range("train");
       p.val = range("val");

@@ -295,6 +295,91 @@ Eigen::Matrix4d Pad(const Eigen::Matrix<double, 3, 4>& m) {
   return T;
 }
 
+// The structure of the YAML camloc reads, checked line by line before OpenCV parses it:
+// OpenCV 4.6's YAML parser can loop forever on some malformed text (found by fuzzing,
+// tests/data/fuzz/calib_yaml/opencv-hang-*.yaml), so text that is not made of
+// `key: value` lines, `- item` lines, comments, directives and [ ... ] / { ... } flow
+// collections (which may span lines) is refused here with its line number.
+bool OpensQuote(const std::string& s, size_t i) {
+  if (s[i] != '"' && s[i] != '\'') return false;
+  if (i == 0) return true;
+  const char p = s[i - 1];
+  return p == ' ' || p == '\t' || p == ':' || p == '[' || p == '{' || p == ',';
+}
+
+Status CheckYamlSubset(const std::string& path, const std::string& text) {
+  int depth = 0;  // of [ and { across lines
+  int line_no = 0;
+  size_t pos = 0;
+  while (pos <= text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    // Drop a comment: '#' at the start or after a blank, outside quotes.
+    char quote = 0;
+    for (size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (quote) {
+        if (c == quote) quote = 0;
+      } else if (OpensQuote(line, i)) {
+        quote = c;
+      } else if (c == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
+        line.resize(i);
+        break;
+      }
+    }
+    const std::string where = path + ":" + std::to_string(line_no) + ": ";
+    const std::string t(internal::Trim(line));
+    const int depth_at_start = depth;
+    quote = 0;
+    for (size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (quote) {
+        if (c == quote) quote = 0;
+        continue;
+      }
+      if (OpensQuote(line, i)) quote = c;
+      else if (c == '[' || c == '{') ++depth;
+      else if (c == ']' || c == '}') {
+        if (--depth < 0) return Status::Error(where + "'" + std::string(1, c) + "' closes nothing");
+      }
+    }
+    if (quote) return Status::Error(where + "unterminated quoted string");
+    if (depth > 64) return Status::Error(where + "lists nested more than 64 deep");
+    if (t.empty() || depth_at_start > 0) continue;  // blank, or inside a flow collection
+    if (t[0] == '%' || t == "---" || t == "...") continue;  // directive, document markers
+    std::string rest = t;
+    if (rest.rfind("- ", 0) == 0 || rest == "-") {  // block sequence item
+      rest = std::string(internal::Trim(rest.substr(1)));
+      if (rest.empty() || rest[0] == '[' || rest[0] == '{' || rest.find(':') == std::string::npos) continue;
+    }
+    // key: value, key:, "key": value
+    size_t colon = std::string::npos;
+    quote = 0;
+    for (size_t i = 0; i < rest.size(); ++i) {
+      const char c = rest[i];
+      if (quote) {
+        if (c == quote) quote = 0;
+      } else if (OpensQuote(rest, i)) {
+        quote = c;
+      } else if (c == ':' && (i + 1 == rest.size() || rest[i + 1] == ' ' || rest[i + 1] == '\t')) {
+        colon = i;
+        break;
+      } else if (c == '[' || c == '{' || c == ']' || c == '}' || c == ',') {
+        break;
+      }
+    }
+    if (colon == std::string::npos || colon == 0)
+      return Status::Error(where + "expected 'key: value', '- item', a comment or a [ ... ] list, got '" + t +
+                           "'");
+  }
+  if (depth > 0) return Status::Error(path + ": a '[' or '{' is never closed");
+  return Status::Ok();
+}
+
 }  // namespace
 
 Eigen::Matrix<double, 3, 4> Calibration::Kitti::ProjectionFromVelodyne() const {
@@ -308,6 +393,7 @@ Result<Calibration> ReadCalibrationYaml(const std::string& path) {
   CAMLOC_RETURN_IF_ERROR(internal::ReadFileToString(path, &text));
   if (internal::Trim(text).empty())
     return Result<Calibration>::Error(path + ": empty file, expected a camloc calib.yaml");
+  CAMLOC_RETURN_IF_ERROR(CheckYamlSubset(path, text));
   try {
     // Parsed from memory so that the file is read once and the messages name it.
     cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY |

@@ -1,3 +1,4 @@
+#include "core/base/json_int.h"
 #include "core/localize/trace_io.h"
 
 #include <cmath>
@@ -43,6 +44,13 @@ struct Reader {
   const json& Get(const json& j, const std::string& key, const std::string& where) const {
     if (!j.is_object() || !j.contains(key)) Fail(where, "missing field '" + key + "'");
     return j.at(key);
+  }
+  template <typename T>
+  T Int(const json& j, const std::string& key, const std::string& where) const {
+    const double d = Num(j, key, where);
+    const auto v = WholeNumberAs<T>(d);
+    if (!v) Fail(where + "." + key, "expected a whole number in range, got " + std::to_string(d));
+    return *v;
   }
   double Num(const json& j, const std::string& key, const std::string& where, bool nullable = false) const {
     const json& v = Get(j, key, where);
@@ -126,7 +134,7 @@ Result<std::vector<FrameTrace>> ReadTraceJson(const std::string& path) {
       const json& fj = arr[i];
       const std::string w = "$.frames[" + std::to_string(i) + "]";
       FrameTrace ft;
-      ft.frame = static_cast<int64_t>(rd.Num(fj, "frame", w));
+      ft.frame = rd.Int<int64_t>(fj, "frame", w);
       ft.stamp_s = rd.Num(fj, "stamp", w);
       auto& r = ft.result;
       const json& m = rd.Get(fj, "method", w);
@@ -143,7 +151,7 @@ Result<std::vector<FrameTrace>> ReadTraceJson(const std::string& path) {
       r.initial = rd.PoseOf(fj, "initial", w);
       r.world_from_camera = rd.PoseOf(fj, "estimate", w);
       r.value = rd.Num(fj, "value", w, true);
-      r.evaluations = static_cast<int>(rd.Num(fj, "evaluations", w));
+      r.evaluations = rd.Int<int>(fj, "evaluations", w);
       r.total_ms = rd.Num(fj, "total_ms", w);
       const json& its = rd.Get(fj, "iterations", w);
       if (!its.is_array()) rd.Fail(w + ".iterations", "expected an array");
@@ -153,7 +161,7 @@ Result<std::vector<FrameTrace>> ReadTraceJson(const std::string& path) {
         IterationTrace it;
         it.pose_before = rd.PoseOf(ij, "pose_before", wi);
         it.pose_after = rd.PoseOf(ij, "pose_after", wi);
-        it.chosen = static_cast<int>(rd.Num(ij, "chosen", wi));
+        it.chosen = rd.Int<int>(ij, "chosen", wi);
         it.value = rd.Num(ij, "value", wi, true);
         it.step_trans_m = rd.Num(ij, "step_trans_m", wi);
         it.step_rot_deg = rd.Num(ij, "step_rot_deg", wi);
@@ -181,6 +189,8 @@ Result<std::vector<FrameTrace>> ReadTraceJson(const std::string& path) {
     }
   } catch (const std::runtime_error& e) {
     return Result<std::vector<FrameTrace>>::Error(e.what());
+  } catch (const json::exception& e) {  // a field of an unexpected type, e.g. "format": [ ... ]
+    return Result<std::vector<FrameTrace>>::Error(path + ": " + e.what());
   }
   return frames;
 }

@@ -1,3 +1,4 @@
+#include "core/base/json_int.h"
 #include "core/model/model_config.h"
 
 #include <cmath>
@@ -83,7 +84,8 @@ Status ReadField(const json& j, const std::string& key, const std::string& where
   auto it = j.find(key);
   if (it == j.end()) return Status::Ok();
   try {
-    *out = it->get<T>();
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) *out = JsonInt<T>(*it);
+    else *out = it->get<T>();
   } catch (const json::exception& e) {
     return Status::Error(where + ": field '" + key + "' has the wrong type (" +
                          std::string(it->type_name()) + ")");

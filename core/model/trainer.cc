@@ -1,3 +1,4 @@
+#include "core/base/json_int.h"
 #include "core/model/trainer.h"
 
 #include <ATen/CPUGeneratorImpl.h>
@@ -138,9 +139,9 @@ Status LoadCheckpoint(const std::string& path, const TrainOptions& options, Pose
     }
   }
   try {
-    state->step = train.at("step").get<int64_t>();
+    state->step = JsonInt<int64_t>(train.at("step"));
     state->epoch_loss_sum = train.at("epoch_loss_sum").get<double>();
-    state->epoch_loss_count = train.at("epoch_loss_count").get<int64_t>();
+    state->epoch_loss_count = JsonInt<int64_t>(train.at("epoch_loss_count"));
     torch::serialize::InputArchive opt_archive;
     (*archive)->read("camloc_optimizer", opt_archive);
     optimizer.load(opt_archive);

@@ -58,6 +58,21 @@ TEST(CalibrationIo, YamlRoundTrip) {
   EXPECT_FALSE(back->kitti.has_value());
 }
 
+TEST(CalibrationIo, YamlWithCommentsQuotesAndBlockSequencesIsAccepted) {
+  TempDir dir;
+  const std::string path = WriteText(dir.File("commented.yaml"),
+                                     "%YAML:1.0\n---\n# a comment\n"
+                                     "camera_name: \"narrow: stereo # not a comment\"\n"
+                                     "owner: bob's rig   # apostrophe in a plain value\n"
+                                     "image_width: 640\nimage_height: 480\n"
+                                     "tags:\n  - a\n  - b\n"
+                                     "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+                                     "   data: [ 500., 0., 320.,\n      0., 500., 240.,\n      0., 0., 1. ]\n");
+  auto c = ReadCalibration(path);
+  ASSERT_TRUE(c.ok()) << c.message();
+  EXPECT_EQ(c->camera.cx, 320.0);
+}
+
 TEST(CalibrationIo, YamlOptionalKeysAndRosStyleMatrices) {
   TempDir dir;
   // ROS camera_info style: plain maps with rows/cols/data, no !!opencv-matrix tag.
@@ -119,7 +134,11 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadYaml{"missing_camera_matrix", kNoMatrix.c_str(), "missing key 'camera_matrix'"},
         BadYaml{"missing_width", kNoWidth.c_str(), "missing key 'image_width'"},
-        BadYaml{"malformed", "%YAML:1.0\nimage_width: [640, 480\n", "malformed YAML"},
+        BadYaml{"unclosed_list", "%YAML:1.0\nimage_width: [640, 480\n", "never closed"},
+        // Structure OpenCV's parser is not shown (it can hang on some of it; fuzzing found one).
+        BadYaml{"stray_line", "%YAML:1.0\nimage_width: 640\nncv-\n]", ":3: expected 'key: value'"},
+        BadYaml{"closes_nothing", "%YAML:1.0\nimage_width: 640]\n", ":2: ']' closes nothing"},
+        BadYaml{"no_space_after_colon", "%YAML:1.0\n  s:7\n", ":2: expected 'key: value'"},
         BadYaml{"empty", "", "empty file"},
         BadYaml{"lidar_3x3", kBadLidar.c_str(), "key 'camera_from_lidar': is 3x3, expected a 4x4"},
         BadYaml{"not_rigid", kNotRigid.c_str(), "key 'camera_from_lidar': the 3x3 block is not a rotation"},

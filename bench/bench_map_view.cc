@@ -1,7 +1,8 @@
 // camloc-bench-mapview: is a large map interactive in the 3-D view? Draws a synthetic
 // garage-like map of N points in a MapView (under X or Xvfb) while the camera orbits, once
-// with the full cloud (the view at rest) and once with the decimated level of detail drawn
-// while the mouse moves the camera, and prints median frame times and their ratio.
+// with the full cloud (the view at rest) and then in movements with the decimated level of
+// detail drawn while the mouse moves the camera (it adapts to the frame time after each
+// movement), and prints median frame times and their ratio.
 //
 //   xvfb-run -a -s "-screen 0 1600x1000x24" build/bin/camloc-bench-mapview --points 10000000
 //
@@ -97,15 +98,26 @@ int main(int argc, char** argv) {
       view.Render();
       ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - s).count());
     }
-    view.SetInteracting(false);
-    return Median(ms);
+    const int64_t shown = view.lod_points_shown();
+    view.SetInteracting(false);  // as when the mouse lets go: the level of detail adapts
+    return std::pair{Median(ms), shown};
   };
-  const double full = run(false);
-  const double lod = run(true);
-  std::printf("median frame time: full cloud %.1f ms, level of detail %.1f ms (%.1f fps while moving)\n", full, lod,
-              lod > 0 ? 1000.0 / lod : 0.0);
+  const double full = run(false).first;
+  std::printf("at rest (full cloud): median frame %.1f ms\n", full);
+  // Movements one after another: the moving cloud shrinks while its frames are slow.
+  double lod = 0;
+  int64_t lod_points = 0;
+  for (int round = 1; round <= 5; ++round) {
+    auto [m, shown] = run(true);
+    std::printf("movement %d: %lld moving points, median frame %.1f ms (%.1f fps)\n", round,
+                static_cast<long long>(shown), m, m > 0 ? 1000.0 / m : 0.0);
+    const bool same = shown == lod_points;
+    lod = m;
+    lod_points = shown;
+    if (same) break;
+  }
   std::printf("summary points=%lld set_map_s=%.2f full_ms=%.1f lod_ms=%.1f lod_points=%lld full_over_lod=%.2f\n",
-              static_cast<long long>(points), set_map_s, full, lod, static_cast<long long>(view.lod_points_shown()),
+              static_cast<long long>(points), set_map_s, full, lod, static_cast<long long>(lod_points),
               lod > 0 ? full / lod : 0.0);
   return 0;
 }

@@ -32,6 +32,7 @@
 #include <vtkInteractorStyleTrackballCamera.h>
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 #include <map>
 
@@ -39,7 +40,10 @@ namespace camloc::widgets {
 
 namespace {
 
-constexpr int64_t kLodPoints = 400000;
+constexpr int64_t kLodPoints = 400000;    // points drawn while the camera moves, at most
+constexpr int64_t kLodMinPoints = 50000;   // ... and at least (maps larger than this)
+constexpr double kLodSlowS = 0.10;         // a moving frame slower than this halves them
+constexpr double kLodFastS = 0.03;         // one faster than this doubles them
 
 // Every `stride`-th point with z <= max_z; `source` receives the map index of each vertex.
 vtkSmartPointer<vtkPolyData> MakeCloudPolyData(const PointCloud& cloud, int64_t stride, double max_z,
@@ -97,30 +101,56 @@ struct MapView::Impl {
   Eigen::Vector3d focus{0, 0, 0};
   double point_size = 2.0;
   std::map<std::string, vtkSmartPointer<vtkActor>> actors;
-  vtkNew<vtkCallbackCommand> start_cb, end_cb, click_cb;
+  vtkNew<vtkCallbackCommand> start_cb, end_cb, click_cb, frame_start_cb, frame_end_cb;
   vtkNew<vtkPointPicker> picker;
+  // Level of detail that adapts to the machine: the moving cloud's size follows the time
+  // its frames take (software OpenGL on two cores differs from a desktop GPU by 100x).
+  int64_t lod_budget = kLodPoints;
+  double lod_max_z = std::numeric_limits<double>::infinity();
+  ColorMode mode = ColorMode::kHeight;
+  std::chrono::steady_clock::time_point frame_start;
+  double last_lod_frame_s = 0;  // wall time of the last frame drawn with the moving cloud
 
-  void Colorize(ColorMode mode) {
-    if (!map) return;
-    for (auto [poly, src] : {std::pair{map_poly, &map_source}, std::pair{lod_poly, &lod_source}}) {
-      if (!poly) continue;
-      const int64_t n = poly->GetNumberOfPoints();
-      auto s = vtkSmartPointer<vtkFloatArray>::New();
-      s->SetName("scalar");
-      s->SetNumberOfTuples(n);
-      for (int64_t j = 0; j < n; ++j) {
-        const int64_t i = (*src)[j];
-        float v = 0;
-        switch (mode) {
-          case ColorMode::kHeight: v = map->xyz[i].z(); break;
-          case ColorMode::kIntensity: v = map->has_intensity() ? map->intensity[i] : 0.f; break;
-          case ColorMode::kDistance: v = static_cast<float>((map->xyz[i].cast<double>() - focus).norm()); break;
-        }
-        s->SetValue(j, v);
+  void ColorizePoly(vtkPolyData* poly, const std::vector<uint32_t>& src, ColorMode m) {
+    const int64_t n = poly->GetNumberOfPoints();
+    auto s = vtkSmartPointer<vtkFloatArray>::New();
+    s->SetName("scalar");
+    s->SetNumberOfTuples(n);
+    for (int64_t j = 0; j < n; ++j) {
+      const int64_t i = src[j];
+      float v = 0;
+      switch (m) {
+        case ColorMode::kHeight: v = map->xyz[i].z(); break;
+        case ColorMode::kIntensity: v = map->has_intensity() ? map->intensity[i] : 0.f; break;
+        case ColorMode::kDistance: v = static_cast<float>((map->xyz[i].cast<double>() - focus).norm()); break;
       }
-      poly->GetPointData()->SetScalars(s);
-      poly->Modified();
+      s->SetValue(j, v);
     }
+    poly->GetPointData()->SetScalars(s);
+    poly->Modified();
+  }
+
+  // After a movement: fewer moving points when its frames were slow, more when fast.
+  void AdaptLod() {
+    if (!map || !lod_actor || map_poly == lod_poly || last_lod_frame_s <= 0) return;
+    const int64_t n = static_cast<int64_t>(map->size());
+    int64_t budget = lod_budget;
+    if (last_lod_frame_s > kLodSlowS && budget > kLodMinPoints) budget = std::max(kLodMinPoints, budget / 2);
+    else if (last_lod_frame_s < kLodFastS && budget < kLodPoints) budget = std::min(kLodPoints, budget * 2);
+    last_lod_frame_s = 0;
+    if (budget == lod_budget) return;
+    lod_budget = budget;
+    lod_stride = std::max<int64_t>(2, (n + budget - 1) / budget);
+    lod_poly = MakeCloudPolyData(*map, lod_stride, lod_max_z, &lod_source);
+    ColorizePoly(lod_poly, lod_source, mode);
+    vtkPolyDataMapper::SafeDownCast(lod_actor->GetMapper())->SetInputData(lod_poly);
+  }
+
+  void Colorize(ColorMode m) {
+    if (!map) return;
+    mode = m;
+    for (auto [poly, src] : {std::pair{map_poly, &map_source}, std::pair{lod_poly, &lod_source}})
+      if (poly) ColorizePoly(poly, *src, m);
     // Range from the decimated copy, robust to outliers (2nd and 98th percentile).
     vtkFloatArray* s = vtkFloatArray::SafeDownCast(lod_poly->GetPointData()->GetScalars());
     std::vector<float> v(s->GetPointer(0), s->GetPointer(0) + s->GetNumberOfTuples());
@@ -135,7 +165,7 @@ struct MapView::Impl {
     lut->SetRange(lo, hi);
     for (auto& a : {map_actor, lod_actor}) a->GetMapper()->SetScalarRange(lo, hi);
     const char* titles[] = {"height (m)", "intensity", "distance (m)"};
-    scalar_bar->SetTitle(titles[static_cast<int>(mode)]);
+    scalar_bar->SetTitle(titles[static_cast<int>(m)]);
   }
 
   vtkSmartPointer<vtkActor> MakeCloudActor(vtkPolyData* poly) {
@@ -201,6 +231,7 @@ MapView::MapView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl
   impl_->end_cb->SetCallback([](vtkObject*, unsigned long, void* data, void*) {
     auto* d = static_cast<Impl*>(data);
     if (d->map_actor) {
+      d->AdaptLod();
       d->map_actor->VisibilityOn();
       d->lod_actor->VisibilityOff();
       d->window->Render();
@@ -208,6 +239,19 @@ MapView::MapView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl
   });
   impl_->window->GetInteractor()->AddObserver(vtkCommand::StartInteractionEvent, impl_->start_cb);
   impl_->window->GetInteractor()->AddObserver(vtkCommand::EndInteractionEvent, impl_->end_cb);
+  // Frame times (wall clock, buffer swap included) of frames drawn with the moving cloud.
+  impl_->frame_start_cb->SetClientData(impl_.get());
+  impl_->frame_start_cb->SetCallback([](vtkObject*, unsigned long, void* data, void*) {
+    static_cast<Impl*>(data)->frame_start = std::chrono::steady_clock::now();
+  });
+  impl_->frame_end_cb->SetClientData(impl_.get());
+  impl_->frame_end_cb->SetCallback([](vtkObject*, unsigned long, void* data, void*) {
+    auto* d = static_cast<Impl*>(data);
+    if (d->lod_actor && d->lod_actor->GetVisibility() && d->map_poly != d->lod_poly)
+      d->last_lod_frame_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - d->frame_start).count();
+  });
+  impl_->window->AddObserver(vtkCommand::StartEvent, impl_->frame_start_cb);
+  impl_->window->AddObserver(vtkCommand::EndEvent, impl_->frame_end_cb);
 
   // Picking: a left double-click picks the nearest drawn map point.
   impl_->picker->SetTolerance(0.004);  // of the window diagonal: a few pixels
@@ -252,11 +296,12 @@ void MapView::SetMap(std::shared_ptr<const PointCloud> map_world) {
   impl_->map = std::move(map_world);
   const int64_t n = static_cast<int64_t>(impl_->map->size());
   impl_->map_stride = 1;
-  impl_->lod_stride = std::max<int64_t>(1, (n + kLodPoints - 1) / kLodPoints);
+  impl_->lod_stride = std::max<int64_t>(1, (n + impl_->lod_budget - 1) / impl_->lod_budget);
   Eigen::Vector3f lo, hi;
   impl_->map->Bounds(&lo, &hi);
   const double max_z = impl_->clip_fraction >= 1.0 ? std::numeric_limits<double>::infinity()
                                                     : lo.z() + impl_->clip_fraction * (hi.z() - lo.z());
+  impl_->lod_max_z = max_z;
   impl_->map_poly = MakeCloudPolyData(*impl_->map, impl_->map_stride, max_z, &impl_->map_source);
   if (impl_->lod_stride == 1) {
     impl_->lod_poly = impl_->map_poly;
@@ -472,6 +517,7 @@ void MapView::Orbit(double degrees) {
 
 void MapView::SetInteracting(bool interacting) {
   if (!impl_->map_actor) return;
+  if (!interacting) impl_->AdaptLod();  // as when the mouse lets go
   const bool lod = interacting && impl_->map_stride != impl_->lod_stride;
   impl_->map_actor->SetVisibility(!lod);
   impl_->lod_actor->SetVisibility(lod);

@@ -1,5 +1,8 @@
 #include "core/io/calibration_io.h"
 
+#include <algorithm>
+#include <cctype>
+
 #include <cstdint>
 #include <Eigen/LU>
 #include <cmath>
@@ -307,6 +310,41 @@ bool OpensQuote(const std::string& s, size_t i) {
   return p == ' ' || p == '\t' || p == ':' || p == '[' || p == '{' || p == ',';
 }
 
+bool IsName(const std::string& s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  return true;
+}
+
+bool IsQuoted(const std::string& s) {
+  return s.size() >= 2 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front() &&
+         s.find(s.front(), 1) == s.size() - 1;
+}
+
+// A number (1, -2.5e+03, .5), words (plumb_bob, bob's rig) or a tag (!!opencv-matrix).
+bool IsPlainScalar(const std::string& s) {
+  if (s.rfind("!!", 0) == 0) {
+    const std::string tag = s.substr(2);
+    if (tag.empty()) return false;
+    for (char c : tag)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_')) return false;
+    return true;
+  }
+  // Words: letters, digits, blanks and _ . + - / ' ( ), starting with a letter, digit,
+  // '_', '.', '+' or '-' (not "-" alone, nor "---").
+  const unsigned char first = static_cast<unsigned char>(s[0]);
+  if (!(std::isalnum(first) || first == '_' || first == '.' || first == '+' || first == '-')) return false;
+  if (s == "-" || s.find("--") != std::string::npos) return false;
+  for (char c : s) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (!(std::isalnum(u) || c == ' ' || c == '_' || c == '.' || c == '+' || c == '-' || c == '/' || c == '\'' ||
+          c == '(' || c == ')'))
+      return false;
+  }
+  return true;
+}
+
 Status CheckYamlSubset(const std::string& path, const std::string& text) {
   int depth = 0;  // of [ and { across lines
   int line_no = 0;
@@ -375,6 +413,14 @@ Status CheckYamlSubset(const std::string& path, const std::string& text) {
     if (colon == std::string::npos || colon == 0)
       return Status::Error(where + "expected 'key: value', '- item', a comment or a [ ... ] list, got '" + t +
                            "'");
+    // Keys are names (or quoted); a plain value is a number, a name or a !!tag. Fuzzing found
+    // OpenCV hangs on keys like "---ls" and "d---ortion_coefficients".
+    const std::string key = rest.substr(0, colon);
+    if (!IsName(key) && !IsQuoted(key)) return Status::Error(where + "a key must be a name, got '" + key + "'");
+    const std::string value(internal::Trim(rest.substr(colon + 1)));
+    if (!value.empty() && value[0] != '[' && value[0] != '{' && !IsQuoted(value) && !IsPlainScalar(value))
+      return Status::Error(where + "the value of '" + key + "' is not a number, a name, a quoted string or a list: '" +
+                           value + "'");
   }
   if (depth > 0) return Status::Error(path + ": a '[' or '{' is never closed");
   return Status::Ok();

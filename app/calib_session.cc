@@ -145,13 +145,7 @@ Status CalibSession::Open(CalibRigData d) {
 
 CalibScores CalibSession::Score(const Pose& camera_from_lidar) const {
   CalibScores s;
-  if (!scorer_) return s;
-  calib::ScoreDetails d;
-  scorer_->Score(camera_from_lidar, &d);
-  s.nmi = d.nmi;
-  s.edge = d.edge;
-  s.pixels = d.pixels;
-  s.edge_points = d.edge_points;
+  if (scorer_) scorer_->Score(camera_from_lidar, &s);
   return s;
 }
 

@@ -61,12 +61,7 @@ struct CalibOverlayOptions {
 // Alignment of the scan with the image at one extrinsic (alignment_score.h): NMI in
 // [1, 2] (0 when too few pixels are hit or the scan has no intensity), edge score in
 // multiples of a random placement (1 = no better than chance).
-struct CalibScores {
-  double nmi = 0;
-  double edge = 0;
-  int64_t pixels = 0;
-  int64_t edge_points = 0;
-};
+using CalibScores = calib::ScoreDetails;
 
 // One entry of the score history: the scores after an edit.
 struct ScoreSample {

@@ -14,6 +14,7 @@
 
 #include "core/io/calibration_io.h"
 #include "core/io/image_io.h"
+#include "tests/app/kitti_rig.h"
 #include "tests/testing/testing.h"
 
 namespace fs = std::filesystem;
@@ -23,15 +24,8 @@ namespace {
 
 using ::testing::HasSubstr;
 using calib::Axis;
-using testing::RealDataPath;
 
-CalibRigPaths Kitti1() {
-  CalibRigPaths p;
-  p.image = RealDataPath("kitti_object/image_2/000001.png");
-  p.scan = RealDataPath("kitti_object/velodyne/000001.bin");
-  p.calib = RealDataPath("kitti_object/calib/000001.txt");
-  return p;
-}
+CalibRigPaths Kitti1() { return KittiRig1(); }
 
 const CalibRigData& KittiData() {
   static const CalibRigData d = [] {

@@ -13,6 +13,7 @@
 #include "app/job_runner.h"
 #include "core/calib/calib_formats.h"
 #include "core/io/image_io.h"
+#include "tests/app/kitti_rig.h"
 #include "tests/testing/testing.h"
 #include "widgets/calibration_panel.h"
 #include "widgets/image_pane.h"
@@ -24,13 +25,7 @@ namespace {
 
 using testing::RealDataPath;
 
-CalibRigPaths Kitti1() {
-  CalibRigPaths p;
-  p.image = RealDataPath("kitti_object/image_2/000001.png");
-  p.scan = RealDataPath("kitti_object/velodyne/000001.bin");
-  p.calib = RealDataPath("kitti_object/calib/000001.txt");
-  return p;
-}
+CalibRigPaths Kitti1() { return KittiRig1(); }
 
 void Key(QWidget* w, int key, Qt::KeyboardModifiers mods = Qt::NoModifier, bool release = false) {
   QKeyEvent e(release ? QEvent::KeyRelease : QEvent::KeyPress, key, mods);

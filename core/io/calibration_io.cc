@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/io/io_util.h"
+#include "core/io/yaml_reader.h"
 
 namespace camloc::io {
 namespace {
@@ -42,43 +43,75 @@ Status CheckRigid(const std::string& where, const Eigen::Matrix4d& T) {
 
 // ---- camloc YAML ------------------------------------------------------------------------
 
+using internal::YamlNode;
+
+// "path:LINE: key 'name'", for messages about a value.
+std::string Where(const std::string& path, const YamlNode& node, const std::string& key) {
+  return path + ":" + std::to_string(node.line) + ": key '" + key + "'";
+}
+
+bool Present(const YamlNode* node) { return node != nullptr && !node->IsNull(); }
+
+Result<int> ReadYamlInt(const std::string& path, const YamlNode* node, const std::string& key) {
+  if (!Present(node)) return Result<int>::Error(path + ": missing key '" + key + "' (an integer)");
+  double v = 0;
+  if (!node->AsNumber(&v))
+    return Result<int>::Error(Where(path, *node, key) + ": expected an integer, got " +
+                              (node->IsScalar() ? Quote(node->scalar) : std::string("a list")));
+  if (!std::isfinite(v) || v != std::floor(v) || std::abs(v) > 1e9)
+    return Result<int>::Error(Where(path, *node, key) + ": " + Quote(node->scalar) + " is not an integer");
+  return static_cast<int>(v);
+}
+
 // A matrix node: OpenCV's !!opencv-matrix (rows, cols, dt, data), the ROS camera_info map
-// (rows, cols, data) or a plain flat sequence of rows*cols numbers.
-Result<Eigen::MatrixXd> ReadYamlMatrix(const std::string& path, const cv::FileNode& node,
+// (rows, cols, data), a flat sequence of numbers (1 x n; the caller reshapes it) or a
+// sequence of rows ([[a, b], [c, d]]).
+Result<Eigen::MatrixXd> ReadYamlMatrix(const std::string& path, const YamlNode& node,
                                        const std::string& key) {
-  const std::string where = path + ": key '" + key + "'";
-  cv::FileNode data = node;
+  using R = Result<Eigen::MatrixXd>;
+  const std::string where = Where(path, node, key);
+  const YamlNode* data = &node;
   int rows = -1, cols = -1;
-  if (node.isMap()) {
-    if (node["rows"].empty() || node["cols"].empty() || node["data"].empty())
-      return Result<Eigen::MatrixXd>::Error(where + ": expected a matrix with rows, cols and data");
-    rows = static_cast<int>(node["rows"]);
-    cols = static_cast<int>(node["cols"]);
-    data = node["data"];
+  if (node.IsMap()) {
+    const YamlNode* r = node.Find("rows");
+    const YamlNode* c = node.Find("cols");
+    data = node.Find("data");
+    if (!Present(r) || !Present(c) || !Present(data))
+      return R::Error(where + ": expected a matrix with rows, cols and data");
+    auto rv = ReadYamlInt(path, r, key + ".rows");
+    CAMLOC_RETURN_IF_ERROR(rv);
+    auto cv = ReadYamlInt(path, c, key + ".cols");
+    CAMLOC_RETURN_IF_ERROR(cv);
+    rows = *rv;
+    cols = *cv;
+    if (rows < 1 || cols < 1)
+      return R::Error(where + ": a " + std::to_string(rows) + "x" + std::to_string(cols) +
+                      " matrix; rows and cols must be positive");
   }
-  if (!data.isSeq())
-    return Result<Eigen::MatrixXd>::Error(where + ": expected a matrix (a sequence of numbers)");
-  // Nested sequences ([[a, b], [c, d]]) are read row by row.
+  if (!data->IsSeq()) return R::Error(where + ": expected a matrix (a list of numbers)");
   std::vector<double> values;
   int nested_rows = 0, nested_cols = -1;
-  for (size_t i = 0; i < data.size(); ++i) {
-    const cv::FileNode e = data[static_cast<int>(i)];
-    if (e.isSeq()) {
-      if (nested_cols >= 0 && nested_cols != static_cast<int>(e.size()))
-        return Result<Eigen::MatrixXd>::Error(where + ": rows of different lengths");
-      nested_cols = static_cast<int>(e.size());
+  for (size_t i = 0; i < data->items.size(); ++i) {
+    const YamlNode& e = data->items[i];
+    double v = 0;
+    if (e.IsSeq()) {
+      if (nested_cols >= 0 && nested_cols != static_cast<int>(e.items.size()))
+        return R::Error(where + ": rows of different lengths (line " + std::to_string(e.line) + ")");
+      if (nested_rows != static_cast<int>(i)) return R::Error(where + ": a mix of numbers and rows");
+      nested_cols = static_cast<int>(e.items.size());
       ++nested_rows;
-      for (size_t j = 0; j < e.size(); ++j) {
-        if (!e[static_cast<int>(j)].isReal() && !e[static_cast<int>(j)].isInt())
-          return Result<Eigen::MatrixXd>::Error(where + ": element (" + std::to_string(i) + ", " +
-                                                std::to_string(j) + ") is not a number");
-        values.push_back(static_cast<double>(e[static_cast<int>(j)]));
+      for (size_t j = 0; j < e.items.size(); ++j) {
+        if (!e.items[j].AsNumber(&v))
+          return R::Error(where + ": element (" + std::to_string(i) + ", " + std::to_string(j) +
+                          ") is not a number (line " + std::to_string(e.items[j].line) + ")");
+        values.push_back(v);
       }
-    } else if (e.isReal() || e.isInt()) {
-      values.push_back(static_cast<double>(e));
+    } else if (e.AsNumber(&v)) {
+      if (nested_rows > 0) return R::Error(where + ": a mix of numbers and rows");
+      values.push_back(v);
     } else {
-      return Result<Eigen::MatrixXd>::Error(where + ": element " + std::to_string(i) +
-                                            " is not a number");
+      return R::Error(where + ": element " + std::to_string(i) + " is not a number (line " +
+                      std::to_string(e.line) + ")");
     }
   }
   if (nested_rows > 0 && rows < 0) {
@@ -90,22 +123,20 @@ Result<Eigen::MatrixXd> ReadYamlMatrix(const std::string& path, const cv::FileNo
     cols = static_cast<int>(values.size());
   }
   if (rows < 1 || cols < 1 || static_cast<int64_t>(rows) * cols != static_cast<int64_t>(values.size()))
-    return Result<Eigen::MatrixXd>::Error(where + ": " + std::to_string(values.size()) +
-                                          " values for a " + std::to_string(rows) + "x" +
-                                          std::to_string(cols) + " matrix");
+    return R::Error(where + ": " + std::to_string(values.size()) + " values for a " + std::to_string(rows) +
+                    "x" + std::to_string(cols) + " matrix");
   Eigen::MatrixXd m(rows, cols);
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) {
-      m(r, c) = values[r * cols + c];
+      m(r, c) = values[static_cast<size_t>(r) * cols + c];
       if (!std::isfinite(m(r, c)))
-        return Result<Eigen::MatrixXd>::Error(where + ": element (" + std::to_string(r) + ", " +
-                                              std::to_string(c) + ") is not finite");
+        return R::Error(where + ": element (" + std::to_string(r) + ", " + std::to_string(c) + ") is not finite");
     }
   return m;
 }
 
 // A matrix of exactly rows x cols (a flat sequence of rows*cols values is reshaped).
-Result<Eigen::MatrixXd> ReadYamlMatrixOfSize(const std::string& path, const cv::FileNode& node,
+Result<Eigen::MatrixXd> ReadYamlMatrixOfSize(const std::string& path, const YamlNode& node,
                                              const std::string& key, int rows, int cols) {
   auto m = ReadYamlMatrix(path, node, key);
   CAMLOC_RETURN_IF_ERROR(m);
@@ -116,32 +147,13 @@ Result<Eigen::MatrixXd> ReadYamlMatrixOfSize(const std::string& path, const cv::
     return r;
   }
   if (m->rows() != rows || m->cols() != cols)
-    return Result<Eigen::MatrixXd>::Error(path + ": key '" + key + "': is " +
-                                          std::to_string(m->rows()) + "x" +
-                                          std::to_string(m->cols()) + ", expected " +
-                                          std::to_string(rows) + "x" + std::to_string(cols));
+    return Result<Eigen::MatrixXd>::Error(Where(path, node, key) + ": is " + std::to_string(m->rows()) + "x" +
+                                          std::to_string(m->cols()) + ", expected " + std::to_string(rows) +
+                                          "x" + std::to_string(cols));
   return m;
 }
 
-Result<int> ReadYamlInt(const std::string& path, const cv::FileNode& node, const std::string& key) {
-  if (node.empty() || node.isNone())
-    return Result<int>::Error(path + ": missing key '" + key + "' (an integer)");
-  double v = 0;
-  if (node.isInt()) {
-    v = static_cast<int>(node);
-  } else if (node.isReal()) {
-    v = static_cast<double>(node);
-  } else {
-    return Result<int>::Error(path + ": key '" + key + "': expected an integer");
-  }
-  if (v != std::floor(v) || std::abs(v) > 1e9)
-    return Result<int>::Error(path + ": key '" + key + "': " + std::to_string(v) +
-                              " is not an integer");
-  return static_cast<int>(v);
-}
-
-Result<Pose> ReadYamlTransform(const std::string& path, const cv::FileNode& node,
-                               const std::string& key) {
+Result<Pose> ReadYamlTransform(const std::string& path, const YamlNode& node, const std::string& key) {
   auto m = ReadYamlMatrix(path, node, key);
   CAMLOC_RETURN_IF_ERROR(m);
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
@@ -154,45 +166,43 @@ Result<Pose> ReadYamlTransform(const std::string& path, const cv::FileNode& node
   } else if (m->rows() == 1 && m->cols() == 12) {
     for (int i = 0; i < 12; ++i) T(i / 4, i % 4) = (*m)(0, i);
   } else {
-    return Result<Pose>::Error(path + ": key '" + key + "': is " + std::to_string(m->rows()) +
-                               "x" + std::to_string(m->cols()) + ", expected a 4x4 transform");
+    return Result<Pose>::Error(Where(path, node, key) + ": is " + std::to_string(m->rows()) + "x" +
+                               std::to_string(m->cols()) + ", expected a 4x4 transform");
   }
-  CAMLOC_RETURN_IF_ERROR(CheckRigid(path + ": key '" + key + "'", T));
+  CAMLOC_RETURN_IF_ERROR(CheckRigid(Where(path, node, key), T));
   return Pose::FromMatrix(T);
 }
 
-Result<Calibration> ParseYaml(const std::string& path, const cv::FileStorage& fs) {
+Result<Calibration> ParseCalibrationYaml(const std::string& path, const YamlNode& root) {
+  using R = Result<Calibration>;
+  if (!root.IsMap()) return R::Error(path + ": expected a map of keys (image_width, camera_matrix, ...)");
   Calibration calib;
   calib.format = "camloc-yaml";
-  const cv::FileNode root = fs.root();
-  auto width = ReadYamlInt(path, root["image_width"], "image_width");
+  auto width = ReadYamlInt(path, root.Find("image_width"), "image_width");
   CAMLOC_RETURN_IF_ERROR(width);
-  auto height = ReadYamlInt(path, root["image_height"], "image_height");
+  auto height = ReadYamlInt(path, root.Find("image_height"), "image_height");
   CAMLOC_RETURN_IF_ERROR(height);
 
-  const cv::FileNode k_node = root["camera_matrix"];
-  if (k_node.empty() || k_node.isNone())
-    return Result<Calibration>::Error(path + ": missing key 'camera_matrix' (a 3x3 matrix)");
-  auto K = ReadYamlMatrixOfSize(path, k_node, "camera_matrix", 3, 3);
+  const YamlNode* k_node = root.Find("camera_matrix");
+  if (!Present(k_node)) return R::Error(path + ": missing key 'camera_matrix' (a 3x3 matrix)");
+  auto K = ReadYamlMatrixOfSize(path, *k_node, "camera_matrix", 3, 3);
   CAMLOC_RETURN_IF_ERROR(K);
   const Eigen::Matrix3d k = *K;
   if (std::abs(k(1, 0)) > 0 || std::abs(k(2, 0)) > 0 || std::abs(k(2, 1)) > 0 ||
       std::abs(k(2, 2) - 1) > 1e-12 || std::abs(k(0, 1)) > 1e-9 * std::abs(k(0, 0)))
-    return Result<Calibration>::Error(path + ": key 'camera_matrix': expected [fx 0 cx; 0 fy cy; 0 0 1]");
+    return R::Error(Where(path, *k_node, "camera_matrix") + ": expected [fx 0 cx; 0 fy cy; 0 0 1]");
   calib.camera = PinholeCamera(k(0, 0), k(1, 1), k(0, 2), k(1, 2), *width, *height);
 
-  const cv::FileNode d_node = root["distortion_coefficients"];
-  if (!d_node.empty() && !d_node.isNone()) {
-    auto d = ReadYamlMatrix(path, d_node, "distortion_coefficients");
+  const YamlNode* d_node = root.Find("distortion_coefficients");
+  if (Present(d_node)) {
+    const std::string where = Where(path, *d_node, "distortion_coefficients");
+    auto d = ReadYamlMatrix(path, *d_node, "distortion_coefficients");
     CAMLOC_RETURN_IF_ERROR(d);
     const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(d->data(), d->size());
     if (v.size() != 4 && v.size() != 5 && v.size() != 8)
-      return Result<Calibration>::Error(path + ": key 'distortion_coefficients': " +
-                                        std::to_string(v.size()) +
-                                        " values, expected 5 (k1 k2 p1 p2 k3) or 4");
+      return R::Error(where + ": " + std::to_string(v.size()) + " values, expected 5 (k1 k2 p1 p2 k3) or 4");
     if (v.size() == 8 && v.tail<3>().cwiseAbs().maxCoeff() > 0)
-      return Result<Calibration>::Error(path + ": key 'distortion_coefficients': the rational "
-                                        "model (k4 k5 k6 non-zero) is not supported; expected k1 k2 p1 p2 k3");
+      return R::Error(where + ": the rational model (k4 k5 k6 non-zero) is not supported; expected k1 k2 p1 p2 k3");
     Distortion& dist = calib.camera.distortion;
     dist.k1 = v(0);
     dist.k2 = v(1);
@@ -201,17 +211,15 @@ Result<Calibration> ParseYaml(const std::string& path, const cv::FileStorage& fs
     dist.k3 = v.size() > 4 ? v(4) : 0.0;
   }
   const Status cam_ok = calib.camera.Check();
-  if (!cam_ok.ok()) return Result<Calibration>::Error(path + ": " + cam_ok.message());
+  if (!cam_ok.ok()) return R::Error(path + ": " + cam_ok.message());
 
-  const cv::FileNode l_node = root["camera_from_lidar"];
-  if (!l_node.empty() && !l_node.isNone()) {
-    auto T = ReadYamlTransform(path, l_node, "camera_from_lidar");
+  if (const YamlNode* l_node = root.Find("camera_from_lidar"); Present(l_node)) {
+    auto T = ReadYamlTransform(path, *l_node, "camera_from_lidar");
     CAMLOC_RETURN_IF_ERROR(T);
     calib.camera_from_lidar = *T;
   }
-  const cv::FileNode v_node = root["camera_from_vehicle"];
-  if (!v_node.empty() && !v_node.isNone()) {
-    auto T = ReadYamlTransform(path, v_node, "camera_from_vehicle");
+  if (const YamlNode* v_node = root.Find("camera_from_vehicle"); Present(v_node)) {
+    auto T = ReadYamlTransform(path, *v_node, "camera_from_vehicle");
     CAMLOC_RETURN_IF_ERROR(T);
     calib.camera_from_vehicle = *T;
   }
@@ -298,134 +306,6 @@ Eigen::Matrix4d Pad(const Eigen::Matrix<double, 3, 4>& m) {
   return T;
 }
 
-// The structure of the YAML camloc reads, checked line by line before OpenCV parses it:
-// OpenCV 4.6's YAML parser can loop forever on some malformed text (found by fuzzing,
-// tests/data/fuzz/calib_yaml/opencv-hang-*.yaml), so text that is not made of
-// `key: value` lines, `- item` lines, comments, directives and [ ... ] / { ... } flow
-// collections (which may span lines) is refused here with its line number.
-bool OpensQuote(const std::string& s, size_t i) {
-  if (s[i] != '"' && s[i] != '\'') return false;
-  if (i == 0) return true;
-  const char p = s[i - 1];
-  return p == ' ' || p == '\t' || p == ':' || p == '[' || p == '{' || p == ',';
-}
-
-bool IsName(const std::string& s) {
-  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
-  for (char c : s)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
-  return true;
-}
-
-bool IsQuoted(const std::string& s) {
-  return s.size() >= 2 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front() &&
-         s.find(s.front(), 1) == s.size() - 1;
-}
-
-// A number (1, -2.5e+03, .5), words (plumb_bob, bob's rig) or a tag (!!opencv-matrix).
-bool IsPlainScalar(const std::string& s) {
-  if (s.rfind("!!", 0) == 0) {
-    const std::string tag = s.substr(2);
-    if (tag.empty()) return false;
-    for (char c : tag)
-      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_')) return false;
-    return true;
-  }
-  // Words: letters, digits, blanks and _ . + - / ' ( ), starting with a letter, digit,
-  // '_', '.', '+' or '-' (not "-" alone, nor "---").
-  const unsigned char first = static_cast<unsigned char>(s[0]);
-  if (!(std::isalnum(first) || first == '_' || first == '.' || first == '+' || first == '-')) return false;
-  if (s == "-" || s.find("--") != std::string::npos) return false;
-  for (char c : s) {
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (!(std::isalnum(u) || c == ' ' || c == '_' || c == '.' || c == '+' || c == '-' || c == '/' || c == '\'' ||
-          c == '(' || c == ')'))
-      return false;
-  }
-  return true;
-}
-
-Status CheckYamlSubset(const std::string& path, const std::string& text) {
-  int depth = 0;  // of [ and { across lines
-  int line_no = 0;
-  size_t pos = 0;
-  while (pos <= text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::string line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    // Drop a comment: '#' at the start or after a blank, outside quotes.
-    char quote = 0;
-    for (size_t i = 0; i < line.size(); ++i) {
-      const char c = line[i];
-      if (quote) {
-        if (c == quote) quote = 0;
-      } else if (OpensQuote(line, i)) {
-        quote = c;
-      } else if (c == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
-        line.resize(i);
-        break;
-      }
-    }
-    const std::string where = path + ":" + std::to_string(line_no) + ": ";
-    const std::string t(internal::Trim(line));
-    const int depth_at_start = depth;
-    quote = 0;
-    for (size_t i = 0; i < line.size(); ++i) {
-      const char c = line[i];
-      if (quote) {
-        if (c == quote) quote = 0;
-        continue;
-      }
-      if (OpensQuote(line, i)) quote = c;
-      else if (c == '[' || c == '{') ++depth;
-      else if (c == ']' || c == '}') {
-        if (--depth < 0) return Status::Error(where + "'" + std::string(1, c) + "' closes nothing");
-      }
-    }
-    if (quote) return Status::Error(where + "unterminated quoted string");
-    if (depth > 64) return Status::Error(where + "lists nested more than 64 deep");
-    if (t.empty() || depth_at_start > 0) continue;  // blank, or inside a flow collection
-    if (t[0] == '%' || t == "---" || t == "...") continue;  // directive, document markers
-    std::string rest = t;
-    if (rest.rfind("- ", 0) == 0 || rest == "-") {  // block sequence item
-      rest = std::string(internal::Trim(rest.substr(1)));
-      if (rest.empty() || rest[0] == '[' || rest[0] == '{' || rest.find(':') == std::string::npos) continue;
-    }
-    // key: value, key:, "key": value
-    size_t colon = std::string::npos;
-    quote = 0;
-    for (size_t i = 0; i < rest.size(); ++i) {
-      const char c = rest[i];
-      if (quote) {
-        if (c == quote) quote = 0;
-      } else if (OpensQuote(rest, i)) {
-        quote = c;
-      } else if (c == ':' && (i + 1 == rest.size() || rest[i + 1] == ' ' || rest[i + 1] == '\t')) {
-        colon = i;
-        break;
-      } else if (c == '[' || c == '{' || c == ']' || c == '}' || c == ',') {
-        break;
-      }
-    }
-    if (colon == std::string::npos || colon == 0)
-      return Status::Error(where + "expected 'key: value', '- item', a comment or a [ ... ] list, got '" + t +
-                           "'");
-    // Keys are names (or quoted); a plain value is a number, a name or a !!tag. Fuzzing found
-    // OpenCV hangs on keys like "---ls" and "d---ortion_coefficients".
-    const std::string key = rest.substr(0, colon);
-    if (!IsName(key) && !IsQuoted(key)) return Status::Error(where + "a key must be a name, got '" + key + "'");
-    const std::string value(internal::Trim(rest.substr(colon + 1)));
-    if (!value.empty() && value[0] != '[' && value[0] != '{' && !IsQuoted(value) && !IsPlainScalar(value))
-      return Status::Error(where + "the value of '" + key + "' is not a number, a name, a quoted string or a list: '" +
-                           value + "'");
-  }
-  if (depth > 0) return Status::Error(path + ": a '[' or '{' is never closed");
-  return Status::Ok();
-}
-
 }  // namespace
 
 Eigen::Matrix<double, 3, 4> Calibration::Kitti::ProjectionFromVelodyne() const {
@@ -439,19 +319,10 @@ Result<Calibration> ReadCalibrationYaml(const std::string& path) {
   CAMLOC_RETURN_IF_ERROR(internal::ReadFileToString(path, &text));
   if (internal::Trim(text).empty())
     return Result<Calibration>::Error(path + ": empty file, expected a camloc calib.yaml");
-  CAMLOC_RETURN_IF_ERROR(CheckYamlSubset(path, text));
-  try {
-    // Parsed from memory so that the file is read once and the messages name it.
-    cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY |
-                                 cv::FileStorage::FORMAT_YAML);
-    if (!fs.isOpened())
-      return Result<Calibration>::Error(path + ": not a YAML file OpenCV can read");
-    return ParseYaml(path, fs);
-  } catch (const cv::Exception& e) {
-    return Result<Calibration>::Error(path + ": malformed YAML: " + e.err);
-  } catch (const std::exception& e) {
-    return Result<Calibration>::Error(path + ": malformed YAML: " + e.what());
-  }
+  // camloc's own reader: OpenCV's YAML parser can loop forever on malformed text.
+  auto root = internal::ParseYaml(path, text);
+  CAMLOC_RETURN_IF_ERROR(root);
+  return ParseCalibrationYaml(path, *root);
 }
 
 Result<Calibration> ReadKittiCalibration(const std::string& path, int camera_index, int width,

@@ -1,6 +1,7 @@
 // Camera calibration files.
 //
-//  * camloc `calib.yaml` (OpenCV FileStorage YAML, the ROS camera_info fields):
+//  * camloc `calib.yaml` (what OpenCV's FileStorage writes, with the ROS camera_info fields;
+//    read by camloc's own YAML reader, core/io/yaml_reader.h, never by OpenCV's parser):
 //      image_width, image_height            int, pixels
 //      camera_matrix                        3x3 K (!!opencv-matrix)
 //      distortion_coefficients              1x5 k1 k2 p1 p2 k3 (optional, zeros if absent)

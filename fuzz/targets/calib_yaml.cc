@@ -1,4 +1,4 @@
-// camloc calib.yaml (core/io/calibration_io.h, OpenCV FileStorage YAML).
+// camloc calib.yaml (core/io/calibration_io.h over core/io/yaml_reader.h).
 #include "core/io/calibration_io.h"
 #include "fuzz/fuzz_common.h"
 

@@ -1,5 +1,6 @@
 camloc_add_test(NAME io_trajectory_io_test SRCS trajectory_io_test.cc DEPS camloc::io camloc::testing)
 camloc_add_test(NAME io_calibration_io_test SRCS calibration_io_test.cc DEPS camloc::io camloc::testing)
+camloc_add_test(NAME io_yaml_reader_test SRCS yaml_reader_test.cc DEPS camloc::io camloc::testing)
 # PCL is used here as the reference reader/writer the files are compared with.
 camloc_add_test(NAME io_point_cloud_io_test SRCS point_cloud_io_test.cc
   DEPS camloc::io camloc::testing pcl_common pcl_io)

@@ -1,0 +1,113 @@
+// The learned localizer with the bundled model (resources/models/enforcenet.pt) on a garage
+// the model never saw: a demo-size one generated here with another seed, imaged by the paper
+// preset's forward camera at half resolution (the same field of view). Seeded and bounded:
+// 16 frames, initial guesses within +-0.5 m / +-5 deg per axis.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "core/dataset/generate.h"
+#include "core/dataset/layout.h"
+#include "core/geometry/perturb.h"
+#include "core/io/calibration_io.h"
+#include "core/io/image_io.h"
+#include "core/io/point_cloud_io.h"
+#include "core/io/trajectory_io.h"
+#include "core/localize/learned_localizer.h"
+#include "core/localize/pose_predictor.h"
+#include "core/model/pose_net.h"
+#include "tests/testing/testing.h"
+
+namespace camloc::localize {
+namespace {
+
+namespace fs = std::filesystem;
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
+  const std::string model_path = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet.pt";
+  auto net = model::PoseNet::Load(model_path);
+  ASSERT_TRUE(net.ok()) << net.message();
+  model::SetComputeThreads(0);
+
+  const std::string root = camloc::testing::MakeTempDir("camloc-bundled");
+  struct Cleanup {
+    std::string dir;
+    ~Cleanup() { fs::remove_all(dir); }
+  } cleanup{root};
+  dataset::GenerateOptions g;
+  g.out_dir = root;
+  g.seed = 11;  // not the bundled model's data set (seed 1)
+  g.times = 1;
+  g.trajectories = 1;
+  g.mountings = 1;
+  g.frames = 16;
+  g.width = 320;
+  g.height = 240;
+  g.fx = g.fy = 250;
+  g.garage = sim::GarageOptions::Demo();
+  auto report = dataset::GenerateDataset(g);
+  ASSERT_TRUE(report.ok()) << report.message();
+
+  const fs::path seq = fs::path(root) / "G0" / "T0_J0_K0";
+  auto map = io::ReadPointCloud((fs::path(root) / "G0" / "map.pcd").string());
+  ASSERT_TRUE(map.ok()) << map.message();
+  auto calib = io::ReadCalibration((seq / "calib.yaml").string());
+  ASSERT_TRUE(calib.ok()) << calib.message();
+  auto gt = io::ReadTrajectory((seq / "poses.tum").string(), io::TrajectoryFormat::kTum);
+  ASSERT_TRUE(gt.ok()) << gt.message();
+  std::vector<std::string> images;
+  for (const auto& e : fs::directory_iterator(seq / "images")) images.push_back(e.path().string());
+  std::sort(images.begin(), images.end());
+  ASSERT_EQ(images.size(), gt->size());
+
+  auto renderer = std::make_shared<const render::DepthRenderer>(std::move(*map));
+  auto predictor = std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
+  const LearnedLocalizer localizer(renderer, predictor, LearnedLocalizerOptions());
+
+  std::vector<double> t0, r0, t1, r1;
+  for (size_t i = 0; i < images.size(); ++i) {
+    auto image = io::ReadColorImage(images[i]);
+    ASSERT_TRUE(image.ok()) << image.message();
+    const Pose truth = gt->poses[i];
+    PoseSampler sampler(FrameSeed(5, static_cast<int64_t>(i)));
+    const Pose initial = sampler.Perturb(truth, PerturbationRange::Paper());
+    Frame frame{*image, calib->camera, static_cast<int64_t>(i), gt->stamps[i]};
+    auto r = localizer.Localize(frame, initial);
+    ASSERT_TRUE(r.ok()) << r.message();
+    ASSERT_TRUE(r->world_from_camera.IsFinite());
+    double t, rot;
+    PoseStep(truth, initial, &t, &rot);
+    t0.push_back(t);
+    r0.push_back(rot);
+    PoseStep(truth, r->world_from_camera, &t, &rot);
+    t1.push_back(t);
+    r1.push_back(rot);
+  }
+  const double mt0 = Median(t0), mr0 = Median(r0), mt1 = Median(t1), mr1 = Median(r1);
+  std::printf("bundled model, unseen demo-size garage, %zu frames: median E_trans %.3f m -> %.3f m, E_rot %.2f -> %.2f deg\n",
+              images.size(), mt0, mt1, mr0, mr1);
+  RecordProperty("median_trans_before_m", std::to_string(mt0));
+  RecordProperty("median_trans_after_m", std::to_string(mt1));
+  RecordProperty("median_rot_before_deg", std::to_string(mr0));
+  RecordProperty("median_rot_after_deg", std::to_string(mr1));
+  // On its own garage's test frames (README) the bundled model about halves the rotation
+  // error and takes a fifth off the translation error. On this garage, over perturbation
+  // seeds 1-5: rotation 0.45-0.69x, translation 0.76-1.06x. So: the rotation error must
+  // fall by a quarter at least, and the translation error must not grow by more than 10 %
+  // (the model does not reach the paper's cm-level translation; see the README).
+  EXPECT_LT(mr1, 0.75 * mr0);
+  EXPECT_LT(mt1, 1.10 * mt0);
+}
+
+}  // namespace
+}  // namespace camloc::localize

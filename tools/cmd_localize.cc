@@ -55,6 +55,8 @@ struct LocalizeArgs {
   uint64_t seed = 1;
   int threads = 0;
   int candidates = -1, iterations = -1;  // -1: the localizer's defaults
+  double spread_trans_m = -1, spread_rot_deg = -1;
+  std::string fusion;
   std::string nmi_channel = "auto";
   bool quiet = false;
 };
@@ -225,6 +227,13 @@ int Run(const LocalizeArgs& a) {
     o.use_value = a.method == "enforcenet";
     if (a.candidates > 0) o.num_candidates = a.candidates;
     if (a.iterations > 0) o.max_iterations = a.iterations;
+    if (a.spread_trans_m >= 0) o.spread_trans_m = a.spread_trans_m;
+    if (a.spread_rot_deg >= 0) o.spread_rot_deg = a.spread_rot_deg;
+    if (!a.fusion.empty()) {
+      auto f = localize::ParseCandidateFusion(a.fusion);
+      if (!f.ok()) return Fail("--fusion: " + f.message());
+      o.fusion = *f;
+    }
     o.seed = a.seed;
     o.threads = a.threads;
     const Status st = o.Check();
@@ -399,6 +408,11 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
   app.add_option("--threads", a->threads, "Threads for rendering and the network (0 = all)")->capture_default_str();
   app.add_option("--frames", a->frames, "Frames A:B (A to B-1; either may be left out)");
   app.add_option("--candidates", a->candidates, "Learned: poses scored per iteration (default 4)");
+  app.add_option("--spread-trans", a->spread_trans_m, "Learned: candidate spread in the first iteration, +- m per axis (default 0.25)");
+  app.add_option("--spread-rot", a->spread_rot_deg, "Learned: candidate spread, +- deg per angle (default 2.5)");
+  app.add_option("--fusion", a->fusion,
+                 "Learned: best (the highest-valued candidate's correction; default), mean (the mean of "
+                 "all candidates' corrected poses) or weighted (weighted by the values)");
   app.add_option("--iterations", a->iterations, "Learned: max iterations (default 3); nmi: coarse-to-fine levels (default 3)");
   app.add_option("--nmi-channel", a->nmi_channel, "nmi: auto, intensity, depth-edges or both")->capture_default_str();
   app.add_flag("--quiet", a->quiet, "No progress line");

@@ -62,6 +62,8 @@ Status LearnedLocalizerOptions::Check() const {
   CAMLOC_RETURN_IF_ERROR(Field(std::isfinite(spread_rot_deg) && spread_rot_deg >= 0 && spread_rot_deg <= 90,
                                "spread_rot_deg must be in [0, 90]"));
   CAMLOC_RETURN_IF_ERROR(Field(spread_shrink > 0 && spread_shrink <= 1, "spread_shrink must be in (0, 1]"));
+  CAMLOC_RETURN_IF_ERROR(Field(std::isfinite(value_temperature) && value_temperature > 0,
+                               "value_temperature must be finite and > 0"));
   CAMLOC_RETURN_IF_ERROR(Field(threads >= 0, "threads must be >= 0"));
   const Status r = render.Check();
   if (!r.ok()) return Status::Error("learned localizer options: render: " + r.message());
@@ -69,8 +71,48 @@ Status LearnedLocalizerOptions::Check() const {
 }
 
 int LearnedLocalizerOptions::EffectiveCandidates(bool predictor_has_value) const {
+  if (fusion == CandidateFusion::kMean) return num_candidates;
   return use_value && predictor_has_value ? num_candidates : 1;
 }
+
+std::string ToString(CandidateFusion f) {
+  switch (f) {
+    case CandidateFusion::kBest: return "best";
+    case CandidateFusion::kMean: return "mean";
+    case CandidateFusion::kValueWeighted: return "weighted";
+  }
+  return "unknown";
+}
+
+Result<CandidateFusion> ParseCandidateFusion(const std::string& name) {
+  for (auto f : {CandidateFusion::kBest, CandidateFusion::kMean, CandidateFusion::kValueWeighted})
+    if (ToString(f) == name) return f;
+  return Result<CandidateFusion>::Error("unknown candidate fusion '" + name + "'; expected best, mean or weighted");
+}
+
+namespace {
+// Weighted mean of poses: translations averaged, rotations by the normalised mean of
+// their quaternions (signs aligned with the first), which is the chordal L2 mean for
+// rotations this close together.
+Pose MeanPose(const std::vector<Pose>& poses, const std::vector<double>& weights) {
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();
+  double sum = 0;
+  const Eigen::Vector4d q0 = poses[0].rotation().coeffs();
+  for (size_t i = 0; i < poses.size(); ++i) {
+    const double w = weights[i];
+    t += w * poses[i].translation();
+    Eigen::Vector4d qi = poses[i].rotation().coeffs();
+    if (qi.dot(q0) < 0) qi = -qi;
+    q += w * qi;
+    sum += w;
+  }
+  Pose out;
+  out.set_translation(t / sum);
+  out.set_rotation(Eigen::Quaterniond(q(3), q(0), q(1), q(2)));
+  return out;
+}
+}  // namespace
 
 LearnedLocalizer::LearnedLocalizer(std::shared_ptr<const render::DepthRenderer> renderer,
                                    std::shared_ptr<const PosePredictor> predictor,
@@ -177,6 +219,18 @@ Result<LocalizationResult> LearnedLocalizer::Localize(const Frame& frame, const 
     tr.chosen = best;
     tr.value = tr.candidates[best].value;
     tr.pose_after = tr.candidates[best].corrected;
+    const bool weighted = options_.fusion == CandidateFusion::kValueWeighted && value_used;
+    if (poses.size() > 1 && (options_.fusion == CandidateFusion::kMean || weighted)) {
+      std::vector<Pose> corrected;
+      std::vector<double> w;
+      const double vmax = tr.candidates[best].value;
+      for (const CandidateTrace& c : tr.candidates) {
+        corrected.push_back(c.corrected);
+        const bool v_ok = std::isfinite(c.value) && std::isfinite(vmax);
+        w.push_back(weighted && v_ok ? std::exp((c.value - vmax) / options_.value_temperature) : 1.0);
+      }
+      tr.pose_after = MeanPose(corrected, w);
+    }
     if (!tr.pose_after.IsFinite())
       return Result<LocalizationResult>::Error("frame " + std::to_string(frame.index) + ", iteration " +
                                                std::to_string(it) + ": the network predicted a non-finite pose update");

@@ -9,11 +9,12 @@
 //      (PinholeCamera::Rescaled), and the network sees all of them in one batch with the
 //      frame's image;
 //   3. the candidate with the highest value V is chosen (c_0 when the value is not used),
-//      and the estimate moves to c_best * dP_best (P_i = P_d * dP);
+//      and the estimate moves to c_best * dP_best (P_i = P_d * dP); or (options.fusion)
+//      to the mean of every c_j * dP_j, plain or weighted by the values;
 //   4. the spread shrinks by spread_shrink; the loop stops when the update moved less than
 //      stop_trans_m and turned less than stop_rot_deg, or after max_iterations.
-// K = 1 (or a network without value head, or use_value = false) is plain iterative
-// regression, the way PoseRegression models are used.
+// K = 1 (or a network without value head, or use_value = false, with fusion kBest) is
+// plain iterative regression, the way PoseRegression models are used.
 #pragma once
 
 #include <cstdint>
@@ -25,9 +26,20 @@
 
 namespace camloc::localize {
 
+// How an iteration turns its candidates into the next estimate.
+enum class CandidateFusion {
+  kBest,           // the corrected pose of the candidate with the highest value (EnforceNet)
+  kMean,           // the mean of all candidates' corrected poses (no value needed)
+  kValueWeighted,  // their mean weighted by exp((V_j - V_max) / value_temperature)
+};
+std::string ToString(CandidateFusion f);  // "best", "mean", "weighted"
+Result<CandidateFusion> ParseCandidateFusion(const std::string& name);
+
 struct LearnedLocalizerOptions {
   // Poses the network sees per iteration, the current estimate included (>= 1).
   int num_candidates = 4;
+  CandidateFusion fusion = CandidateFusion::kBest;
+  double value_temperature = 1.0;  // kValueWeighted, in units of V (> 0)
   int max_iterations = 3;  // >= 1
   // Stop when an update moves less than this (m) and turns less than this (deg).
   double stop_trans_m = 0.01;

@@ -165,6 +165,62 @@ TEST_F(LearnedLocalizerTest, WithoutValueItIsPlainIterativeRegression) {
   EXPECT_THAT(r->world_from_camera, PoseNear(truth, 0.3, 0.03));
 }
 
+// One iteration with fusion `f`: the estimate and the candidates it came from.
+IterationTrace OneFusedIteration(const std::shared_ptr<const render::DepthRenderer>& renderer, const Frame& frame,
+                                 const Pose& truth, const Pose& initial, bool with_value, CandidateFusion f,
+                                 double temperature) {
+  LearnedLocalizerOptions o;
+  o.num_candidates = 6;
+  o.max_iterations = 1;
+  o.fusion = f;
+  o.value_temperature = temperature;
+  const LearnedLocalizer localizer(renderer, std::make_shared<OraclePredictor>(truth, with_value, 0.5), o);
+  auto r = localizer.Localize(frame, initial);
+  EXPECT_TRUE(r.ok()) << r.message();
+  if (!r.ok() || r->iterations.size() != 1) return {};
+  EXPECT_THAT(r->world_from_camera, PoseNear(r->iterations[0].pose_after, 1e-12, 1e-12));
+  return r->iterations[0];
+}
+
+TEST_F(LearnedLocalizerTest, MeanFusionAveragesEveryCandidatesCorrection) {
+  const Pose truth = Truth(4);
+  const Pose initial = PoseSampler(9).Perturb(truth, PerturbationRange::Paper());
+  const Frame frame = MakeFrame(truth);
+  // Mean fusion needs no value: all six candidates are evaluated anyway.
+  const IterationTrace it = OneFusedIteration(renderer_, frame, truth, initial, false, CandidateFusion::kMean, 1.0);
+  ASSERT_EQ(it.candidates.size(), 6u);
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  for (const auto& c : it.candidates) t += c.corrected.translation() / 6.0;
+  EXPECT_LT((it.pose_after.translation() - t).norm(), 1e-12);
+  // The mean rotation is a better centre of the six than any one of them: the sum of its
+  // squared angles to them is the smallest.
+  auto spread = [&](const Pose& centre) {
+    double sum = 0;
+    for (const auto& c : it.candidates) {
+      double dt, dr;
+      PoseStep(centre, c.corrected, &dt, &dr);
+      sum += dr * dr;
+    }
+    return sum;
+  };
+  for (const auto& c : it.candidates) EXPECT_LE(spread(it.pose_after), spread(c.corrected));
+}
+
+TEST_F(LearnedLocalizerTest, WeightedFusionGoesFromTheBestCandidateToTheMean) {
+  const Pose truth = Truth(5);
+  const Pose initial = PoseSampler(10).Perturb(truth, PerturbationRange::Paper());
+  const Frame frame = MakeFrame(truth);
+  // A cold temperature gives all the weight to the best candidate, a hot one none.
+  const IterationTrace cold = OneFusedIteration(renderer_, frame, truth, initial, true, CandidateFusion::kValueWeighted, 1e-9);
+  ASSERT_EQ(cold.candidates.size(), 6u);
+  EXPECT_THAT(cold.pose_after, PoseNear(cold.candidates[cold.chosen].corrected, 1e-9, 1e-9));
+  const IterationTrace hot = OneFusedIteration(renderer_, frame, truth, initial, true, CandidateFusion::kValueWeighted, 1e9);
+  ASSERT_EQ(hot.candidates.size(), 6u);
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  for (const auto& c : hot.candidates) t += c.corrected.translation() / 6.0;
+  EXPECT_LT((hot.pose_after.translation() - t).norm(), 1e-6);
+}
+
 TEST_F(LearnedLocalizerTest, TraceIsCompleteAndConsistentWithTheResult) {
   const Pose truth = Truth(3);
   PoseSampler sampler(8);
@@ -301,6 +357,12 @@ TEST(LearnedLocalizerOptions, CheckNamesTheBadField) {
   o = {};
   o.stop_trans_m = std::nan("");
   EXPECT_NE(o.Check().message().find("stop_trans_m"), std::string::npos);
+  o = {};
+  o.value_temperature = 0;
+  EXPECT_NE(o.Check().message().find("value_temperature"), std::string::npos);
+  for (auto f : {CandidateFusion::kBest, CandidateFusion::kMean, CandidateFusion::kValueWeighted})
+    EXPECT_EQ(*ParseCandidateFusion(ToString(f)), f);
+  EXPECT_NE(ParseCandidateFusion("median").message().find("best, mean or weighted"), std::string::npos);
   o = {};
   o.render.near_m = -1;
   EXPECT_NE(o.Check().message().find("render"), std::string::npos);

@@ -25,6 +25,7 @@ struct TrainArgs {
   int pairs_per_keyframe = 50;
   double final_lr_fraction = 1.0;
   double lr = 1e-3;
+  double loss_rot = 100.0, loss_trans = 1.0, loss_value = 0.1;  // the paper's a1, a2, a3
   uint64_t seed = 1;
 };
 
@@ -71,9 +72,17 @@ int RunTrain(const TrainArgs& a) {
   o.resume_from = a.resume;
   o.final_learning_rate_fraction = a.final_lr_fraction;
   o.learning_rate = a.lr;
+  o.loss.rotation = a.loss_rot;
+  o.loss.translation = a.loss_trans;
+  o.loss.value = a.loss_value;
   o.output_dir = a.out + ".train";
-  const std::string description = train_set->description + "; perturbation " + a.range + "; seed " +
-                                  std::to_string(a.seed);
+  std::string description = train_set->description + "; perturbation " + a.range + "; seed " +
+                            std::to_string(a.seed);
+  if (a.loss_rot != 100.0 || a.loss_trans != 1.0 || a.loss_value != 0.1) {
+    char w[96];
+    std::snprintf(w, sizeof w, "; loss weights %g %g %g", a.loss_rot, a.loss_trans, a.loss_value);
+    description += w;
+  }
   o.model.training_data = description;
   if (Status s = o.Check(); !s.ok()) return Fail(s.message());
   if (Status s = po.Check(); !s.ok()) return Fail(s.message());
@@ -129,6 +138,9 @@ CommandRegistrar registrar("train", 40, [](CLI::App& app) {
       ->capture_default_str();
   app.add_option("--base-channels", a->base_channels, "Channels of the first convolution")->capture_default_str();
   app.add_option("--lr", a->lr, "RMSProp learning rate (the paper: 1e-3)")->capture_default_str();
+  app.add_option("--loss-rot", a->loss_rot, "Loss weight a1 on |dr - dr^| (radians; the paper: 100)")->capture_default_str();
+  app.add_option("--loss-trans", a->loss_trans, "Loss weight a2 on |dt - dt^| (metres; the paper: 1)")->capture_default_str();
+  app.add_option("--loss-value", a->loss_value, "Loss weight a3 on |S - V| (the paper: 0.1)")->capture_default_str();
   app.add_option("--final-lr-fraction", a->final_lr_fraction,
                  "Learning rate decays linearly to this fraction of --lr (1: constant, as in the paper)")
       ->capture_default_str();

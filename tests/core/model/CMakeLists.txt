@@ -8,3 +8,9 @@ camloc_add_test(NAME model_trainer_test SRCS trainer_test.cc DEPS camloc::model 
 # The network and loss, through the private LibTorch header.
 camloc_add_test(NAME model_network_test SRCS network_test.cc
   DEPS camloc::model camloc::testing ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+# End to end through the camloc-cli binary: generate, train, localize.
+if(TARGET camloc-cli)
+  camloc_add_test(NAME model_train_cli_test SRCS train_cli_test.cc DEPS camloc::model camloc::testing)
+  target_compile_definitions(model_train_cli_test PRIVATE CAMLOC_CLI_PATH="$<TARGET_FILE:camloc-cli>")
+  add_dependencies(model_train_cli_test camloc-cli)
+endif()

@@ -1,0 +1,99 @@
+// End to end: `camloc-cli generate --preset tiny`, `camloc-cli train` (loss weights, logs,
+// resume checks) and `camloc-cli localize` with the model it wrote (candidate fusion).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "core/model/pose_net.h"
+#include "tests/testing/testing.h"
+
+namespace camloc {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+class TrainCliTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new std::string(testing::MakeTempDir("camloc-train-cli"));
+    const std::string cmd = std::string(CAMLOC_CLI_PATH) + " generate --preset tiny --quiet --out " + *root_ +
+                            "/data >/dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*root_);
+    delete root_;
+  }
+  // Runs camloc-cli with `args`; returns the exit code, stderr in err_.
+  int Run(const std::string& args) {
+    const std::string cmd = std::string(CAMLOC_CLI_PATH) + " " + args + " >" + *root_ + "/out.txt 2>" + *root_ +
+                            "/err.txt";
+    const int rc = std::system(cmd.c_str());
+    err_ = Slurp(*root_ + "/err.txt");
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  }
+  static std::string Slurp(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  static int Lines(const std::string& path) {
+    std::ifstream in(path);
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) n += !line.empty() && line[0] != '#';  // data lines
+    return n;
+  }
+  static std::string Train(const std::string& out, const std::string& extra) {
+    return "train --data " + *root_ + "/data --setting SPDT-mix --out " + out +
+           " --epochs 2 --steps 3 --batch 2 --val-pairs 4 --threads 1 --base-channels 4 --seed 3 " + extra;
+  }
+
+  static std::string* root_;
+  std::string err_;
+};
+std::string* TrainCliTest::root_ = nullptr;
+
+TEST_F(TrainCliTest, TrainsWithLossWeightsAndTheLocalizerUsesTheModel) {
+  const std::string model = *root_ + "/m.pt";
+  ASSERT_EQ(Run(Train(model, "--loss-trans 5")), 0) << err_;
+  auto net = model::PoseNet::Load(model);
+  ASSERT_TRUE(net.ok()) << net.message();
+  EXPECT_THAT(net->config().training_data, HasSubstr("loss weights 100 5 0.1"));
+  EXPECT_EQ(Lines(model + ".train/train_log.csv"), 1 + 6);   // header + one row a step
+  EXPECT_EQ(Lines(model + ".train/validation.csv"), 1 + 2);  // header + one row an epoch
+
+  // Resuming with other loss weights would silently change the objective: refused.
+  EXPECT_NE(Run(Train(*root_ + "/m2.pt", "--resume " + model + ".train/checkpoints/checkpoint.pt")), 0);
+  EXPECT_THAT(err_, HasSubstr("loss"));
+
+  // The localizer runs the model with each candidate fusion.
+  const std::string seq = *root_ + "/data/G0/T1_J0_K0";
+  for (const std::string fusion : {"best", "mean", "weighted"}) {
+    const std::string out = *root_ + "/est-" + fusion + ".tum";
+    ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --method enforcenet --candidates 3 "
+                  "--iterations 2 --threads 1 --quiet --fusion " + fusion + " --out " + out),
+              0)
+        << err_;
+    EXPECT_EQ(Lines(out), 4) << fusion;  // the tiny sequences have 4 frames
+    EXPECT_EQ(Lines(*root_ + "/est-" + fusion + ".errors.csv"), 1 + 4) << fusion;
+  }
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --fusion median --out " + *root_ + "/x.tum"), 0);
+  EXPECT_THAT(err_, HasSubstr("best, mean or weighted"));
+}
+
+TEST_F(TrainCliTest, BadLossWeightsAreRefused) {
+  EXPECT_NE(Run(Train(*root_ + "/bad.pt", "--loss-rot -1")), 0);
+  EXPECT_THAT(err_, HasSubstr("loss"));
+  EXPECT_FALSE(fs::exists(*root_ + "/bad.pt"));
+}
+
+}  // namespace
+}  // namespace camloc

@@ -140,6 +140,7 @@ MainWindow::MainWindow(Session* session, JobRunner* jobs, QWidget* parent)
   localizer_ctl_ = new LocalizerController(session_, jobs_, loc_panel, view_options_, this);
   annotation_ctl_ = new AnnotationController(session_, annotation_panel_, timeline_, this);
   pick_ctl_ = new PickController(session_, view_options_, map_view_, {rgb_, depth_, overlay_}, this);
+  connect(frame_view_, &FrameViewController::DepthRendered, pick_ctl_, &PickController::SetDepth);
   connect(pick_ctl_, &PickController::InfoChanged, status_pick_, &QLabel::setText);
 
   connect(session_, &Session::Log, this, &MainWindow::AppendLog);

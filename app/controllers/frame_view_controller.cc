@@ -50,6 +50,7 @@ void FrameViewController::Refresh() {
 namespace {
 struct FrameImages {
   cv::Mat rgb, depth_view, overlay;
+  cv::Mat depth, intensity;  // what was rendered, for picking
   QString rgb_caption, depth_caption, error;
 };
 }  // namespace
@@ -103,10 +104,15 @@ void FrameViewController::StartRender() {
           out->overlay = ComposeOverlay(*rgb, r->depth, r->intensity, oo);
           out->depth_caption = QStringLiteral("%1, %2 points").arg(QString::fromStdString(values.pose_name))
                                    .arg(r->points_drawn);
+          out->depth = std::move(r->depth);
+          out->intensity = std::move(r->intensity);
         }
       }
     }
-    return [this, out] {
+    const QString pose_name = QString::fromStdString(values.pose_name);
+    const void* map = renderer.get();
+    return [this, out, frame, pose_name, map] {
+      if (!out->depth.empty()) Q_EMIT DepthRendered(frame, pose_name, map, out->depth, out->intensity);
       rgb_->SetImage(out->rgb);
       rgb_->SetCaption(out->rgb_caption);
       if (out->depth_view.empty()) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <QObject>
+#include <opencv2/core.hpp>
 
 #include "widgets/view_options.h"
 
@@ -33,6 +34,10 @@ class FrameViewController : public QObject {
 
  Q_SIGNALS:
   void Rendered();
+  // The depth and intensity behind the panes, after each successful render: for frame
+  // `frame` seen from pose `pose_name` of the map drawn by `renderer` (identity only).
+  void DepthRendered(int frame, const QString& pose_name, const void* renderer, const cv::Mat& depth,
+                     const cv::Mat& intensity);
 
  private:
   void UpdatePoseNames();

@@ -1,7 +1,6 @@
 #include "app/controllers/pick_controller.h"
 
 #include "app/session.h"
-#include "core/render/depth_renderer.h"
 #include "widgets/image_pane.h"
 #include "widgets/map_view.h"
 #include "widgets/view_options.h"
@@ -42,30 +41,31 @@ void PickController::PickMapPoint(int64_t index) {
   UpdateViews();
 }
 
-bool PickController::EnsureDepth() {
-  auto seq = session_->sequence();
+bool PickController::DepthReady() const {
   auto renderer = session_->renderer();
-  const auto pose = ViewedPose();
-  if (!seq || !renderer || !pose) return false;
   const std::string name = options_ ? options_->values().pose_name : std::string();
-  if (cached_frame_ == session_->frame() && cached_pose_ == name && cached_map_ == renderer.get() && !depth_.empty())
-    return true;
-  render::RenderOptions ro;
-  ro.intensity = true;
-  ro.occlusion_filter = options_ ? options_->values().occlusion : false;
-  auto r = renderer->Render(seq->calib.camera, pose->Inverse(), ro);
-  if (!r.ok()) return false;
-  depth_ = r->depth;
-  intensity_ = r->intensity;
-  cached_frame_ = session_->frame();
-  cached_pose_ = name;
-  cached_map_ = renderer.get();
-  return true;
+  return session_->sequence() && renderer && ViewedPose() && !depth_.empty() && cached_frame_ == session_->frame() &&
+         cached_pose_ == name && cached_map_ == renderer.get();
+}
+
+void PickController::SetDepth(int frame, const QString& pose_name, const void* renderer, const cv::Mat& depth,
+                              const cv::Mat& intensity) {
+  depth_ = depth;
+  intensity_ = intensity;
+  cached_frame_ = frame;
+  cached_pose_ = pose_name.toStdString();
+  cached_map_ = renderer;
+  if (pending_hover_ && DepthReady()) {
+    const auto [x, y] = *pending_hover_;
+    HoverPixel(x, y);
+  }
 }
 
 void PickController::HoverPixel(int x, int y) {
   std::optional<PickedPoint> hit;
-  if (x >= 0 && y >= 0 && EnsureDepth()) {
+  pending_hover_.reset();
+  if (x >= 0 && y >= 0 && !DepthReady()) pending_hover_ = std::make_pair(x, y);
+  if (x >= 0 && y >= 0 && DepthReady()) {
     auto seq = session_->sequence();
     hit = PickPixel(depth_, intensity_, seq->calib.camera, *ViewedPose(), x, y);
   }
@@ -78,6 +78,7 @@ void PickController::HoverPixel(int x, int y) {
 void PickController::ClearPicks() {
   measurement_.Clear();
   hovered_.reset();
+  pending_hover_.reset();
   depth_.release();
   cached_frame_ = -1;
   UpdateViews();

@@ -33,6 +33,11 @@ class PickController : public QObject {
   // What hovering pixel (x, y) of an image pane does ((-1, -1): left the image).
   void HoverPixel(int x, int y);
   void ClearPicks();
+  // The rendering hover looks pixels up in (the frame view's: FrameViewController::
+  // DepthRendered). Until it matches the viewed frame and pose, hovering finds nothing; a
+  // hover that came too early is answered when it arrives.
+  void SetDepth(int frame, const QString& pose_name, const void* renderer, const cv::Mat& depth,
+                const cv::Mat& intensity);
   const Measurement& measurement() const { return measurement_; }
   const std::optional<PickedPoint>& hovered() const { return hovered_; }
   QString info() const { return info_; }
@@ -43,7 +48,7 @@ class PickController : public QObject {
   void InfoChanged(const QString& text);
 
  private:
-  bool EnsureDepth();  // the depth (and intensity) rendering for the viewed frame and pose
+  bool DepthReady() const;  // the cached rendering is of the viewed frame, pose and map
   void UpdateViews();
 
   Session* session_;
@@ -58,6 +63,7 @@ class PickController : public QObject {
   int cached_frame_ = -1;
   std::string cached_pose_;
   const void* cached_map_ = nullptr;
+  std::optional<std::pair<int, int>> pending_hover_;
 };
 
 }  // namespace camloc::app

@@ -191,6 +191,19 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   EXPECT_TRUE(window.map_view()->Has("pick/hover"));
   pick->HoverPixel(-1, -1);
   EXPECT_FALSE(window.map_view()->Has("pick/hover"));
+  // Hover looks up the frame view's own rendering (made off the GUI thread): on a new frame
+  // a hover finds nothing until that rendering arrives, and is answered then.
+  {
+    const int before = window.frame_view()->renders_done();
+    session.SetFrame(session.frame() == 0 ? 1 : 0);
+    pick->HoverPixel(80, 60);
+    EXPECT_FALSE(pick->hovered().has_value());
+    ASSERT_TRUE(jobs.WaitForIdle(30000));
+    EXPECT_GT(window.frame_view()->renders_done(), before);
+    ASSERT_TRUE(pick->hovered().has_value());
+    EXPECT_NEAR(pick->hovered()->world.x(), 20.0, 0.3);
+    pick->HoverPixel(-1, -1);
+  }
   pick->ClearPicks();
   EXPECT_TRUE(window.rgb_pane()->markers().empty());
 

@@ -328,7 +328,8 @@ Status ReadPcdAscii(const std::string& path, std::istream& in, const PcdHeader& 
 Status ReadPcdCompressed(const std::string& path, std::istream& in, const PcdHeader& h,
                          size_t file_size, const Converter& conv, PointCloud* cloud,
                          size_t* dropped, Progress* progress) {
-  const size_t have = file_size - h.data_offset;
+  // A header whose DATA line ends the file without a newline puts data_offset past the end.
+  const size_t have = file_size > h.data_offset ? file_size - h.data_offset : 0;
   if (have < 8)
     return Status::Error(path + ": truncated: expected the 8-byte size prefix of binary_compressed "
                          "data at byte offset " + std::to_string(h.data_offset));
@@ -345,6 +346,13 @@ Status ReadPcdCompressed(const std::string& path, std::istream& in, const PcdHea
     return Status::Error(path + ": truncated: " + std::to_string(comp) +
                          " bytes of compressed data announced at byte offset " +
                          std::to_string(h.data_offset) + ", found " + std::to_string(have - 8));
+  // LZF expands at most about 90x (a 3-byte back reference copies up to 264 bytes), so a
+  // larger claim is corrupt; checked before the uncompressed buffer is allocated.
+  constexpr size_t kMaxLzfRatio = 100;
+  if (uncomp > comp * kMaxLzfRatio + 1024)
+    return Status::Error(path + ": corrupt binary_compressed data at byte offset " + std::to_string(h.data_offset) +
+                         ": " + std::to_string(comp) + " compressed bytes cannot hold " + std::to_string(uncomp) +
+                         " (LZF expands at most ~90x)");
   if (h.points == 0) return Status::Ok();
   std::vector<uint8_t> packed(comp);
   in.read(reinterpret_cast<char*>(packed.data()), static_cast<std::streamsize>(comp));
@@ -519,7 +527,8 @@ Result<PointCloud> ReadPly(const std::string& path, PointCloudFileInfo* info, Pr
   }
   if (header->format != "ascii" && header->only_vertices) {
     std::error_code ec;
-    const size_t have = fs::file_size(path, ec) - header->data_offset;
+    const uintmax_t size = fs::file_size(path, ec);
+    const size_t have = !ec && size > header->data_offset ? static_cast<size_t>(size - header->data_offset) : 0;
     const size_t need = header->vertices * header->vertex_stride;
     if (have < need)
       return Result<PointCloud>::Error(

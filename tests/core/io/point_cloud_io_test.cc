@@ -349,6 +349,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadPcd{"wrong_uncompressed.pcd",
                kHeader4 + "DATA binary_compressed\n" + std::string("\x05\0\0\0\x10\0\0\0abcde", 13),
                "uncompressed size 16, expected 32"},
+        // Found by fuzzing: without a newline after DATA the data would start past the end.
+        BadPcd{"compressed_at_eof.pcd", kHeader4 + "DATA binary_compressed",
+               "expected the 8-byte size prefix of binary_compressed data"},
+        // 5 compressed bytes cannot become 1 MiB: refused before allocating it.
+        BadPcd{"compressed_overclaim.pcd",
+               "VERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+               "WIDTH 65536\nHEIGHT 1\nPOINTS 65536\nDATA binary_compressed\n" +
+                   std::string("\x05\0\0\0\0\0\x10\0abcde", 13),
+               "5 compressed bytes cannot hold 1048576"},
         BadPcd{"ply_no_vertex.ply", "ply\nformat ascii 1.0\nend_header\n", "no 'element vertex'"},
         BadPcd{"ply_truncated.ply",
                "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\n"

@@ -23,6 +23,19 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   method_->addItems({"enforcenet", "poseregression", "nmi"});
   method_->setToolTip(tr("enforcenet / poseregression need a model (File > Open model); nmi needs none"));
   form->addRow(tr("Method"), method_);
+  auto* cand = new QHBoxLayout();
+  candidates_ = new QSpinBox(this);
+  candidates_->setRange(1, 64);
+  candidates_->setValue(4);
+  candidates_->setSuffix(tr(" poses"));
+  candidates_->setToolTip(tr("Learned methods: poses the network sees per iteration, the estimate included"));
+  fusion_ = new QComboBox(this);
+  fusion_->addItems({"best", "mean", "weighted"});
+  fusion_->setToolTip(tr("best: the highest-valued candidate's correction (EnforceNet); mean: the mean of all "
+                         "corrections; weighted: their mean weighted by the values"));
+  cand->addWidget(candidates_);
+  cand->addWidget(fusion_);
+  form->addRow(tr("Candidates"), cand);
   init_ = new QComboBox(this);
   init_->addItems({tr("ground truth + noise"), tr("previous estimate"), tr("by hand")});
   form->addRow(tr("Initial guess"), init_);
@@ -105,6 +118,8 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
 LocalizerPanelValues LocalizerPanel::values() const {
   LocalizerPanelValues v;
   v.method = method_->currentText();
+  v.candidates = candidates_->value();
+  v.fusion = fusion_->currentText();
   v.init_mode = init_->currentIndex();
   v.trans_noise_m = trans_noise_->value();
   v.rot_noise_deg = rot_noise_->value();
@@ -116,6 +131,12 @@ LocalizerPanelValues LocalizerPanel::values() const {
 void LocalizerPanel::SetMethod(const QString& method) {
   const int i = method_->findText(method);
   if (i >= 0) method_->setCurrentIndex(i);
+}
+
+void LocalizerPanel::SetCandidates(int k, const QString& fusion) {
+  candidates_->setValue(k);
+  const int i = fusion_->findText(fusion);
+  if (i >= 0) fusion_->setCurrentIndex(i);
 }
 
 void LocalizerPanel::SetManualPose(const std::array<double, 6>& p) {

@@ -17,6 +17,8 @@ namespace camloc::widgets {
 
 struct LocalizerPanelValues {
   QString method;           // "enforcenet", "poseregression", "nmi"
+  int candidates = 4;       // learned: poses scored per iteration
+  QString fusion = "best";  // learned: "best" (by value), "mean" or "weighted"
   int init_mode = 0;        // 0 ground truth + noise, 1 previous estimate, 2 by hand
   double trans_noise_m = 0.5;
   double rot_noise_deg = 5.0;
@@ -39,6 +41,7 @@ class LocalizerPanel : public QWidget {
   explicit LocalizerPanel(QWidget* parent = nullptr);
   LocalizerPanelValues values() const;
   void SetMethod(const QString& method);
+  void SetCandidates(int k, const QString& fusion);
   void SetManualPose(const std::array<double, 6>& xyz_rpy_deg);
   void SetIterations(const std::vector<IterationRow>& rows);
   void SelectIteration(int row);
@@ -58,6 +61,8 @@ class LocalizerPanel : public QWidget {
  private:
   QComboBox* method_;
   QComboBox* init_;
+  QSpinBox* candidates_;
+  QComboBox* fusion_;
   QDoubleSpinBox* trans_noise_;
   QDoubleSpinBox* rot_noise_;
   QSpinBox* seed_;

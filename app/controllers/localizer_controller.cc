@@ -96,7 +96,12 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     return R::Error("the open model is a " + model::ArchitectureName(net_->config().arch) + " model, not " +
                     method.toStdString());
   localize::LearnedLocalizerOptions o;
-  o.seed = static_cast<uint64_t>(panel_->values().seed);
+  const auto values = panel_->values();
+  o.seed = static_cast<uint64_t>(values.seed);
+  o.num_candidates = values.candidates;
+  auto fusion = localize::ParseCandidateFusion(values.fusion.toStdString());
+  if (!fusion.ok()) return fusion.status();
+  o.fusion = *fusion;
   if (single_iteration >= 0) {
     o.spread_trans_m *= std::pow(o.spread_shrink, single_iteration);
     o.spread_rot_deg *= std::pow(o.spread_shrink, single_iteration);

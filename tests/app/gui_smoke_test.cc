@@ -146,6 +146,10 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   EXPECT_TRUE(window.map_view()->Has("frustum/iteration 1"));
   EXPECT_TRUE(window.map_view()->Has("frustum/initial guess"));
   EXPECT_GT(window.frame_view()->renders_done(), before_step);
+  // The candidate settings of the learned methods read back as set.
+  window.localizer_panel()->SetCandidates(8, "mean");
+  EXPECT_EQ(window.localizer_panel()->values().candidates, 8);
+  EXPECT_EQ(window.localizer_panel()->values().fusion, "mean");
   // Without a model the learned method says what is missing and nothing breaks.
   window.localizer_panel()->SetMethod("enforcenet");
   window.localizer_controller()->Step();
@@ -153,6 +157,23 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   ASSERT_FALSE(errors.empty());
   EXPECT_NE(errors.back().indexOf("needs a model"), -1) << errors.back().toStdString();
   errors.clear();
+  // With the bundled model, a step with 3 candidates and mean fusion moves to the mean of
+  // the three corrected poses.
+  session.SetModelPath(QString(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet.pt");
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_TRUE(window.localizer_controller()->model_loaded());
+  window.localizer_controller()->Reset();
+  window.localizer_controller()->Step();
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  ASSERT_EQ(window.localizer_controller()->iterations().size(), 1u);
+  {
+    const auto& it = window.localizer_controller()->iterations()[0];
+    ASSERT_EQ(it.candidates.size(), 8u);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& c : it.candidates) mean += c.corrected.translation() / 8.0;
+    EXPECT_LT((it.pose_after.translation() - mean).norm(), 1e-9);
+  }
 
   // Picking: the map point picked in 3-D is marked in the image panes where it projects.
   PickController* pick = window.pick_controller();

@@ -19,7 +19,7 @@ CancelFlag g_cancel;
 void OnSigint(int) { g_cancel.Cancel(); }
 
 struct TrainArgs {
-  std::string data, setting = "SPDT-mix", out, arch = "enforcenet", resume, range = "paper", eval_part = "val";
+  std::string data, setting = "SPDT-mix", out, arch = "enforcenet", resume, init_from, range = "paper", eval_part = "val";
   int epochs = 20, threads = 0, workers = 1, batch = 16, stage2 = -1, base_channels = 16;
   int64_t steps = 500, val_pairs = 256, checkpoint_every = 500;
   int pairs_per_keyframe = 50;
@@ -70,6 +70,7 @@ int RunTrain(const TrainArgs& a) {
   o.val_pairs = a.val_pairs;
   o.checkpoint_every_steps = a.checkpoint_every;
   o.resume_from = a.resume;
+  o.init_from = a.init_from;
   o.final_learning_rate_fraction = a.final_lr_fraction;
   o.learning_rate = a.lr;
   o.loss.rotation = a.loss_rot;
@@ -78,6 +79,7 @@ int RunTrain(const TrainArgs& a) {
   o.output_dir = a.out + ".train";
   std::string description = train_set->description + "; perturbation " + a.range + "; seed " +
                             std::to_string(a.seed);
+  if (!a.init_from.empty()) description += "; fine-tuned from " + fs::path(a.init_from).filename().string();
   if (a.loss_rot != 100.0 || a.loss_trans != 1.0 || a.loss_value != 0.1) {
     char w[96];
     std::snprintf(w, sizeof w, "; loss weights %g %g %g", a.loss_rot, a.loss_trans, a.loss_value);
@@ -145,6 +147,8 @@ CommandRegistrar registrar("train", 40, [](CLI::App& app) {
                  "Learning rate decays linearly to this fraction of --lr (1: constant, as in the paper)")
       ->capture_default_str();
   app.add_option("--resume", a->resume, "Checkpoint to continue from");
+  app.add_option("--init-from", a->init_from,
+                 "Model file to start from (fine-tuning: its weights, a fresh optimizer and step count)");
   app.add_option("--threads", a->threads, "LibTorch threads (0: all cores)")->capture_default_str();
   app.add_option("--workers", a->workers, "Pair rendering threads")->capture_default_str();
   app.add_option("--pairs-per-keyframe", a->pairs_per_keyframe, "Pairs per keyframe in an epoch of the sampler")

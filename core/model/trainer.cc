@@ -41,6 +41,8 @@ Status TrainOptions::Check() const {
   if (output_dir.empty()) return bad("output_dir", "must be set");
   if (checkpoint_every_steps < 0) return bad("checkpoint_every_steps", "must be >= 0");
   if (val_pairs < 0) return bad("val_pairs", "must be >= 0");
+  if (!init_from.empty() && !resume_from.empty())
+    return bad("init_from", "cannot be combined with resume_from (a checkpoint has its own weights)");
   return Status::Ok();
 }
 
@@ -308,6 +310,15 @@ Result<TrainSummary> Train(const TrainOptions& options, PairSource& train, PairS
       summary.warnings.push_back("training source cannot seek: resumed with other pairs than an "
                                  "uninterrupted run would see (" + seek.message() + ")");
     }
+  } else if (!options.init_from.empty()) {
+    ModelConfig stored;
+    auto loaded = internal::LoadModel(options.init_from, &stored);
+    if (!loaded) return loaded.status();
+    std::string diff;
+    if (!SameNetwork(stored, options.model, &diff))
+      return Status::Error(options.init_from + ": its network differs from the one to train (" + diff + ")");
+    net = *loaded;
+    optimizer = MakeOptimizer(net, options);
   } else {
     net = internal::MakeNetwork(config);
     optimizer = MakeOptimizer(net, options);

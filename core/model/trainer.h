@@ -51,6 +51,10 @@ struct TrainOptions {
   // steps per epoch, learning rate, loss weights and stage switch must match these options
   // (epochs may grow).
   std::string resume_from;
+  // A model file whose weights the network starts from instead of fresh ones (fine-tuning,
+  // e.g. with other loss weights); the optimizer and the step count start afresh. Its
+  // network config must match `model`. Not together with resume_from.
+  std::string init_from;
   int64_t val_pairs = 256;  // validation pairs per epoch (at most the source's Size())
 
   Status Check() const;

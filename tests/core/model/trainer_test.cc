@@ -239,6 +239,54 @@ TEST_F(TrainerTest, ResumeWithOtherOptionsIsRejected) {
   EXPECT_THAT(r.message(), HasSubstr("expected a camloc-checkpoint"));
 }
 
+// Fine-tuning starts from the given model's weights: one step at a negligible rate leaves
+// its predictions nearly as they were, while a fresh network predicts something else.
+TEST_F(TrainerTest, InitFromStartsAtTheGivenModelsWeights) {
+  const auto pairs = MakeSyntheticPairs(4, 9, {40, 30});
+  InMemoryPairSource src(pairs);
+  TrainOptions a = Options("base");
+  a.model.seed = 11;
+  ASSERT_TRUE(Train(a, src, nullptr, nullptr).ok());
+  auto base = PoseNet::Load(a.ModelPath());
+  ASSERT_TRUE(base.ok()) << base.message();
+
+  TrainOptions tune = Options("tuned");
+  tune.model.seed = 12;  // other fresh weights, so "fresh" and "tuned" cannot agree by chance
+  tune.epochs = 1;
+  tune.steps_per_epoch = 1;
+  tune.stage2_start_epoch = 1;
+  tune.learning_rate = 1e-12;
+  TrainOptions fresh = tune;
+  fresh.output_dir = dir_ + "/fresh";
+  tune.init_from = a.ModelPath();
+  tune.loss.translation = 10;  // fine-tuning may change the loss weights
+  ASSERT_TRUE(Train(tune, src, nullptr, nullptr).ok());
+  ASSERT_TRUE(Train(fresh, src, nullptr, nullptr).ok());
+  auto tuned = PoseNet::Load(tune.ModelPath());
+  auto other = PoseNet::Load(fresh.ModelPath());
+  ASSERT_TRUE(tuned.ok() && other.ok());
+  double d_tuned = 0, d_fresh = 0;
+  for (const auto& p : pairs) {
+    const Prediction b = base->Predict(p.rgb, p.depth);
+    d_tuned += (tuned->Predict(p.rgb, p.depth).delta_t_m - b.delta_t_m).norm();
+    d_fresh += (other->Predict(p.rgb, p.depth).delta_t_m - b.delta_t_m).norm();
+  }
+  EXPECT_LT(d_tuned, 0.2 * d_fresh) << "tuned " << d_tuned << " vs fresh " << d_fresh;
+  EXPECT_EQ(tuned->config().trained_steps, 1);  // the step count starts afresh
+
+  // The network must match; a checkpoint to resume from is another thing.
+  TrainOptions wide = tune;
+  wide.output_dir = dir_ + "/wide";
+  wide.model.base_channels = 8;
+  auto r = Train(wide, src, nullptr, nullptr);
+  ASSERT_FALSE(r.ok());
+  EXPECT_THAT(r.message(), HasSubstr(a.ModelPath()));
+  EXPECT_THAT(r.message(), HasSubstr("base_channels"));
+  TrainOptions both = tune;
+  both.resume_from = a.CheckpointPath();
+  EXPECT_THAT(both.Check().message(), HasSubstr("init_from"));
+}
+
 TEST_F(TrainerTest, CheckpointIsNotAModelUntilExported) {
   InMemoryPairSource src(MakeSyntheticPairs(4, 3, {40, 30}));
   TrainOptions o = Options("export");

@@ -15,6 +15,13 @@ std::string TestDataPath(const std::string& relative);
 // A fresh empty directory under the system temp dir, removed by the caller if wished.
 std::string MakeTempDir(const std::string& prefix);
 
+// Runs `command` through the shell and returns its exit code (-1 when it did not exit
+// normally); `output` (optional) gets what it printed on stdout, which includes stderr when
+// the command redirects it ("2>&1"). For the tests that run camloc's binaries.
+int RunCommand(const std::string& command, std::string* output = nullptr);
+// The whole file as text; "" when it cannot be read.
+std::string ReadTextFile(const std::string& path);
+
 // A random pose: rotation uniform on SO(3), translation uniform in [-t_range, t_range]^3.
 Pose RandomPose(std::mt19937_64& rng, double t_range = 10.0);
 

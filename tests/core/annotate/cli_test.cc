@@ -1,10 +1,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sys/wait.h>
 
 #include "core/annotate/annotation_store.h"
 #include "core/annotate/atomic_file.h"
@@ -17,15 +15,7 @@ using ::testing::HasSubstr;
 
 // Runs camloc-cli with `args`; returns the exit code and fills `out` with stdout+stderr.
 int RunCli(const std::string& args, std::string* out) {
-  const std::string cmd = std::string(CAMLOC_CLI_PATH) + " " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return -1;
-  char buf[4096];
-  size_t n;
-  out->clear();
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out->append(buf, n);
-  const int status = ::pclose(p);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return testing::RunCommand(std::string(CAMLOC_CLI_PATH) + " " + args + " 2>&1", out);
 }
 
 TEST(AnnotationsCli, ListAndExport) {

@@ -2,9 +2,7 @@
 // refinement ends closer to the given calibration than it started (frame 000002).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -20,15 +18,7 @@ using ::testing::HasSubstr;
 using testing::RealDataPath;
 
 int RunCli(const std::string& args, std::string* out) {
-  const std::string cmd = std::string(CAMLOC_CLI_PATH) + " " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return -1;
-  char buf[4096];
-  size_t n;
-  out->clear();
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out->append(buf, n);
-  const int status = ::pclose(p);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return testing::RunCommand(std::string(CAMLOC_CLI_PATH) + " " + args + " 2>&1", out);
 }
 
 class CalibrateCli : public ::testing::Test {

@@ -2,12 +2,8 @@
 // the JSON / CSV it writes against answers known from the construction of the files.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
-#include <sys/wait.h>
 
 #include "core/io/trajectory_io.h"
 #include "tests/testing/testing.h"
@@ -35,18 +31,12 @@ class EvalCliTest : public ::testing::Test {
   int Run(const std::string& args) {
     const std::string cmd = std::string(CAMLOC_CLI_PATH) + " eval " + args + " >" + dir_ + "/out.txt 2>" + dir_ +
                             "/err.txt";
-    const int rc = std::system(cmd.c_str());
-    out_ = Slurp(dir_ + "/out.txt");
-    err_ = Slurp(dir_ + "/err.txt");
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    const int rc = testing::RunCommand(cmd);
+    out_ = testing::ReadTextFile(dir_ + "/out.txt");
+    err_ = testing::ReadTextFile(dir_ + "/err.txt");
+    return rc;
   }
-  static std::string Slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-  nlohmann::json Json(const std::string& path) { return nlohmann::json::parse(Slurp(path)); }
+  nlohmann::json Json(const std::string& path) { return nlohmann::json::parse(testing::ReadTextFile(path)); }
 
   std::string dir_, out_, err_;
   Trajectory gt_;
@@ -138,7 +128,7 @@ TEST_F(EvalCliTest, PaperTablesFromAResultsDirectory) {
   Write(dir_ + "/res/SPDT/mix/enforcenet/G1/T1_J1_K1.tum", est, io::TrajectoryFormat::kTum);
   ASSERT_EQ(Run("--dataset " + dir_ + "/ds --results " + dir_ + "/res --cm"), 0) << err_;
   EXPECT_NE(out_.find("| SPDT | mix | enforcenet | 30 | 10.000 | 0.000 | 10.000 |"), std::string::npos) << out_;
-  const std::string csv = Slurp(dir_ + "/res/tables/paper_table.csv");
+  const std::string csv = testing::ReadTextFile(dir_ + "/res/tables/paper_table.csv");
   EXPECT_EQ(csv.substr(0, csv.find(',')), "Source");
   EXPECT_NE(csv.find("\nSPDT,mix,enforcenet,30,10,0,10,"), std::string::npos) << csv;
   EXPECT_EQ(Run("--dataset " + dir_ + "/nowhere --results " + dir_ + "/res"), 1);

@@ -1,9 +1,7 @@
 // Runs the built `camloc-cli info` on every file of the real data and on broken files.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -26,13 +24,7 @@ struct CliRun {
 CliRun Cli(const std::string& args, bool merge_stderr = false) {
   const std::string cmd = std::string(CAMLOC_CLI_PATH) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
   CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.rc = testing::RunCommand(cmd, &r.out);
   return r;
 }
 

@@ -3,11 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-#include <sys/wait.h>
 
 #include "core/model/pose_net.h"
 #include "tests/testing/testing.h"
@@ -24,7 +21,7 @@ class TrainCliTest : public ::testing::Test {
     root_ = new std::string(testing::MakeTempDir("camloc-train-cli"));
     const std::string cmd = std::string(CAMLOC_CLI_PATH) + " generate --preset tiny --quiet --out " + *root_ +
                             "/data >/dev/null 2>&1";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    ASSERT_EQ(testing::RunCommand(cmd), 0) << cmd;
   }
   static void TearDownTestSuite() {
     fs::remove_all(*root_);
@@ -34,15 +31,9 @@ class TrainCliTest : public ::testing::Test {
   int Run(const std::string& args) {
     const std::string cmd = std::string(CAMLOC_CLI_PATH) + " " + args + " >" + *root_ + "/out.txt 2>" + *root_ +
                             "/err.txt";
-    const int rc = std::system(cmd.c_str());
-    err_ = Slurp(*root_ + "/err.txt");
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  }
-  static std::string Slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
+    const int rc = testing::RunCommand(cmd);
+    err_ = testing::ReadTextFile(*root_ + "/err.txt");
+    return rc;
   }
   static int Lines(const std::string& path) {
     std::ifstream in(path);

@@ -1,7 +1,6 @@
 // camloc-cli render on a real KITTI frame: the PNG holds the renderer's depth in mm.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 
 #include "core/io/calibration_io.h"
@@ -14,9 +13,7 @@ namespace camloc::render {
 namespace {
 
 int RunCli(const std::string& args) {
-  const std::string cmd = std::string(CAMLOC_CLI_PATH) + " render " + args + " --quiet";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return testing::RunCommand(std::string(CAMLOC_CLI_PATH) + " render " + args + " --quiet");
 }
 
 TEST(RenderCli, KittiFrameMatchesTheLibrary) {

@@ -234,9 +234,11 @@ class Parser {
         std::string tag = value->tag;
         if (!ParseBlockSeq(indent, depth + 1, value)) return false;
         value->tag = tag;
-        return true;
+      } else if (!ParseNested(indent, depth, no, value)) {
+        return false;
       }
-      return ParseNested(indent, depth, no, value);
+      value->line = no;  // a value below its key is reported at the key's line
+      return true;
     }
     return ParseInlineValue(depth, &col, value);
   }

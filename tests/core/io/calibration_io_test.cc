@@ -140,7 +140,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadYaml{"closes_nothing", "%YAML:1.0\nimage_width: 640]\n", ":2: ']' closes nothing"},
         BadYaml{"no_space_after_colon", "%YAML:1.0\n  s:7\n", ":2: expected 'key: value'"},
         BadYaml{"empty", "", "empty file"},
-        BadYaml{"lidar_3x3", kBadLidar.c_str(), "key 'camera_from_lidar': is 3x3, expected a 4x4"},
+        BadYaml{"lidar_3x3", kBadLidar.c_str(), ":9: key 'camera_from_lidar': is 3x3, expected a 4x4"},
         BadYaml{"not_rigid", kNotRigid.c_str(), "key 'camera_from_lidar': the 3x3 block is not a rotation"},
         BadYaml{"three_coefficients", kBadDist.c_str(),
                 "key 'distortion_coefficients': 3 values, expected 5"},

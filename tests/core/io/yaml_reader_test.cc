@@ -59,6 +59,8 @@ TEST(YamlReader, BlockMapsSequencesAndScalars) {
   EXPECT_EQ(Num(root.Find("quoted key")), 0.5);
   const YamlNode* nested = root.Find("nested");
   ASSERT_TRUE(nested && nested->IsMap());
+  EXPECT_EQ(nested->line, 10) << "a block value has its key's line";
+  EXPECT_EQ(nested->Find("rows")->line, 11);
   EXPECT_EQ(Num(nested->Find("rows")), 3.0);
   EXPECT_EQ(Num(nested->Find("inner")->Find("deep")), 0.0);
   const YamlNode* seq = root.Find("seq");

@@ -63,9 +63,11 @@ void PickController::SetDepth(int frame, const QString& pose_name, const void* r
 
 void PickController::HoverPixel(int x, int y) {
   std::optional<PickedPoint> hit;
+  const bool inside = x >= 0 && y >= 0;
+  const bool ready = inside && DepthReady();
   pending_hover_.reset();
-  if (x >= 0 && y >= 0 && !DepthReady()) pending_hover_ = std::make_pair(x, y);
-  if (x >= 0 && y >= 0 && DepthReady()) {
+  if (inside && !ready) pending_hover_ = std::make_pair(x, y);  // answered by SetDepth
+  if (ready) {
     auto seq = session_->sequence();
     hit = PickPixel(depth_, intensity_, seq->calib.camera, *ViewedPose(), x, y);
   }

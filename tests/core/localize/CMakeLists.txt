@@ -12,5 +12,5 @@ endif()
 # The bundled model (resources/models/) on a generated garage it never saw.
 if(TARGET camloc_model AND TARGET camloc_dataset)
   camloc_add_test(NAME localize_bundled_model_test SRCS bundled_model_test.cc
-    DEPS camloc::localize camloc::model camloc::dataset camloc::io camloc::testing)
+    DEPS camloc::localize camloc::model camloc::dataset camloc::eval camloc::testing)
 endif()

@@ -4,19 +4,14 @@
 // 16 frames, initial guesses within +-0.5 m / +-5 deg per axis.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <vector>
 
+#include "core/dataset/dataset.h"
 #include "core/dataset/generate.h"
-#include "core/dataset/layout.h"
+#include "core/eval/statistics.h"
 #include "core/geometry/perturb.h"
-#include "core/io/calibration_io.h"
-#include "core/io/image_io.h"
-#include "core/io/point_cloud_io.h"
-#include "core/io/trajectory_io.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/pose_predictor.h"
 #include "core/model/pose_net.h"
@@ -26,12 +21,6 @@ namespace camloc::localize {
 namespace {
 
 namespace fs = std::filesystem;
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   const std::string model_path = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet.pt";
@@ -58,30 +47,26 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   auto report = dataset::GenerateDataset(g);
   ASSERT_TRUE(report.ok()) << report.message();
 
-  const fs::path seq = fs::path(root) / "G0" / "T0_J0_K0";
-  auto map = io::ReadPointCloud((fs::path(root) / "G0" / "map.pcd").string());
+  auto data = dataset::Dataset::Open(root);
+  ASSERT_TRUE(data.ok()) << data.message();
+  auto seq = data->OpenSequence("G0/T0_J0_K0");
+  ASSERT_TRUE(seq.ok()) << seq.message();
+  auto map = data->LoadMap(0);
   ASSERT_TRUE(map.ok()) << map.message();
-  auto calib = io::ReadCalibration((seq / "calib.yaml").string());
-  ASSERT_TRUE(calib.ok()) << calib.message();
-  auto gt = io::ReadTrajectory((seq / "poses.tum").string(), io::TrajectoryFormat::kTum);
-  ASSERT_TRUE(gt.ok()) << gt.message();
-  std::vector<std::string> images;
-  for (const auto& e : fs::directory_iterator(seq / "images")) images.push_back(e.path().string());
-  std::sort(images.begin(), images.end());
-  ASSERT_EQ(images.size(), gt->size());
 
   auto renderer = std::make_shared<const render::DepthRenderer>(std::move(*map));
   auto predictor = std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
   const LearnedLocalizer localizer(renderer, predictor, LearnedLocalizerOptions());
 
+  const Trajectory& gt = seq->world_from_camera();
   std::vector<double> t0, r0, t1, r1;
-  for (size_t i = 0; i < images.size(); ++i) {
-    auto image = io::ReadColorImage(images[i]);
+  for (int i = 0; i < seq->size(); ++i) {
+    auto image = seq->LoadImage(i);
     ASSERT_TRUE(image.ok()) << image.message();
-    const Pose truth = gt->poses[i];
-    PoseSampler sampler(FrameSeed(5, static_cast<int64_t>(i)));
+    const Pose truth = gt.poses[i];
+    PoseSampler sampler(FrameSeed(5, i));
     const Pose initial = sampler.Perturb(truth, PerturbationRange::Paper());
-    Frame frame{*image, calib->camera, static_cast<int64_t>(i), gt->stamps[i]};
+    Frame frame{*image, seq->calibration().camera, i, gt.stamps[i]};
     auto r = localizer.Localize(frame, initial);
     ASSERT_TRUE(r.ok()) << r.message();
     ASSERT_TRUE(r->world_from_camera.IsFinite());
@@ -93,9 +78,10 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
     t1.push_back(t);
     r1.push_back(rot);
   }
+  using eval::Median;
   const double mt0 = Median(t0), mr0 = Median(r0), mt1 = Median(t1), mr1 = Median(r1);
   std::printf("bundled model, unseen demo-size garage, %zu frames: median E_trans %.3f m -> %.3f m, E_rot %.2f -> %.2f deg\n",
-              images.size(), mt0, mt1, mr0, mr1);
+              t0.size(), mt0, mt1, mr0, mr1);
   RecordProperty("median_trans_before_m", std::to_string(mt0));
   RecordProperty("median_trans_after_m", std::to_string(mt1));
   RecordProperty("median_rot_before_deg", std::to_string(mr0));

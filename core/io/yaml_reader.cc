@@ -185,7 +185,7 @@ class Parser {
       }
       out->items.push_back(std::move(item));
     }
-    return CheckEnd(indent);
+    return CheckNotDeeper(indent, "");
   }
 
   bool ParseBlockMap(int indent, int depth, YamlNode* out) {
@@ -210,7 +210,7 @@ class Parser {
       if (!ParseValueAfter(indent, depth, col, &value)) return false;
       out->fields.emplace_back(std::move(key), std::move(value));
     }
-    return CheckEnd(indent);
+    return CheckNotDeeper(indent, "");
   }
 
   // After a map's "key:" or a tag: the rest of the line from `col`, or the block below.
@@ -272,7 +272,7 @@ class Parser {
       if (ci < lines_[li].text.size())
         return Error(lines_[li].number, "unexpected text after the list: " + Quote(lines_[li].text.substr(ci)));
       i_ = li + 1;
-      return CheckNoDeeper(start_indent);
+      return CheckNotDeeper(start_indent, " (a value continued on a new line?)");
     }
     if (c == '&' || c == '*') return Error(no, "anchors and aliases (& *) are not supported");
     if (c == '|' || c == '>') return Error(no, "block scalars (| >) are not supported");
@@ -299,22 +299,14 @@ class Parser {
       value->line = no;
     }
     ++i_;
-    return CheckNoDeeper(start_indent);
+    return CheckNotDeeper(start_indent, " (a value continued on a new line?)");
   }
 
-  // After a value: the next line must not be indented deeper than the line the value
-  // started on (that would be a continuation camloc does not read).
-  bool CheckNoDeeper(int indent) {
+  // After a value or a block that started at `indent`: the next line must not be indented
+  // deeper (a value continued on a new line is not read; a block ends at a shallower line).
+  bool CheckNotDeeper(int indent, const char* what) {
     if (i_ < lines_.size() && lines_[i_].indent > indent)
-      return Error(lines_[i_].number, "unexpected indentation (a value continued on a new line?): " +
-                                          Quote(lines_[i_].text));
-    return true;
-  }
-
-  // After a block at `indent`: what follows must be indented less (it closes the block).
-  bool CheckEnd(int indent) {
-    if (i_ < lines_.size() && lines_[i_].indent > indent)
-      return Error(lines_[i_].number, "unexpected indentation: " + Quote(lines_[i_].text));
+      return Error(lines_[i_].number, std::string("unexpected indentation") + what + ": " + Quote(lines_[i_].text));
     return true;
   }
 

@@ -128,7 +128,7 @@ Result<PcdHeader> ReadPcdHeader(const std::string& path, std::istream& in) {
                                       " without a DATA line; expected DATA ascii|binary|binary_compressed");
     }
     ++line_no;
-    offset += raw.size() + 1;
+    offset += raw.size() + (in.eof() ? 0 : 1);  // the last line may lack its newline
     if (offset > kMaxHeaderBytes)
       return Result<PcdHeader>::Error(path + ": no DATA line in the first " +
                                       std::to_string(kMaxHeaderBytes) + " bytes; not a PCD file");
@@ -328,7 +328,6 @@ Status ReadPcdAscii(const std::string& path, std::istream& in, const PcdHeader& 
 Status ReadPcdCompressed(const std::string& path, std::istream& in, const PcdHeader& h,
                          size_t file_size, const Converter& conv, PointCloud* cloud,
                          size_t* dropped, Progress* progress) {
-  // A header whose DATA line ends the file without a newline puts data_offset past the end.
   const size_t have = file_size > h.data_offset ? file_size - h.data_offset : 0;
   if (have < 8)
     return Status::Error(path + ": truncated: expected the 8-byte size prefix of binary_compressed "

@@ -4,26 +4,18 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "core/base/enum_names.h"
 #include "core/localize/nmi.h"
 #include "core/render/depth_renderer.h"
 
 namespace camloc::calib {
 
-const char* ToString(ScoreMethod m) {
-  switch (m) {
-    case ScoreMethod::kNmi: return "nmi";
-    case ScoreMethod::kEdge: return "edge";
-    case ScoreMethod::kCombined: return "combined";
-  }
-  return "?";
-}
+constexpr EnumName<ScoreMethod> kMethodNames[] = {
+    {ScoreMethod::kNmi, "nmi"}, {ScoreMethod::kEdge, "edge"}, {ScoreMethod::kCombined, "combined"}};
 
-Result<ScoreMethod> ParseScoreMethod(const std::string& name) {
-  if (name == "nmi") return ScoreMethod::kNmi;
-  if (name == "edge") return ScoreMethod::kEdge;
-  if (name == "combined") return ScoreMethod::kCombined;
-  return Result<ScoreMethod>::Error("unknown score method '" + name + "' (expected nmi, edge or combined)");
-}
+const char* ToString(ScoreMethod m) { return NameOf(kMethodNames, m); }
+
+Result<ScoreMethod> ParseScoreMethod(const std::string& name) { return ParseName(kMethodNames, name, "score method"); }
 
 Status ScoreOptions::Check() const {
   if (nmi_bins < 2 || nmi_bins > 256) return Status::Error("score: nmi_bins must be in 2..256");

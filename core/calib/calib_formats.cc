@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/base/enum_names.h"
 #include "core/io/io_util.h"
 
 namespace camloc::calib {
@@ -372,21 +373,15 @@ Status WriteOpenCalib(const std::string& path, const RigCalibration& rig, std::v
 
 }  // namespace
 
-const char* ToString(CalibFormat format) {
-  switch (format) {
-    case CalibFormat::kCamlocYaml: return "yaml";
-    case CalibFormat::kKitti: return "kitti";
-    case CalibFormat::kOpenCalib: return "opencalib";
-  }
-  return "?";
-}
+constexpr EnumName<CalibFormat> kCalibFormatNames[] = {
+    {CalibFormat::kCamlocYaml, "yaml"},   {CalibFormat::kKitti, "kitti"},
+    {CalibFormat::kOpenCalib, "opencalib"}, {CalibFormat::kCamlocYaml, "camloc"},
+    {CalibFormat::kCamlocYaml, "camloc-yaml"}, {CalibFormat::kOpenCalib, "json"}};
+
+const char* ToString(CalibFormat format) { return NameOf(kCalibFormatNames, format); }
 
 Result<CalibFormat> ParseCalibFormat(const std::string& name) {
-  const std::string n = Lower(name);
-  if (n == "yaml" || n == "camloc" || n == "camloc-yaml") return CalibFormat::kCamlocYaml;
-  if (n == "kitti") return CalibFormat::kKitti;
-  if (n == "opencalib" || n == "json") return CalibFormat::kOpenCalib;
-  return Result<CalibFormat>::Error("unknown calibration format '" + name + "' (expected yaml, kitti or opencalib)");
+  return ParseName(kCalibFormatNames, name, "calibration format", NameCase::kIgnore);
 }
 
 CalibFormat FormatForPath(const std::string& path) {

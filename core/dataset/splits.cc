@@ -10,36 +10,35 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "core/base/enum_names.h"
+
 namespace camloc::dataset {
 
 using nlohmann::json;
 
-const char* SettingName(Setting s) {
-  switch (s) {
-    case Setting::kSpst: return "SPST";
-    case Setting::kSpdt: return "SPDT";
-    case Setting::kSpdtdc: return "SPDTDC";
-    case Setting::kDpdt: return "DPDT";
-    case Setting::kAll: return "ALL";
-  }
-  return "?";
+constexpr EnumName<Setting> kSettingNames[] = {{Setting::kSpst, "SPST"},
+                                               {Setting::kSpdt, "SPDT"},
+                                               {Setting::kSpdtdc, "SPDTDC"},
+                                               {Setting::kDpdt, "DPDT"},
+                                               {Setting::kAll, "ALL"}};
+constexpr EnumName<TrainingMode> kModeNames[] = {{TrainingMode::kPure, "pure"}, {TrainingMode::kMix, "mix"}};
+constexpr EnumName<Part> kPartNames[] = {{Part::kTrain, "train"}, {Part::kVal, "val"}, {Part::kTest, "test"}};
+
+const char* SettingName(Setting s) { return NameOf(kSettingNames, s); }
+const char* TrainingModeName(TrainingMode m) { return NameOf(kModeNames, m); }
+const char* PartName(Part p) { return NameOf(kPartNames, p); }
+std::vector<Setting> AllSettings() {
+  std::vector<Setting> all;
+  for (const auto& entry : kSettingNames) all.push_back(entry.value);
+  return all;
 }
-const char* TrainingModeName(TrainingMode m) { return m == TrainingMode::kPure ? "pure" : "mix"; }
-const char* PartName(Part p) { return p == Part::kTrain ? "train" : p == Part::kVal ? "val" : "test"; }
-std::vector<Setting> AllSettings() { return {Setting::kSpst, Setting::kSpdt, Setting::kSpdtdc, Setting::kDpdt, Setting::kAll}; }
 
 Result<Setting> ParseSetting(const std::string& name) {
-  std::string u = name;
-  for (char& c : u) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  for (Setting s : AllSettings())
-    if (u == SettingName(s)) return s;
-  return Result<Setting>::Error("unknown setting '" + name + "' (expected SPST, SPDT, SPDTDC, DPDT or ALL)");
+  return ParseName(kSettingNames, name, "setting", NameCase::kIgnore);
 }
 
 Result<TrainingMode> ParseTrainingMode(const std::string& name) {
-  if (name == "pure") return TrainingMode::kPure;
-  if (name == "mix") return TrainingMode::kMix;
-  return Result<TrainingMode>::Error("unknown training mode '" + name + "' (expected pure or mix)");
+  return ParseName(kModeNames, name, "training mode");
 }
 
 SequenceParts SplitFrames(int n, double tf, double vf) {

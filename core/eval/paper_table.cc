@@ -8,6 +8,8 @@
 #include <sstream>
 #include <tuple>
 
+#include "core/base/enum_names.h"
+
 namespace camloc::eval {
 namespace {
 
@@ -101,14 +103,10 @@ const std::vector<std::string>& PaperMethods() {
   return k;
 }
 
-std::string ToString(TableStatistic s) {
-  switch (s) {
-    case TableStatistic::kMean: return "mean";
-    case TableStatistic::kMedian: return "median";
-    case TableStatistic::kRmse: return "rmse";
-  }
-  return "?";
-}
+constexpr EnumName<TableStatistic> kStatisticNames[] = {
+    {TableStatistic::kMean, "mean"}, {TableStatistic::kMedian, "median"}, {TableStatistic::kRmse, "rmse"}};
+
+std::string ToString(TableStatistic s) { return NameOf(kStatisticNames, s); }
 
 std::vector<TableRow> BuildPaperTable(const std::vector<TableEntry>& entries, const TableOptions& options) {
   const double len = options.centimetres ? 100.0 : 1.0;

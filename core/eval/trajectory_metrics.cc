@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include "core/base/enum_names.h"
+
 namespace camloc::eval {
 namespace {
 
@@ -206,21 +208,12 @@ Result<Association> Associate(const Trajectory& ref, const Trajectory& est, doub
 
 // --- alignment ----------------------------------------------------------------------------
 
-std::string ToString(Alignment a) {
-  switch (a) {
-    case Alignment::kNone: return "none";
-    case Alignment::kSE3: return "se3";
-    case Alignment::kSim3: return "sim3";
-    case Alignment::kOrigin: return "origin";
-  }
-  return "?";
-}
+constexpr EnumName<Alignment> kAlignmentNames[] = {
+    {Alignment::kNone, "none"}, {Alignment::kSE3, "se3"}, {Alignment::kSim3, "sim3"}, {Alignment::kOrigin, "origin"}};
 
-Result<Alignment> ParseAlignment(const std::string& name) {
-  for (Alignment a : {Alignment::kNone, Alignment::kSE3, Alignment::kSim3, Alignment::kOrigin})
-    if (name == ToString(a)) return a;
-  return Result<Alignment>::Error("unknown alignment '" + name + "' (expected none, se3, sim3 or origin)");
-}
+std::string ToString(Alignment a) { return NameOf(kAlignmentNames, a); }
+
+Result<Alignment> ParseAlignment(const std::string& name) { return ParseName(kAlignmentNames, name, "alignment"); }
 
 Eigen::Matrix4d Similarity::Matrix() const {
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
@@ -324,24 +317,15 @@ Result<std::vector<Pose>> AlignPoses(const std::vector<Pose>& ref, const std::ve
 
 // --- relations and units ------------------------------------------------------------------
 
-std::string ToString(PoseRelation r) {
-  switch (r) {
-    case PoseRelation::kTranslation: return "trans";
-    case PoseRelation::kRotationDeg: return "rot-deg";
-    case PoseRelation::kRotationRad: return "rot-rad";
-    case PoseRelation::kRotationPart: return "rot-part";
-    case PoseRelation::kFull: return "full";
-    case PoseRelation::kPointDistance: return "point-distance";
-  }
-  return "?";
-}
+constexpr EnumName<PoseRelation> kRelationNames[] = {
+    {PoseRelation::kTranslation, "trans"},   {PoseRelation::kRotationDeg, "rot-deg"},
+    {PoseRelation::kRotationRad, "rot-rad"}, {PoseRelation::kRotationPart, "rot-part"},
+    {PoseRelation::kFull, "full"},           {PoseRelation::kPointDistance, "point-distance"}};
+
+std::string ToString(PoseRelation r) { return NameOf(kRelationNames, r); }
 
 Result<PoseRelation> ParsePoseRelation(const std::string& name) {
-  for (PoseRelation r : {PoseRelation::kTranslation, PoseRelation::kRotationDeg, PoseRelation::kRotationRad,
-                         PoseRelation::kRotationPart, PoseRelation::kFull, PoseRelation::kPointDistance})
-    if (name == ToString(r)) return r;
-  return Result<PoseRelation>::Error("unknown pose relation '" + name +
-                                     "' (expected trans, rot-deg, rot-rad, rot-part, full or point-distance)");
+  return ParseName(kRelationNames, name, "pose relation");
 }
 
 std::string UnitOf(PoseRelation r) {
@@ -354,13 +338,15 @@ std::string UnitOf(PoseRelation r) {
   }
 }
 
-std::string ToString(DeltaUnit u) { return u == DeltaUnit::kFrames ? "frames" : "m"; }
+constexpr EnumName<DeltaUnit> kDeltaUnitNames[] = {{DeltaUnit::kFrames, "frames"},
+                                                   {DeltaUnit::kMetres, "m"},
+                                                   {DeltaUnit::kFrames, "f"},
+                                                   {DeltaUnit::kMetres, "metres"},
+                                                   {DeltaUnit::kMetres, "meters"}};
 
-Result<DeltaUnit> ParseDeltaUnit(const std::string& name) {
-  if (name == "frames" || name == "f") return DeltaUnit::kFrames;
-  if (name == "m" || name == "metres" || name == "meters") return DeltaUnit::kMetres;
-  return Result<DeltaUnit>::Error("unknown delta unit '" + name + "' (expected frames or m)");
-}
+std::string ToString(DeltaUnit u) { return NameOf(kDeltaUnitNames, u); }
+
+Result<DeltaUnit> ParseDeltaUnit(const std::string& name) { return ParseName(kDeltaUnitNames, name, "delta unit"); }
 
 Status MetricOptions::Check() const {
   if (!(t_max_diff_s >= 0)) return Status::Error("t_max_diff must be >= 0 s, got " + Num(t_max_diff_s));

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/base/enum_names.h"
 #include "core/io/io_util.h"
 
 namespace camloc::io {
@@ -293,22 +294,15 @@ Status WriteEuroc(std::ostream& out, const Trajectory& traj) {
 
 }  // namespace
 
-std::string ToString(TrajectoryFormat f) {
-  switch (f) {
-    case TrajectoryFormat::kAuto: return "auto";
-    case TrajectoryFormat::kTum: return "tum";
-    case TrajectoryFormat::kKitti: return "kitti";
-    case TrajectoryFormat::kEuroc: return "euroc";
-  }
-  return "unknown";
-}
+constexpr EnumName<TrajectoryFormat> kFormatNames[] = {{TrajectoryFormat::kAuto, "auto"},
+                                                       {TrajectoryFormat::kTum, "tum"},
+                                                       {TrajectoryFormat::kKitti, "kitti"},
+                                                       {TrajectoryFormat::kEuroc, "euroc"}};
+
+std::string ToString(TrajectoryFormat f) { return NameOf(kFormatNames, f); }
 
 Result<TrajectoryFormat> ParseTrajectoryFormat(const std::string& name) {
-  for (auto f : {TrajectoryFormat::kAuto, TrajectoryFormat::kTum, TrajectoryFormat::kKitti,
-                 TrajectoryFormat::kEuroc})
-    if (name == ToString(f)) return f;
-  return Result<TrajectoryFormat>::Error("unknown trajectory format " + Quote(name) +
-                                         ", expected auto, tum, kitti or euroc");
+  return ParseName(kFormatNames, name, "trajectory format");
 }
 
 Result<TrajectoryFormat> DetectTrajectoryFormat(const std::string& path) {

@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "core/base/enum_names.h"
 #include "core/base/parallel.h"
 #include "core/base/timer.h"
 #include "core/geometry/perturb.h"
@@ -75,19 +76,13 @@ int LearnedLocalizerOptions::EffectiveCandidates(bool predictor_has_value) const
   return use_value && predictor_has_value ? num_candidates : 1;
 }
 
-std::string ToString(CandidateFusion f) {
-  switch (f) {
-    case CandidateFusion::kBest: return "best";
-    case CandidateFusion::kMean: return "mean";
-    case CandidateFusion::kValueWeighted: return "weighted";
-  }
-  return "unknown";
-}
+constexpr EnumName<CandidateFusion> kFusionNames[] = {
+    {CandidateFusion::kBest, "best"}, {CandidateFusion::kMean, "mean"}, {CandidateFusion::kValueWeighted, "weighted"}};
+
+std::string ToString(CandidateFusion f) { return NameOf(kFusionNames, f); }
 
 Result<CandidateFusion> ParseCandidateFusion(const std::string& name) {
-  for (auto f : {CandidateFusion::kBest, CandidateFusion::kMean, CandidateFusion::kValueWeighted})
-    if (ToString(f) == name) return f;
-  return Result<CandidateFusion>::Error("unknown candidate fusion '" + name + "'; expected best, mean or weighted");
+  return ParseName(kFusionNames, name, "candidate fusion");
 }
 
 namespace {

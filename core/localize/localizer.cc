@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include "core/base/enum_names.h"
+
 namespace camloc::localize {
 
 Status CheckFrame(const Frame& frame) {
@@ -24,14 +26,11 @@ Status CheckFrame(const Frame& frame) {
   return Status::Ok();
 }
 
-std::string ToString(StopReason reason) {
-  switch (reason) {
-    case StopReason::kConverged: return "converged";
-    case StopReason::kMaxIterations: return "max_iterations";
-    case StopReason::kCancelled: return "cancelled";
-  }
-  return "unknown";
-}
+constexpr EnumName<StopReason> kStopReasonNames[] = {{StopReason::kConverged, "converged"},
+                                                     {StopReason::kMaxIterations, "max_iterations"},
+                                                     {StopReason::kCancelled, "cancelled"}};
+
+std::string ToString(StopReason reason) { return NameOf(kStopReasonNames, reason); }
 
 void PoseStep(const Pose& a, const Pose& b, double* trans_m, double* rot_deg) {
   const Pose d = a.Inverse() * b;

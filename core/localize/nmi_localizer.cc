@@ -6,25 +6,19 @@
 #include <opencv2/imgproc.hpp>
 #include <utility>
 
+#include "core/base/enum_names.h"
 #include "core/base/timer.h"
 
 namespace camloc::localize {
 
-std::string ToString(NmiChannel c) {
-  switch (c) {
-    case NmiChannel::kAuto: return "auto";
-    case NmiChannel::kIntensity: return "intensity";
-    case NmiChannel::kDepthEdges: return "depth-edges";
-    case NmiChannel::kBoth: return "both";
-  }
-  return "unknown";
-}
+constexpr EnumName<NmiChannel> kChannelNames[] = {{NmiChannel::kAuto, "auto"},
+                                                   {NmiChannel::kIntensity, "intensity"},
+                                                   {NmiChannel::kDepthEdges, "depth-edges"},
+                                                   {NmiChannel::kBoth, "both"}};
 
-Result<NmiChannel> ParseNmiChannel(const std::string& name) {
-  for (NmiChannel c : {NmiChannel::kAuto, NmiChannel::kIntensity, NmiChannel::kDepthEdges, NmiChannel::kBoth})
-    if (ToString(c) == name) return c;
-  return Result<NmiChannel>::Error("unknown NMI channel '" + name + "'; expected auto, intensity, depth-edges or both");
-}
+std::string ToString(NmiChannel c) { return NameOf(kChannelNames, c); }
+
+Result<NmiChannel> ParseNmiChannel(const std::string& name) { return ParseName(kChannelNames, name, "NMI channel"); }
 
 render::RenderOptions NmiLocalizerOptions::DefaultRenderOptions() {
   render::RenderOptions r;

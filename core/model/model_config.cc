@@ -6,23 +6,19 @@
 #include <set>
 #include <sstream>
 
+#include "core/base/enum_names.h"
+
 namespace camloc::model {
 
 using nlohmann::json;
 
-std::string ArchitectureName(Architecture arch) {
-  switch (arch) {
-    case Architecture::kEnforceNet: return "enforcenet";
-    case Architecture::kPoseRegression: return "poseregression";
-  }
-  return "unknown";
-}
+constexpr EnumName<Architecture> kArchitectureNames[] = {{Architecture::kEnforceNet, "enforcenet"},
+                                                         {Architecture::kPoseRegression, "poseregression"}};
+
+std::string ArchitectureName(Architecture arch) { return NameOf(kArchitectureNames, arch); }
 
 Result<Architecture> ParseArchitecture(const std::string& name) {
-  if (name == "enforcenet") return Architecture::kEnforceNet;
-  if (name == "poseregression") return Architecture::kPoseRegression;
-  return Result<Architecture>::Error("unknown architecture '" + name +
-                                     "': expected 'enforcenet' or 'poseregression'");
+  return ParseName(kArchitectureNames, name, "architecture");
 }
 
 Status ModelConfig::Check() const {

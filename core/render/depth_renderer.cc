@@ -10,25 +10,19 @@
 #include <thread>
 #include <vector>
 
+#include "core/base/enum_names.h"
 #include "core/base/parallel.h"
 
 namespace camloc::render {
 
-std::string ToString(Inpaint m) {
-  switch (m) {
-    case Inpaint::kNone: return "none";
-    case Inpaint::kNearest: return "nearest";
-    case Inpaint::kNavierStokes: return "ns";
-  }
-  return "?";
-}
+constexpr EnumName<Inpaint> kInpaintNames[] = {{Inpaint::kNone, "none"},
+                                               {Inpaint::kNearest, "nearest"},
+                                               {Inpaint::kNavierStokes, "ns"},
+                                               {Inpaint::kNavierStokes, "navier-stokes"}};
 
-Result<Inpaint> ParseInpaint(const std::string& name) {
-  if (name == "none") return Inpaint::kNone;
-  if (name == "nearest") return Inpaint::kNearest;
-  if (name == "ns" || name == "navier-stokes") return Inpaint::kNavierStokes;
-  return Result<Inpaint>::Error("inpaint: expected none, nearest or ns, got '" + name + "'");
-}
+std::string ToString(Inpaint m) { return NameOf(kInpaintNames, m); }
+
+Result<Inpaint> ParseInpaint(const std::string& name) { return ParseName(kInpaintNames, name, "inpainting"); }
 
 Status RenderOptions::Check() const {
   std::ostringstream e;

@@ -1,5 +1,6 @@
 // `camloc-cli train`: trains EnforceNet or PoseRegression on pairs rendered on the fly from
 // a generated data set (see core/dataset/pair_sampler.h and core/model/trainer.h).
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +21,7 @@ void OnSigint(int) { g_cancel.Cancel(); }
 
 struct TrainArgs {
   std::string data, setting = "SPDT-mix", out, arch = "enforcenet", resume, init_from, range = "paper", eval_part = "val";
+  std::string export_checkpoint;
   int epochs = 20, threads = 0, workers = 1, batch = 16, stage2 = -1, base_channels = 16;
   int64_t steps = 500, val_pairs = 256, checkpoint_every = 500;
   int pairs_per_keyframe = 50;
@@ -29,7 +31,37 @@ struct TrainArgs {
   uint64_t seed = 1;
 };
 
+// "paper", "cmrnet" or "T,R": +-T metres on every axis and +-R degrees on every angle.
+Result<PerturbationRange> ParseRange(const std::string& text) {
+  if (text == "paper") return PerturbationRange::Paper();
+  if (text == "cmrnet") return PerturbationRange::Cmrnet();
+  const auto comma = text.find(',');
+  if (comma != std::string::npos) {
+    try {
+      size_t n1 = 0, n2 = 0;
+      const std::string a = text.substr(0, comma), b = text.substr(comma + 1);
+      const double t = std::stod(a, &n1), r = std::stod(b, &n2);
+      if (n1 == a.size() && n2 == b.size() && std::isfinite(t) && std::isfinite(r) && t >= 0 && r >= 0 &&
+          t <= 10 && r <= 45 && (t > 0 || r > 0))
+        return PerturbationRange::Symmetric(t, r);
+    } catch (const std::exception&) {
+    }
+  }
+  return Result<PerturbationRange>::Error("--range must be paper, cmrnet or METRES,DEGREES (0-10 m, 0-45 deg, "
+                                          "not both 0), got '" + text + "'");
+}
+
+int RunExport(const TrainArgs& a) {
+  if (Status s = model::ExportCheckpointAsModel(a.export_checkpoint, a.out); !s.ok()) return Fail(s.message());
+  std::printf("model %s written from checkpoint %s\n", a.out.c_str(), a.export_checkpoint.c_str());
+  return kExitOk;
+}
+
 int RunTrain(const TrainArgs& a) {
+  if (!a.export_checkpoint.empty()) return RunExport(a);
+  if (a.data.empty()) return Fail("--data is required (unless --export)");
+  auto range = ParseRange(a.range);
+  if (!range.ok()) return Fail(range.message());
   auto dataset = dataset::Dataset::Open(a.data);
   if (!dataset.ok()) return Fail(dataset.message());
   dataset::MapCache maps(&*dataset);
@@ -43,9 +75,7 @@ int RunTrain(const TrainArgs& a) {
   if (!val_set.ok()) return Fail(val_set.message());
 
   dataset::PairSamplerOptions po;
-  if (a.range == "paper") po.range = PerturbationRange::Paper();
-  else if (a.range == "cmrnet") po.range = PerturbationRange::Cmrnet();
-  else return Fail("--range must be paper or cmrnet, got '" + a.range + "'");
+  po.range = *range;
   po.seed = a.seed;
   po.workers = a.workers;
   po.pairs_per_keyframe = a.pairs_per_keyframe;
@@ -128,7 +158,7 @@ int RunTrain(const TrainArgs& a) {
 CommandRegistrar registrar("train", 40, [](CLI::App& app) {
   app.description("Train EnforceNet (or the PoseRegression baseline) on pairs rendered from a data set");
   auto a = std::make_shared<TrainArgs>();
-  app.add_option("--data", a->data, "Data set root (camloc-cli generate)")->required();
+  app.add_option("--data", a->data, "Data set root (camloc-cli generate); required unless --export");
   app.add_option("--setting", a->setting, "Training setting: SPST|SPDT|SPDTDC|DPDT|ALL - pure|mix")
       ->capture_default_str();
   app.add_option("--out", a->out, "Model file to write (training files go to OUT.train/)")->required();
@@ -153,7 +183,10 @@ CommandRegistrar registrar("train", 40, [](CLI::App& app) {
   app.add_option("--workers", a->workers, "Pair rendering threads")->capture_default_str();
   app.add_option("--pairs-per-keyframe", a->pairs_per_keyframe, "Pairs per keyframe in an epoch of the sampler")
       ->capture_default_str();
-  app.add_option("--range", a->range, "Perturbation range: paper (0.5 m, 5 deg) | cmrnet")->capture_default_str();
+  app.add_option("--range", a->range, "Perturbation range: paper (0.5 m, 5 deg) | cmrnet | T,R (+-T m, +-R deg)")->capture_default_str();
+  app.add_option("--export", a->export_checkpoint,
+                 "Write the network of this checkpoint (e.g. of an interrupted run) to --out as a model file, "
+                 "and do not train");
   app.add_option("--val-pairs", a->val_pairs, "Validation pairs per epoch")->capture_default_str();
   app.add_option("--eval-part", a->eval_part,
                  "Split evaluated after each epoch into validation.csv: val | test (test: the ablation's "

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <opencv2/core.hpp>
 
 #include "core/model/pose_net.h"
 #include "tests/testing/testing.h"
@@ -78,6 +79,42 @@ TEST_F(TrainCliTest, TrainsWithLossWeightsAndTheLocalizerUsesTheModel) {
   }
   EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --fusion median --out " + *root_ + "/x.tum"), 0);
   EXPECT_THAT(err_, HasSubstr("best, mean or weighted"));
+}
+
+TEST_F(TrainCliTest, CustomRangeAndExportOfAnInterruptedRunsCheckpoint) {
+  const std::string model = *root_ + "/r.pt";
+  ASSERT_EQ(Run(Train(model, "--range 0.25,1")), 0) << err_;
+  auto trained = model::PoseNet::Load(model);
+  ASSERT_TRUE(trained.ok()) << trained.message();
+  EXPECT_THAT(trained->config().training_data, HasSubstr("perturbation 0.25,1"));
+
+  // --export writes the checkpoint's network as a model file that loads and predicts like it.
+  const std::string exported = *root_ + "/exported.pt";
+  ASSERT_EQ(Run("train --export " + model + ".train/checkpoints/checkpoint.pt --out " + exported), 0) << err_;
+  auto net = model::PoseNet::Load(exported);
+  ASSERT_TRUE(net.ok()) << net.message();
+  EXPECT_EQ(net->config().input_width, trained->config().input_width);
+  EXPECT_EQ(net->config().base_channels, 4);
+  cv::Mat rgb(48, 64, CV_8UC3), depth(48, 64, CV_32FC1);
+  cv::randu(rgb, 0, 255);
+  cv::randu(depth, 0.5f, 20.0f);
+  const model::Prediction a = trained->Predict(rgb, depth), b = net->Predict(rgb, depth);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(a.delta_t_m[i], b.delta_t_m[i], 1e-6);
+    EXPECT_NEAR(a.delta_r_rad[i], b.delta_r_rad[i], 1e-6);
+  }
+  EXPECT_NEAR(a.value, b.value, 1e-5);
+  // A model file is not a checkpoint, and nothing is written then.
+  EXPECT_NE(Run("train --export " + model + " --out " + *root_ + "/not.pt"), 0);
+  EXPECT_THAT(err_, HasSubstr("expected a camloc-checkpoint"));
+  EXPECT_FALSE(fs::exists(*root_ + "/not.pt"));
+
+  for (const std::string bad : {"1", "0,0", "x,1", "1,-2", "0.5,5deg", "20,1"}) {
+    EXPECT_EQ(Run(Train(*root_ + "/bad-range.pt", "--range " + bad)), 1) << bad;
+    EXPECT_THAT(err_, HasSubstr("--range must be")) << bad;
+  }
+  EXPECT_EQ(Run("train --out " + *root_ + "/no-data.pt"), 1);
+  EXPECT_THAT(err_, HasSubstr("--data is required"));
 }
 
 TEST_F(TrainCliTest, BadLossWeightsAreRefused) {

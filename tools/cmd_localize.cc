@@ -3,7 +3,7 @@
 //   camloc-cli localize --data SEQDIR [--map MAP.pcd] [--model MODEL]
 //       --method enforcenet|poseregression|nmi --init gt-noise|previous|file:EST.tum
 //       [--trans-noise 0.5 --rot-noise 5] [--seed S] --out est.tum [--trace trace.json]
-//       [--threads N] [--frames A:B]
+//       [--threads N] [--frames A:B] [--refine-model MODEL2 [--refine-iterations N]]
 //
 // SEQDIR holds images/ (read in name order), calib.yaml and, when there is ground truth,
 // poses.tum (world_from_camera, one line per image). The map defaults to SEQDIR/../map.pcd
@@ -35,6 +35,7 @@
 #include "core/io/image_io.h"
 #include "core/io/point_cloud_io.h"
 #include "core/io/trajectory_io.h"
+#include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/nmi_localizer.h"
 #include "core/localize/trace_io.h"
@@ -58,6 +59,8 @@ struct LocalizeArgs {
   double spread_trans_m = -1, spread_rot_deg = -1;
   std::string fusion;
   std::string nmi_channel = "auto";
+  std::string refine_model;  // a second network run after the first (plain regression)
+  int refine_iterations = 2, refine_candidates = 1;
   bool quiet = false;
 };
 
@@ -240,7 +243,25 @@ int Run(const LocalizeArgs& a) {
     if (!st.ok()) return Fail(st.message());
     auto predictor = std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
     localizer = std::make_unique<localize::LearnedLocalizer>(renderer, predictor, o);
+    if (!a.refine_model.empty()) {
+      auto refine_net = model::PoseNet::Load(a.refine_model);
+      if (!refine_net.ok()) return Fail("--refine-model: " + refine_net.message());
+      localize::LearnedLocalizerOptions ro = o;
+      ro.num_candidates = a.refine_candidates;
+      ro.max_iterations = a.refine_iterations;
+      ro.use_value = refine_net->config().has_value_head();
+      ro.seed = a.seed + 7919;  // its candidates differ from the first stage's
+      if (Status rs = ro.Check(); !rs.ok()) return Fail("--refine-iterations/--refine-candidates: " + rs.message());
+      auto refine = std::make_shared<const localize::LearnedLocalizer>(
+          renderer,
+          std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))),
+          ro);
+      std::shared_ptr<const localize::Localizer> first(std::move(localizer));
+      localizer = std::make_unique<localize::ChainedLocalizer>(
+          std::vector<std::shared_ptr<const localize::Localizer>>{first, refine});
+    }
   } else if (a.method == "nmi") {
+    if (!a.refine_model.empty()) return Fail("--refine-model needs a learned --method (enforcenet or poseregression)");
     localize::NmiLocalizerOptions o;
     auto ch = localize::ParseNmiChannel(a.nmi_channel);
     if (!ch.ok()) return Fail(ch.message());
@@ -415,6 +436,14 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "all candidates' corrected poses) or weighted (weighted by the values)");
   app.add_option("--iterations", a->iterations, "Learned: max iterations (default 3); nmi: coarse-to-fine levels (default 3)");
   app.add_option("--nmi-channel", a->nmi_channel, "nmi: auto, intensity, depth-edges or both")->capture_default_str();
+  app.add_option("--refine-model", a->refine_model,
+                 "Learned: a second model run from the first one's estimate (e.g. one trained on small "
+                 "rotation errors, --range 0.5,1), as plain regression unless --refine-candidates > 1");
+  app.add_option("--refine-iterations", a->refine_iterations, "Iterations of the --refine-model stage")
+      ->capture_default_str();
+  app.add_option("--refine-candidates", a->refine_candidates,
+                 "Candidates per iteration of the --refine-model stage (scored by its value head)")
+      ->capture_default_str();
   app.add_flag("--quiet", a->quiet, "No progress line");
   return [a]() { return Run(*a); };
 });

@@ -55,6 +55,7 @@ struct IterationTrace {
   double render_ms = 0;                   // time spent rendering the map
   double predict_ms = 0;                  // network (learned) or score (NMI) time
   double total_ms = 0;
+  int stage = 0;  // which stage of a ChainedLocalizer made it (0 otherwise)
 };
 
 enum class StopReason { kConverged, kMaxIterations, kCancelled };

@@ -25,7 +25,7 @@ json IterationJson(const IterationTrace& it, bool with_candidates) {
          {"chosen", it.chosen}, {"value", Number(it.value)}, {"step_trans_m", it.step_trans_m},
          {"step_rot_deg", it.step_rot_deg}, {"spread_trans_m", it.spread_trans_m},
          {"spread_rot_deg", it.spread_rot_deg}, {"render_ms", it.render_ms},
-         {"predict_ms", it.predict_ms}, {"total_ms", it.total_ms}};
+         {"predict_ms", it.predict_ms}, {"total_ms", it.total_ms}, {"stage", it.stage}};
   json c = json::array();
   if (with_candidates)
     for (const auto& cand : it.candidates)
@@ -170,6 +170,10 @@ Result<std::vector<FrameTrace>> ReadTraceJson(const std::string& path) {
         it.render_ms = rd.Num(ij, "render_ms", wi);
         it.predict_ms = rd.Num(ij, "predict_ms", wi);
         it.total_ms = rd.Num(ij, "total_ms", wi);
+        if (ij.contains("stage")) {  // traces written before chained localizers have none
+          it.stage = rd.Int<int>(ij, "stage", wi);
+          if (it.stage < 0) rd.Fail(wi + ".stage", "must be >= 0");
+        }
         const json& cs = rd.Get(ij, "candidates", wi);
         if (!cs.is_array()) rd.Fail(wi + ".candidates", "expected an array");
         for (size_t c = 0; c < cs.size(); ++c) {

@@ -14,3 +14,5 @@ if(TARGET camloc_model AND TARGET camloc_dataset)
   camloc_add_test(NAME localize_bundled_model_test SRCS bundled_model_test.cc
     DEPS camloc::localize camloc::model camloc::dataset camloc::eval camloc::testing)
 endif()
+camloc_add_test(NAME localize_chained_localizer_test SRCS chained_localizer_test.cc
+  DEPS camloc::localize camloc::testing)

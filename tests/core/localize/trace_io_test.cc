@@ -43,6 +43,7 @@ LocalizationResult SampleResult() {
     it.render_ms = 1;
     it.predict_ms = 2;
     it.total_ms = 3.5;
+    it.stage = i;
     p = it.pose_after;
     r.iterations.push_back(it);
   }
@@ -75,6 +76,7 @@ TEST(TraceIo, RoundTrips) {
     for (size_t i = 0; i < a.iterations.size(); ++i) {
       EXPECT_EQ(b.iterations[i].chosen, 1);
       EXPECT_DOUBLE_EQ(b.iterations[i].total_ms, 3.5);
+      EXPECT_EQ(b.iterations[i].stage, a.iterations[i].stage);
       ASSERT_EQ(b.iterations[i].candidates.size(), 4u);
       EXPECT_TRUE(std::isnan(b.iterations[i].candidates[3].value));
       EXPECT_DOUBLE_EQ(b.iterations[i].candidates[2].value, -0.2);
@@ -103,6 +105,30 @@ TEST(TraceIo, ErrorsNameTheFileAndTheField) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.message().find("byte"), std::string::npos) << r.message();
   EXPECT_FALSE(ReadTraceJson(dir + "/missing.json").ok());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(TraceIo, StageIsOptionalAndNotNegative) {
+  const std::string dir = camloc::testing::MakeTempDir("trace_io");
+  const std::string path = dir + "/stage.json";
+  std::vector<FrameTrace> frames{{0, 0, SampleResult()}};
+  std::string text = TraceToJson(frames);
+  // Traces written before chained localizers have no "stage": read as stage 0.
+  std::string old = text;
+  for (size_t pos; (pos = old.find(",\"stage\":")) != std::string::npos;) old.erase(pos, old.find_first_of(",}", pos + 9) - pos);
+  ASSERT_EQ(old.find("stage"), std::string::npos) << old;
+  std::ofstream(path) << old;
+  auto r = ReadTraceJson(path);
+  ASSERT_TRUE(r.ok()) << r.message();
+  EXPECT_EQ((*r)[0].result.iterations[1].stage, 0);
+
+  const auto pos = text.find("\"stage\":1");
+  ASSERT_NE(pos, std::string::npos) << text;
+  text.replace(pos, 9, "\"stage\":-1");
+  std::ofstream(path) << text;
+  r = ReadTraceJson(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("iterations[1].stage: must be >= 0"), std::string::npos) << r.message();
   std::filesystem::remove_all(dir);
 }
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <opencv2/core.hpp>
 
+#include "core/localize/trace_io.h"
 #include "core/model/pose_net.h"
 #include "tests/testing/testing.h"
 
@@ -77,6 +78,32 @@ TEST_F(TrainCliTest, TrainsWithLossWeightsAndTheLocalizerUsesTheModel) {
     EXPECT_EQ(Lines(out), 4) << fusion;  // the tiny sequences have 4 frames
     EXPECT_EQ(Lines(*root_ + "/est-" + fusion + ".errors.csv"), 1 + 4) << fusion;
   }
+  // A second model refines the first one's estimate: its iterations follow in the trace.
+  const std::string chained = *root_ + "/est-chained.tum", trace = *root_ + "/chained.json";
+  ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --method enforcenet --iterations 2 --threads 1 "
+                "--quiet --refine-model " + model + " --refine-iterations 3 --out " + chained + " --trace " + trace),
+            0)
+      << err_;
+  EXPECT_EQ(Lines(chained), 4);
+  auto frames = localize::ReadTraceJson(trace);
+  ASSERT_TRUE(frames.ok()) << frames.message();
+  ASSERT_EQ(frames->size(), 4u);
+  for (const auto& f : *frames) {
+    EXPECT_EQ(f.result.method, "enforcenet+enforcenet");
+    int first = 0, second = 0;
+    for (const auto& it : f.result.iterations) (it.stage == 0 ? first : second) += 1;
+    EXPECT_GE(first, 1);
+    EXPECT_LE(first, 2);
+    EXPECT_GE(second, 1);
+    EXPECT_LE(second, 3);
+  }
+  EXPECT_NE(Run("localize --data " + seq + " --method nmi --refine-model " + model + " --out " + *root_ + "/x.tum"), 0);
+  EXPECT_THAT(err_, HasSubstr("--refine-model needs a learned --method"));
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --refine-model " + *root_ + "/missing.pt --out " +
+                *root_ + "/x.tum"),
+            0);
+  EXPECT_THAT(err_, HasSubstr("--refine-model: "));
+
   EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --fusion median --out " + *root_ + "/x.tum"), 0);
   EXPECT_THAT(err_, HasSubstr("best, mean or weighted"));
 }

@@ -19,6 +19,12 @@ std::string FormatDuration(double seconds) {
   return buf;
 }
 
+double EstimateRemainingSeconds(double elapsed_s, int64_t first_done, int64_t done, int64_t total) {
+  if (total <= 0 || done <= first_done || !(elapsed_s > 0)) return -1;
+  if (done >= total) return 0;
+  return elapsed_s * static_cast<double>(total - done) / static_cast<double>(done - first_done);
+}
+
 ConsoleProgress::ConsoleProgress(const CancelFlag* cancel, double min_interval_s, bool enabled)
     : cancel_(cancel), min_interval_s_(min_interval_s), enabled_(enabled),
       start_(std::chrono::steady_clock::now()), last_(start_) {}
@@ -32,11 +38,16 @@ void ConsoleProgress::Report(int64_t done, int64_t total, const std::string& wha
   const auto now = std::chrono::steady_clock::now();
   const double since_last = std::chrono::duration<double>(now - last_).count();
   const bool final_report = total > 0 && done >= total;
+  if (first_done_ < 0) {
+    first_done_ = done;
+    first_time_ = now;  // the rate counts from here: setup before (loading) is not work done
+  }
   if (since_last >= min_interval_s_ || final_report || !printed_) {
     last_ = now;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
-    std::string eta = "?";
-    if (done > 0 && total > 0) eta = FormatDuration(elapsed * (total - done) / done);
+    const double left = EstimateRemainingSeconds(std::chrono::duration<double>(now - first_time_).count(),
+                                                 first_done_, done, total);
+    const std::string eta = left < 0 ? "?" : FormatDuration(left);
     const double pct = total > 0 ? 100.0 * done / total : 0.0;
     std::fprintf(stderr, "\r%s  %lld/%lld  %5.1f%%  elapsed %s  ETA %s\033[K", what.c_str(),
                  static_cast<long long>(done), static_cast<long long>(total), pct,

@@ -37,8 +37,14 @@ class CancelFlag {
   std::atomic<bool> flag_{false};
 };
 
+// Seconds left of a job that went from `first_done` to `done` of `total` units in
+// `elapsed_s`; negative when that cannot be told yet (no progress since first_done). A job
+// resumed at unit first_done (a training from its checkpoint) is timed by what this run did.
+double EstimateRemainingSeconds(double elapsed_s, int64_t first_done, int64_t done, int64_t total);
+
 // Prints "what  done/total  pct%  elapsed  ETA" on one terminal line (stderr), at most
-// every `min_interval_s` seconds, and a final line at the end.
+// every `min_interval_s` seconds, and a final line at the end. The ETA counts from the
+// first report's `done`, so a job that resumes part-way gets an honest one.
 class ConsoleProgress : public Progress {
  public:
   explicit ConsoleProgress(const CancelFlag* cancel = nullptr, double min_interval_s = 0.5,
@@ -53,6 +59,8 @@ class ConsoleProgress : public Progress {
   double min_interval_s_;
   bool enabled_;
   bool printed_ = false;
+  int64_t first_done_ = -1;  // `done` of the first report, and when it came
+  std::chrono::steady_clock::time_point first_time_;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_;
   std::atomic<bool> busy_{false};

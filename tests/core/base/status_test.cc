@@ -58,5 +58,15 @@ TEST(ProgressTest, FormatDuration) {
   EXPECT_EQ(FormatDuration(3720), "1h02m");
 }
 
+TEST(ProgressTest, RemainingTimeCountsFromTheFirstReport) {
+  EXPECT_DOUBLE_EQ(EstimateRemainingSeconds(10, 0, 25, 100), 30);
+  // Resumed at 13,000 of 40,000: 500 units in 10 s leave 26,500 units, 530 s.
+  EXPECT_DOUBLE_EQ(EstimateRemainingSeconds(10, 13000, 13500, 40000), 530);
+  EXPECT_DOUBLE_EQ(EstimateRemainingSeconds(10, 0, 100, 100), 0);
+  EXPECT_LT(EstimateRemainingSeconds(10, 13000, 13000, 40000), 0);  // no progress yet
+  EXPECT_LT(EstimateRemainingSeconds(0, 0, 5, 100), 0);
+  EXPECT_LT(EstimateRemainingSeconds(10, 0, 5, 0), 0);              // unknown total
+}
+
 }  // namespace
 }  // namespace camloc

@@ -86,13 +86,13 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   RecordProperty("median_trans_after_m", std::to_string(mt1));
   RecordProperty("median_rot_before_deg", std::to_string(mr0));
   RecordProperty("median_rot_after_deg", std::to_string(mr1));
-  // On its own garage's test frames (README) the bundled model about halves the rotation
-  // error and takes a fifth off the translation error. On this garage, over perturbation
-  // seeds 1-5: rotation 0.45-0.69x, translation 0.76-1.06x. So: the rotation error must
-  // fall by a quarter at least, and the translation error must not grow by more than 10 %
-  // (the model does not reach the paper's cm-level translation; see the README).
-  EXPECT_LT(mr1, 0.75 * mr0);
-  EXPECT_LT(mt1, 1.10 * mt0);
+  // On the paper garages' test frames (README) the bundled model cuts the rotation error to
+  // about a quarter and the translation error by a fifth. On this garage, over perturbation
+  // seeds 1-5 (changed here by hand): rotation 0.35-0.50x, translation 0.75-0.91x. So: the
+  // rotation error must fall to below 0.6x, and the translation error must fall (the model
+  // does not reach the paper's cm-level translation; see the README).
+  EXPECT_LT(mr1, 0.60 * mr0);
+  EXPECT_LT(mt1, 1.00 * mt0);
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 #include "core/dataset/splits.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>

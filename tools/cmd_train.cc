@@ -8,6 +8,7 @@
 #include "core/base/progress.h"
 #include "core/dataset/dataset.h"
 #include "core/dataset/training_set.h"
+#include "core/io/io_util.h"
 #include "core/model/trainer.h"
 #include "tools/command.h"
 
@@ -35,18 +36,11 @@ struct TrainArgs {
 Result<PerturbationRange> ParseRange(const std::string& text) {
   if (text == "paper") return PerturbationRange::Paper();
   if (text == "cmrnet") return PerturbationRange::Cmrnet();
-  const auto comma = text.find(',');
-  if (comma != std::string::npos) {
-    try {
-      size_t n1 = 0, n2 = 0;
-      const std::string a = text.substr(0, comma), b = text.substr(comma + 1);
-      const double t = std::stod(a, &n1), r = std::stod(b, &n2);
-      if (n1 == a.size() && n2 == b.size() && std::isfinite(t) && std::isfinite(r) && t >= 0 && r >= 0 &&
-          t <= 10 && r <= 45 && (t > 0 || r > 0))
-        return PerturbationRange::Symmetric(t, r);
-    } catch (const std::exception&) {
-    }
-  }
+  const auto fields = io::internal::SplitCsv(text);
+  double t = 0, r = 0;
+  if (fields.size() == 2 && io::internal::ParseDouble(fields[0], &t) && io::internal::ParseDouble(fields[1], &r) &&
+      std::isfinite(t) && std::isfinite(r) && t >= 0 && r >= 0 && t <= 10 && r <= 45 && (t > 0 || r > 0))
+    return PerturbationRange::Symmetric(t, r);
   return Result<PerturbationRange>::Error("--range must be paper, cmrnet or METRES,DEGREES (0-10 m, 0-45 deg, "
                                           "not both 0), got '" + text + "'");
 }

@@ -32,6 +32,10 @@ constexpr EnumName<StopReason> kStopReasonNames[] = {{StopReason::kConverged, "c
 
 std::string ToString(StopReason reason) { return NameOf(kStopReasonNames, reason); }
 
+Result<StopReason> ParseStopReason(const std::string& name) {
+  return ParseName(kStopReasonNames, name, "stop reason");
+}
+
 void PoseStep(const Pose& a, const Pose& b, double* trans_m, double* rot_deg) {
   const Pose d = a.Inverse() * b;
   *trans_m = d.translation().norm();

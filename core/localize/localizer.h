@@ -60,6 +60,7 @@ struct IterationTrace {
 
 enum class StopReason { kConverged, kMaxIterations, kCancelled };
 std::string ToString(StopReason reason);  // "converged", "max_iterations", "cancelled"
+Result<StopReason> ParseStopReason(const std::string& name);
 
 struct LocalizationResult {
   std::string method;                     // "enforcenet", "poseregression", "nmi", ...

@@ -141,13 +141,10 @@ Result<std::vector<FrameTrace>> ReadTraceJson(const std::string& path) {
       if (!m.is_string()) rd.Fail(w + ".method", "expected a string");
       r.method = m.get<std::string>();
       const json& sr = rd.Get(fj, "stop_reason", w);
-      bool known = false;
-      for (StopReason s : {StopReason::kConverged, StopReason::kMaxIterations, StopReason::kCancelled})
-        if (sr.is_string() && sr.get<std::string>() == ToString(s)) {
-          r.stop_reason = s;
-          known = true;
-        }
-      if (!known) rd.Fail(w + ".stop_reason", "expected converged, max_iterations or cancelled");
+      if (!sr.is_string()) rd.Fail(w + ".stop_reason", "expected a string");
+      auto reason = ParseStopReason(sr.get<std::string>());
+      if (!reason.ok()) rd.Fail(w + ".stop_reason", reason.message());
+      r.stop_reason = *reason;
       r.initial = rd.PoseOf(fj, "initial", w);
       r.world_from_camera = rd.PoseOf(fj, "estimate", w);
       r.value = rd.Num(fj, "value", w, true);

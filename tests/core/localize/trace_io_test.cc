@@ -129,6 +129,18 @@ TEST(TraceIo, StageIsOptionalAndNotNegative) {
   r = ReadTraceJson(path);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.message().find("iterations[1].stage: must be >= 0"), std::string::npos) << r.message();
+
+  std::string bad_reason = TraceToJson(frames);
+  const auto at = bad_reason.find("\"converged\"");
+  ASSERT_NE(at, std::string::npos);
+  bad_reason.replace(at, 11, "\"done\"");
+  std::ofstream(path) << bad_reason;
+  r = ReadTraceJson(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("stop_reason: unknown stop reason 'done' (expected converged, max_iterations or "
+                             "cancelled)"),
+            std::string::npos)
+      << r.message();
   std::filesystem::remove_all(dir);
 }
 

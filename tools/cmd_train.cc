@@ -30,6 +30,7 @@ struct TrainArgs {
   double lr = 1e-3;
   double loss_rot = 100.0, loss_trans = 1.0, loss_value = 0.1;  // the paper's a1, a2, a3
   uint64_t seed = 1;
+  bool intensity = false;
 };
 
 // "paper", "cmrnet" or "T,R": +-T metres on every axis and +-R degrees on every angle.
@@ -73,6 +74,7 @@ int RunTrain(const TrainArgs& a) {
   po.seed = a.seed;
   po.workers = a.workers;
   po.pairs_per_keyframe = a.pairs_per_keyframe;
+  po.render.intensity = a.intensity;
   dataset::PairSamplerOptions vo = po;
   vo.seed = a.seed + 1000003;  // validation pairs differ from training pairs
   vo.augmentation.enabled = false;
@@ -85,6 +87,7 @@ int RunTrain(const TrainArgs& a) {
   o.model.input_width = po.width;
   o.model.input_height = po.height;
   o.model.base_channels = a.base_channels;
+  o.model.intensity_input = a.intensity;
   o.model.seed = a.seed;
   o.batch_size = a.batch;
   o.epochs = a.epochs;
@@ -103,6 +106,7 @@ int RunTrain(const TrainArgs& a) {
   o.output_dir = a.out + ".train";
   std::string description = train_set->description + "; perturbation " + a.range + "; seed " +
                             std::to_string(a.seed);
+  if (a.intensity) description += "; with map intensity";
   if (!a.init_from.empty()) description += "; fine-tuned from " + fs::path(a.init_from).filename().string();
   if (a.loss_rot != 100.0 || a.loss_trans != 1.0 || a.loss_value != 0.1) {
     char w[96];
@@ -170,6 +174,9 @@ CommandRegistrar registrar("train", 40, [](CLI::App& app) {
   app.add_option("--final-lr-fraction", a->final_lr_fraction,
                  "Learning rate decays linearly to this fraction of --lr (1: constant, as in the paper)")
       ->capture_default_str();
+  app.add_flag("--intensity", a->intensity,
+               "Give the network the map's LiDAR intensity as a fifth input plane (the map must have "
+               "intensity; with --init-from a 4-plane model, its weights for the new plane start at zero)");
   app.add_option("--resume", a->resume, "Checkpoint to continue from");
   app.add_option("--init-from", a->init_from,
                  "Model file to start from (fine-tuning: its weights, a fresh optimizer and step count)");

@@ -126,6 +126,12 @@ Result<model::TrainingPair> PairSampler::MakePair(int64_t index) const {
   pair.rgb = small->clone();
   Augment(options_.augmentation, PairSeed(options_.seed, index, 2), &pair.rgb);
   pair.depth = r->depth;
+  if (options_.render.intensity) {
+    if (r->intensity.empty())
+      return Result<model::TrainingPair>::Error("pair sampler: " + kf.image_path +
+                                                ": intensity was asked for, but its map has none");
+    pair.intensity = r->intensity;
+  }
   // dP = P_d^-1 * P_i, in the guess (depth camera) frame.
   const Pose delta = world_from_guess.Inverse() * kf.world_from_camera;
   pair.delta_t_m = delta.translation();

@@ -51,7 +51,8 @@ struct PairSamplerOptions {
   uint64_t seed = 1;
   int workers = 2;                 // rendering threads (0: none, render on Next)
   int prefetch = 64;               // pairs rendered ahead
-  render::RenderOptions render;    // near/far, occlusion filter, ...
+  render::RenderOptions render;    // near/far, occlusion filter, intensity (for models
+                                   // with the intensity plane), ...
   PhotometricAugmentation augmentation;
   Status Check() const;
   PairSamplerOptions() {

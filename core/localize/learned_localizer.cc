@@ -139,7 +139,11 @@ Result<LocalizationResult> LearnedLocalizer::Localize(const Frame& frame, const 
   const int k = options_.EffectiveCandidates(predictor_->has_value());
   const int threads = options_.threads > 0 ? options_.threads : HardwareThreads();
   render::RenderOptions ropt = options_.render;
-  ropt.intensity = false;
+  const bool with_intensity = predictor_->wants_intensity();
+  ropt.intensity = with_intensity;
+  if (with_intensity && !renderer_->index().points().has_intensity())
+    return Result<LocalizationResult>::Error("the model (" + predictor_->name() +
+                                             ") takes map intensity, but the map has none");
   // Candidates are rendered in parallel, each on one thread.
   if (k > 1 && threads > 1) ropt.threads = 1;
 
@@ -152,10 +156,11 @@ Result<LocalizationResult> LearnedLocalizer::Localize(const Frame& frame, const 
   double spread_t = options_.spread_trans_m, spread_r = options_.spread_rot_deg;
 
   std::vector<Pose> poses;
-  std::vector<cv::Mat> depths;
+  std::vector<cv::Mat> depths, intensities;
   // Renders `poses` into `depths`; false (with *error) when a render fails.
   auto render_all = [&](std::string* error) {
     depths.assign(poses.size(), cv::Mat());
+    intensities.assign(with_intensity ? poses.size() : 0, cv::Mat());
     std::mutex mu;
     ParallelFor(static_cast<int64_t>(poses.size()), poses.size() > 1 ? threads : 1,
                 [&](int64_t b, int64_t e, int) {
@@ -165,6 +170,14 @@ Result<LocalizationResult> LearnedLocalizer::Localize(const Frame& frame, const 
                       std::lock_guard<std::mutex> lock(mu);
                       if (error->empty()) *error = r.message();
                       continue;
+                    }
+                    if (with_intensity) {
+                      if (r->intensity.empty()) {
+                        std::lock_guard<std::mutex> lock(mu);
+                        if (error->empty()) *error = "the renderer produced no intensity image";
+                        continue;
+                      }
+                      intensities[i] = std::move(r->intensity);
                     }
                     depths[i] = std::move(r->depth);
                   }
@@ -194,7 +207,7 @@ Result<LocalizationResult> LearnedLocalizer::Localize(const Frame& frame, const 
                                                std::to_string(it) + ": rendering failed: " + error);
     tr.render_ms = t.Millis();
     t.Restart();
-    const std::vector<Prediction> pred = predictor_->Predict(rgb, depths, poses);
+    const std::vector<Prediction> pred = predictor_->Predict(rgb, depths, intensities, poses);
     tr.predict_ms = t.Millis();
     if (pred.size() != poses.size())
       return Result<LocalizationResult>::Error("the predictor returned " + std::to_string(pred.size()) +
@@ -250,7 +263,7 @@ Result<LocalizationResult> LearnedLocalizer::Localize(const Frame& frame, const 
     std::string error;
     if (!render_all(&error))
       return Result<LocalizationResult>::Error("frame " + std::to_string(frame.index) + ": rendering the estimate failed: " + error);
-    const auto pred = predictor_->Predict(rgb, depths, poses);
+    const auto pred = predictor_->Predict(rgb, depths, intensities, poses);
     ++res.evaluations;
     res.value = !pred.empty() && pred[0].has_value ? pred[0].value : kNoValue;
   } else if (!predictor_->has_value()) {

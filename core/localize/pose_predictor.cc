@@ -15,9 +15,12 @@ int PoseNetPredictor::input_height() const { return net_->config().input_height;
 bool PoseNetPredictor::has_value() const { return net_->config().has_value_head(); }
 std::string PoseNetPredictor::name() const { return model::ArchitectureName(net_->config().arch); }
 
+bool PoseNetPredictor::wants_intensity() const { return net_->takes_intensity(); }
+
 std::vector<Prediction> PoseNetPredictor::Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
+                                                  const std::vector<cv::Mat>& intensities,
                                                   const std::vector<Pose>& /*world_from_guess*/) const {
-  return net_->Predict(rgb, depths);
+  return net_->Predict(rgb, depths, intensities);
 }
 
 }  // namespace camloc::localize

@@ -24,12 +24,16 @@ class PosePredictor {
   // True when predictions carry a value (EnforceNet's value head).
   virtual bool has_value() const = 0;
   virtual std::string name() const = 0;
+  // True when predictions need the map intensity rendered with each depth image.
+  virtual bool wants_intensity() const { return false; }
 
   // One prediction per depth image, all paired with `rgb` (CV_8UC3 BGR, already at the input
   // size). depths[i] (CV_32FC1 metres, 0 = no return, input size) was rendered at
-  // world_from_guess[i]; a network ignores the poses, an oracle uses them. Must be
-  // callable from several threads at once.
+  // world_from_guess[i]; a network ignores the poses, an oracle uses them. `intensities`
+  // is empty unless wants_intensity(); then intensities[i] (CV_32FC1) was rendered with
+  // depths[i]. Must be callable from several threads at once.
   virtual std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
+                                          const std::vector<cv::Mat>& intensities,
                                           const std::vector<Pose>& world_from_guess) const = 0;
 };
 
@@ -42,7 +46,9 @@ class PoseNetPredictor : public PosePredictor {
   int input_height() const override;
   bool has_value() const override;
   std::string name() const override;  // "enforcenet" or "poseregression"
+  bool wants_intensity() const override;
   std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
+                                  const std::vector<cv::Mat>& intensities,
                                   const std::vector<Pose>& world_from_guess) const override;
   const model::PoseNet& net() const { return *net_; }
 

@@ -43,6 +43,8 @@ Status ModelConfig::Check() const {
     return bad("normalization.depth_near_m", "must be positive");
   if (!(n.depth_far_m > n.depth_near_m) || !std::isfinite(n.depth_far_m))
     return bad("normalization.depth_far_m", "must be larger than depth_near_m");
+  if (!(n.intensity_scale > 0) || !std::isfinite(n.intensity_scale))
+    return bad("normalization.intensity_scale", "must be positive");
   if (trained_steps < 0) return bad("trained_steps", "must be >= 0");
   return Status::Ok();
 }
@@ -57,6 +59,7 @@ std::string ModelConfigToJson(const ModelConfig& c) {
   j["pool_width"] = c.pool_width;
   j["pool_height"] = c.pool_height;
   j["hidden_units"] = c.hidden_units;
+  j["intensity_input"] = c.intensity_input;
   j["normalization"] = {
       {"color_order", "bgr"},
       {"color", "(value/255 - mean) / std"},
@@ -65,6 +68,8 @@ std::string ModelConfigToJson(const ModelConfig& c) {
       {"depth", "near/clamp(d,near,far), 0 = no return"},
       {"depth_near_m", c.normalization.depth_near_m},
       {"depth_far_m", c.normalization.depth_far_m},
+      {"intensity", "clamp(i/scale,0,1) where depth has a return, else 0"},
+      {"intensity_scale", c.normalization.intensity_scale},
   };
   j["training_data"] = c.training_data;
   j["seed"] = c.seed;
@@ -112,7 +117,7 @@ Result<ModelConfig> ModelConfigFromJson(const std::string& text, const std::stri
   CAMLOC_RETURN_IF_ERROR(CheckKeys(
       j,
       {"format_version", "arch", "input_width", "input_height", "base_channels", "pool_width",
-       "pool_height", "hidden_units", "normalization", "training_data", "seed", "trained_steps"},
+       "pool_height", "hidden_units", "intensity_input", "normalization", "training_data", "seed", "trained_steps"},
       source));
   int version = -1;
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "format_version", source, &version));
@@ -134,6 +139,7 @@ Result<ModelConfig> ModelConfigFromJson(const std::string& text, const std::stri
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "pool_width", source, &c.pool_width));
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "pool_height", source, &c.pool_height));
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "hidden_units", source, &c.hidden_units));
+  CAMLOC_RETURN_IF_ERROR(ReadField(j, "intensity_input", source, &c.intensity_input));
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "training_data", source, &c.training_data));
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "seed", source, &c.seed));
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "trained_steps", source, &c.trained_steps));
@@ -143,7 +149,7 @@ Result<ModelConfig> ModelConfigFromJson(const std::string& text, const std::stri
     if (!n.is_object()) return Result<ModelConfig>::Error(where + " must be an object");
     CAMLOC_RETURN_IF_ERROR(CheckKeys(n,
                                      {"color_order", "color", "bgr_mean", "bgr_std", "depth",
-                                      "depth_near_m", "depth_far_m"},
+                                      "depth_near_m", "depth_far_m", "intensity", "intensity_scale"},
                                      where));
     std::string order = "bgr";
     CAMLOC_RETURN_IF_ERROR(ReadField(n, "color_order", where, &order));
@@ -153,6 +159,7 @@ Result<ModelConfig> ModelConfigFromJson(const std::string& text, const std::stri
     CAMLOC_RETURN_IF_ERROR(ReadField(n, "bgr_std", where, &c.normalization.bgr_std));
     CAMLOC_RETURN_IF_ERROR(ReadField(n, "depth_near_m", where, &c.normalization.depth_near_m));
     CAMLOC_RETURN_IF_ERROR(ReadField(n, "depth_far_m", where, &c.normalization.depth_far_m));
+    CAMLOC_RETURN_IF_ERROR(ReadField(n, "intensity_scale", where, &c.normalization.intensity_scale));
   }
   Status ok = c.Check();
   if (!ok.ok()) return Result<ModelConfig>::Error(source + ": " + ok.message());
@@ -161,6 +168,7 @@ Result<ModelConfig> ModelConfigFromJson(const std::string& text, const std::stri
 
 bool SameNetwork(const ModelConfig& a, const ModelConfig& b, std::string* difference) {
   std::ostringstream d;
+  d << std::boolalpha;
   auto differ = [&](const char* field, auto x, auto y) {
     if (x == y) return false;
     d << field << " " << x << " vs " << y;
@@ -176,6 +184,7 @@ bool SameNetwork(const ModelConfig& a, const ModelConfig& b, std::string* differ
       differ("pool_width", a.pool_width, b.pool_width) ||
       differ("pool_height", a.pool_height, b.pool_height) ||
       differ("hidden_units", a.hidden_units, b.hidden_units) ||
+      differ("intensity_input", a.intensity_input, b.intensity_input) ||
       differ("bgr_mean[0]", na.bgr_mean[0], nb.bgr_mean[0]) ||
       differ("bgr_mean[1]", na.bgr_mean[1], nb.bgr_mean[1]) ||
       differ("bgr_mean[2]", na.bgr_mean[2], nb.bgr_mean[2]) ||
@@ -183,7 +192,8 @@ bool SameNetwork(const ModelConfig& a, const ModelConfig& b, std::string* differ
       differ("bgr_std[1]", na.bgr_std[1], nb.bgr_std[1]) ||
       differ("bgr_std[2]", na.bgr_std[2], nb.bgr_std[2]) ||
       differ("depth_near_m", na.depth_near_m, nb.depth_near_m) ||
-      differ("depth_far_m", na.depth_far_m, nb.depth_far_m);
+      differ("depth_far_m", na.depth_far_m, nb.depth_far_m) ||
+      (a.intensity_input && differ("intensity_scale", na.intensity_scale, nb.intensity_scale));
   if (different && difference) *difference = d.str();
   return !different;
 }

@@ -23,7 +23,7 @@ enum class Architecture {
 std::string ArchitectureName(Architecture arch);
 Result<Architecture> ParseArchitecture(const std::string& name);
 
-// How images become the 4 input planes of the network.
+// How images become the input planes of the network (4, or 5 with the intensity plane).
 //
 // Colour: the 8-bit colour image in OpenCV's BGR channel order (as io::ReadColorImage
 // returns it) is resized to the input size (area averaging when shrinking, bilinear when
@@ -36,11 +36,18 @@ Result<Architecture> ParseArchitecture(const std::string& name);
 //     plane = 0                                  for no return (d <= 0 or not finite).
 // Inverse depth gives near structure, where a pose error moves points most, the widest
 // range, and keeps "no return" apart from every real return.
+//
+// Intensity (ModelConfig::intensity_input; float map intensity rendered with the depth,
+// same pixels): resized with the depth (each output pixel takes the intensity of the
+// return the depth keeps), then
+//     plane = clamp(intensity / intensity_scale, 0, 1)   where the depth has a return;
+//     plane = 0                                          elsewhere.
 struct Normalization {
   std::array<double, 3> bgr_mean{0.406, 0.456, 0.485};  // of value / 255, B, G, R
   std::array<double, 3> bgr_std{0.225, 0.224, 0.229};
   double depth_near_m = 0.5;  // closer returns are clamped to this
   double depth_far_m = 80.0;  // farther returns are clamped to this
+  double intensity_scale = 255.0;  // map intensity that becomes 1 (camloc's maps: 0-255)
 };
 
 struct ModelConfig {
@@ -54,6 +61,9 @@ struct ModelConfig {
   int pool_width = 4;
   int pool_height = 3;
   int hidden_units = 256;  // shared fully connected layer before the two heads
+  // A fifth input plane: the map's LiDAR intensity rendered at the guessed pose (lane
+  // markings, painted stripes: texture the depth image lacks). Needs a map with intensity.
+  bool intensity_input = false;
   Normalization normalization;
   // Free text: what the network was trained on (garages, sequences, perturbation ranges).
   std::string training_data;
@@ -61,6 +71,7 @@ struct ModelConfig {
   int64_t trained_steps = 0;  // filled by the trainer
 
   bool has_value_head() const { return arch == Architecture::kEnforceNet; }
+  int input_channels() const { return intensity_input ? 5 : 4; }
   // Ok, or a message naming the first out-of-range field.
   Status Check() const;
 };

@@ -16,6 +16,9 @@ namespace camloc::model {
 struct TrainingPair {
   cv::Mat rgb;    // CV_8UC3, OpenCV BGR order, any size (resized to the network input)
   cv::Mat depth;  // CV_32FC1, metres, 0 = no return, same field of view as rgb
+  // CV_32FC1 map intensity rendered with `depth` (its size); needed only by models with
+  // ModelConfig::intensity_input, empty otherwise.
+  cv::Mat intensity;
   Eigen::Vector3d delta_t_m{0, 0, 0};    // translation of dP, metres, depth camera frame
   Eigen::Vector3d delta_r_rad{0, 0, 0};  // rotation vector of dP, radians
 };

@@ -48,11 +48,12 @@ Result<PoseNet> PoseNet::Create(const ModelConfig& config) {
   return PoseNet(std::move(impl));
 }
 
-std::vector<Prediction> PoseNet::Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths) const {
+std::vector<Prediction> PoseNet::Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
+                                         const std::vector<cv::Mat>& intensities) const {
   std::vector<Prediction> out;
   if (depths.empty()) return out;
   c10::InferenceMode inference;
-  const auto input = internal::InputFromImages(rgb, depths, impl_->config);
+  const auto input = internal::InputFromImages(rgb, depths, impl_->config, intensities);
   const auto result = impl_->net->forward(input);
   const auto pose = result.pose.to(torch::kFloat64).contiguous();
   const auto p = pose.accessor<double, 2>();
@@ -72,8 +73,9 @@ std::vector<Prediction> PoseNet::Predict(const cv::Mat& rgb, const std::vector<c
   return out;
 }
 
-Prediction PoseNet::Predict(const cv::Mat& rgb, const cv::Mat& depth) const {
-  return Predict(rgb, std::vector<cv::Mat>{depth}).front();
+Prediction PoseNet::Predict(const cv::Mat& rgb, const cv::Mat& depth, const cv::Mat& intensity) const {
+  if (intensity.empty()) return Predict(rgb, std::vector<cv::Mat>{depth}).front();
+  return Predict(rgb, std::vector<cv::Mat>{depth}, std::vector<cv::Mat>{intensity}).front();
 }
 
 Status PoseNet::Save(const std::string& path) const {

@@ -42,10 +42,15 @@ class PoseNet {
 
   // One prediction per depth image, all paired with the same colour image. `rgb` is
   // CV_8UC3 (BGR), each depth CV_32FC1 metres (0 = no return); any sizes, resized to the
-  // network input (so all images must share the camera's field of view). Throws
-  // CheckError on other image types. May be called from several threads.
-  std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths) const;
-  Prediction Predict(const cv::Mat& rgb, const cv::Mat& depth) const;
+  // network input (so all images must share the camera's field of view). A model with
+  // intensity_input also needs, per depth image, the map intensity rendered with it
+  // (CV_32FC1, the depth's size); others ignore `intensities`. Throws CheckError on other
+  // image types or missing intensity. May be called from several threads.
+  std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
+                                  const std::vector<cv::Mat>& intensities = {}) const;
+  Prediction Predict(const cv::Mat& rgb, const cv::Mat& depth, const cv::Mat& intensity = cv::Mat()) const;
+  // True when the model takes the map intensity (ModelConfig::intensity_input).
+  bool takes_intensity() const { return config().intensity_input; }
 
   Status Save(const std::string& path) const;
   const ModelConfig& config() const;

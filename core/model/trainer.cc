@@ -311,13 +311,8 @@ Result<TrainSummary> Train(const TrainOptions& options, PairSource& train, PairS
                                  "uninterrupted run would see (" + seek.message() + ")");
     }
   } else if (!options.init_from.empty()) {
-    ModelConfig stored;
-    auto loaded = internal::LoadModel(options.init_from, &stored);
-    if (!loaded) return loaded.status();
-    std::string diff;
-    if (!SameNetwork(stored, options.model, &diff))
-      return Status::Error(options.init_from + ": its network differs from the one to train (" + diff + ")");
-    net = *loaded;
+    net = PoseNetwork(options.model);
+    CAMLOC_RETURN_IF_ERROR(internal::InitFromModel(options.init_from, options.model, net));
     optimizer = MakeOptimizer(net, options);
   } else {
     net = internal::MakeNetwork(config);

@@ -53,7 +53,8 @@ struct TrainOptions {
   std::string resume_from;
   // A model file whose weights the network starts from instead of fresh ones (fine-tuning,
   // e.g. with other loss weights); the optimizer and the step count start afresh. Its
-  // network config must match `model`. Not together with resume_from.
+  // network config must match `model`, or lack only the intensity plane that `model` adds
+  // (its weights for it start at zero). Not together with resume_from.
   std::string init_from;
   int64_t val_pairs = 256;  // validation pairs per epoch (at most the source's Size())
 

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -22,7 +23,7 @@ torch::Tensor ConvBnImpl::forward(const torch::Tensor& x) { return bn->forward(c
 
 PoseNetworkImpl::PoseNetworkImpl(const ModelConfig& c) : config(c) {
   const int ch = c.base_channels;
-  l1 = register_module("l1", ConvBn(4, ch, 2));
+  l1 = register_module("l1", ConvBn(c.input_channels(), ch, 2));
   l2 = register_module("l2", ConvBn(ch, 2 * ch, 2));
   l3 = register_module("l3", ConvBn(2 * ch, 2 * ch, 1));
   l4 = register_module("l4", ConvBn(2 * ch, 4 * ch, 2));
@@ -106,6 +107,24 @@ void CheckImages(const cv::Mat& rgb, const cv::Mat& depth) {
   CAMLOC_CHECK(!depth.empty() && depth.type() == CV_32FC1, "depth image must be CV_32FC1 metres");
 }
 
+void CheckIntensity(const cv::Mat& depth, const cv::Mat& intensity) {
+  CAMLOC_CHECK(!intensity.empty(), "the model takes map intensity, but a depth image came without it");
+  CAMLOC_CHECK(intensity.type() == CV_32FC1 && intensity.size() == depth.size(),
+               "intensity image must be CV_32FC1 of the depth image's size");
+}
+
+// The planes of one sample at `out`.
+void WriteSample(const cv::Mat& color, const cv::Mat& depth, const cv::Mat* intensity, const ModelConfig& config,
+                 float* out) {
+  if (!config.intensity_input) {
+    WritePlanes(color, EncodeDepth(depth, config), out);
+    return;
+  }
+  cv::Mat d, i;
+  EncodeDepthIntensity(depth, *intensity, config, &d, &i);
+  WritePlanes(color, d, out, i);
+}
+
 int WorkerThreads(int64_t n) {
   return static_cast<int>(std::min<int64_t>(n, std::max(1, torch::get_num_threads())));
 }
@@ -114,30 +133,36 @@ int WorkerThreads(int64_t n) {
 
 torch::Tensor InputFromPairs(const std::vector<TrainingPair>& pairs, const ModelConfig& config) {
   const int64_t n = static_cast<int64_t>(pairs.size());
-  const int64_t h = config.input_height, w = config.input_width;
-  auto input = torch::empty({n, 4, h, w}, torch::kFloat32);
+  const int64_t c = config.input_channels(), h = config.input_height, w = config.input_width;
+  auto input = torch::empty({n, c, h, w}, torch::kFloat32);
   float* data = input.data_ptr<float>();
-  for (const auto& p : pairs) CheckImages(p.rgb, p.depth);
+  for (const auto& p : pairs) {
+    CheckImages(p.rgb, p.depth);
+    if (config.intensity_input) CheckIntensity(p.depth, p.intensity);
+  }
   ParallelFor(n, WorkerThreads(n), [&](int64_t b, int64_t e, int) {
-    for (int64_t i = b; i < e; ++i) {
-      WritePlanes(EncodeColor(pairs[i].rgb, config), EncodeDepth(pairs[i].depth, config),
-                  data + i * 4 * h * w);
-    }
+    for (int64_t i = b; i < e; ++i)
+      WriteSample(EncodeColor(pairs[i].rgb, config), pairs[i].depth, &pairs[i].intensity, config, data + i * c * h * w);
   });
   return input;
 }
 
 torch::Tensor InputFromImages(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
-                              const ModelConfig& config) {
+                              const ModelConfig& config, const std::vector<cv::Mat>& intensities) {
   const int64_t n = static_cast<int64_t>(depths.size());
-  const int64_t h = config.input_height, w = config.input_width;
-  auto input = torch::empty({n, 4, h, w}, torch::kFloat32);
+  const int64_t c = config.input_channels(), h = config.input_height, w = config.input_width;
+  auto input = torch::empty({n, c, h, w}, torch::kFloat32);
   float* data = input.data_ptr<float>();
   for (const auto& d : depths) CheckImages(rgb, d);
+  if (config.intensity_input) {
+    CAMLOC_CHECK(intensities.size() == depths.size(), "the model takes map intensity: one intensity image per depth image");
+    for (size_t i = 0; i < depths.size(); ++i) CheckIntensity(depths[i], intensities[i]);
+  }
   if (n == 0) return input;
   const cv::Mat color = EncodeColor(rgb, config);
   ParallelFor(n, WorkerThreads(n), [&](int64_t b, int64_t e, int) {
-    for (int64_t i = b; i < e; ++i) WritePlanes(color, EncodeDepth(depths[i], config), data + i * 4 * h * w);
+    for (int64_t i = b; i < e; ++i)
+      WriteSample(color, depths[i], config.intensity_input ? &intensities[i] : nullptr, config, data + i * c * h * w);
   });
   return input;
 }
@@ -318,6 +343,41 @@ Result<PoseNetwork> LoadModel(const std::string& path, ModelConfig* config_out) 
   net->eval();
   if (config_out) *config_out = *config;
   return net;
+}
+
+Status InitFromModel(const std::string& path, const ModelConfig& config, PoseNetwork& net) {
+  ModelConfig stored;
+  auto loaded = LoadModel(path, &stored);
+  if (!loaded) return loaded.status();
+  std::string diff;
+  const bool same = SameNetwork(stored, config, &diff);
+  if (!same) {
+    // The one difference that can be bridged: the intensity plane added.
+    ModelConfig widened = stored;
+    widened.intensity_input = true;
+    widened.normalization.intensity_scale = config.normalization.intensity_scale;
+    if (stored.intensity_input || !config.intensity_input || !SameNetwork(widened, config))
+      return Status::Error(path + ": its network differs from the one to train (" + diff + ")");
+  }
+  std::map<std::string, torch::Tensor> source;
+  for (const auto& [name, tensor] : NamedTensors(*loaded, nullptr)) source.emplace(name, tensor);
+  torch::NoGradGuard no_grad;
+  for (auto& [name, tensor] : NamedTensors(net, nullptr)) {
+    auto it = source.find(name);
+    if (it == source.end()) return Status::Error(path + ": tensor '" + name + "' is missing");
+    const torch::Tensor& from = it->second;
+    if (from.sizes() == tensor.sizes()) {
+      tensor.copy_(from);
+    } else if (!same && name == "l1.conv.weight" && from.dim() == 4 && tensor.dim() == 4 &&
+               from.size(1) == 4 && tensor.size(1) == 5) {
+      tensor.zero_();
+      tensor.slice(1, 0, 4).copy_(from);
+    } else {
+      return Status::Error(path + ": tensor '" + name + "' has shape " + ShapeText(from) + ", the network to train " +
+                           ShapeText(tensor));
+    }
+  }
+  return Status::Ok();
 }
 
 void SetThreads(int threads) { torch::set_num_threads(threads <= 0 ? HardwareThreads() : threads); }

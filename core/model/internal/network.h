@@ -31,8 +31,9 @@ struct ConvBnImpl : torch::nn::Module {
 };
 TORCH_MODULE(ConvBn);
 
-// The 7 convolution layers (c = base_channels, input 4 x H x W):
-//   1: 4 -> c, stride 2
+// The 7 convolution layers (c = base_channels, input C x H x W, C = 4 or 5 with the
+// intensity plane):
+//   1: C -> c, stride 2
 //   2: c -> 2c, stride 2;   3: 2c -> 2c, + output of 2 (residual)
 //   4: 2c -> 4c, stride 2;  5: 4c -> 4c, + output of 4
 //   6: 4c -> 8c, stride 2;  7: 8c -> 8c, + output of 6
@@ -40,7 +41,7 @@ TORCH_MODULE(ConvBn);
 // connected layer with ReLU, and the heads: pose (6) and, for EnforceNet, value (1).
 struct PoseNetworkImpl : torch::nn::Module {
   explicit PoseNetworkImpl(const ModelConfig& config);
-  NetOutput forward(const torch::Tensor& x);  // x: N x 4 x H x W (float)
+  NetOutput forward(const torch::Tensor& x);  // x: N x C x H x W (float)
 
   ModelConfig config;
   ConvBn l1{nullptr}, l2{nullptr}, l3{nullptr}, l4{nullptr}, l5{nullptr}, l6{nullptr},
@@ -70,10 +71,12 @@ struct LossTerms {
 LossTerms ComputeLoss(const NetOutput& out, const torch::Tensor& target /*N x 6*/,
                       bool with_value, const LossWeights& weights);
 
-// N x 4 x H x W input of pairs / of one colour image with several depth images.
+// N x C x H x W input of pairs / of one colour image with several depth images (and, for
+// a model with intensity_input, the intensity images rendered with them: same count and
+// sizes; CheckError when missing).
 torch::Tensor InputFromPairs(const std::vector<TrainingPair>& pairs, const ModelConfig& config);
 torch::Tensor InputFromImages(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
-                              const ModelConfig& config);
+                              const ModelConfig& config, const std::vector<cv::Mat>& intensities = {});
 // N x 6 targets [dt; dr].
 torch::Tensor TargetFromPairs(const std::vector<TrainingPair>& pairs);
 
@@ -103,6 +106,12 @@ Result<ModelConfig> ReadHeader(torch::serialize::InputArchive& archive,
 // tensors whose shape differs from what the config builds (a mismatched config).
 Status ReadNetwork(torch::serialize::InputArchive& archive, PoseNetwork& net,
                    const std::string& path);
+// Initialises `net` (built from `config`) from the model file `path`. The stored network
+// must be the same as config's, or differ only in config having intensity_input where the
+// stored one has not: then the first convolution's weights for the four shared planes are
+// copied and those of the intensity plane set to zero, so the widened network predicts
+// exactly what the stored one did until training changes it.
+Status InitFromModel(const std::string& path, const ModelConfig& config, PoseNetwork& net);
 
 // Saves `net` (switched to eval mode for the file's sake is not needed: parameters and
 // batch-norm statistics are stored as they are) as a model file.

@@ -114,6 +114,30 @@ TEST(PairSamplerTest, AugmentationChangesTheImageOnly) {
   fs::remove_all(s.dir);
 }
 
+TEST(PairSamplerTest, IntensityComesWithTheDepthWhenAsked) {
+  Scene s = MakeScene();
+  PairSamplerOptions o;
+  o.workers = 0;
+  auto plain = PairSampler(s.keyframes, s.maps, o).MakePair(3);
+  ASSERT_TRUE(plain.ok()) << plain.message();
+  EXPECT_TRUE(plain->intensity.empty());
+  o.render.intensity = true;
+  auto pair = PairSampler(s.keyframes, s.maps, o).MakePair(3);
+  ASSERT_TRUE(pair.ok()) << pair.message();
+  ASSERT_EQ(pair->intensity.size(), pair->depth.size());
+  ASSERT_EQ(pair->intensity.type(), CV_32FC1);
+  EXPECT_EQ(cv::countNonZero(pair->intensity == 0.5f), cv::countNonZero(pair->depth > 0));
+  EXPECT_EQ(cv::norm(pair->depth, plain->depth, cv::NORM_INF), 0.0);  // the same depth
+  // A map without intensity: the pair fails and says why.
+  auto bare = std::make_shared<PointCloud>();
+  bare->xyz = s.maps[0]->index().points().xyz;
+  std::vector<std::shared_ptr<const render::DepthRenderer>> bare_maps{std::make_shared<render::DepthRenderer>(bare)};
+  auto missing = PairSampler(s.keyframes, bare_maps, o).MakePair(3);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.message().find("intensity"), std::string::npos) << missing.message();
+  fs::remove_all(s.dir);
+}
+
 TEST(PairSamplerTest, BadImageIsAClearError) {
   Scene s = MakeScene();
   s.keyframes[0].image_path = s.dir + "/missing.png";

@@ -33,10 +33,12 @@ class OraclePredictor : public PosePredictor {
   bool has_value() const override { return with_value_; }
   std::string name() const override { return "oracle"; }
   std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
+                                  const std::vector<cv::Mat>& intensities,
                                   const std::vector<Pose>& guesses) const override {
     std::lock_guard<std::mutex> lock(mu_);
     ++calls_;
     EXPECT_EQ(depths.size(), guesses.size());
+    EXPECT_TRUE(intensities.empty()) << "no intensity was asked for";
     EXPECT_EQ(rgb.type(), CV_8UC3);
     EXPECT_EQ(rgb.cols, 160);
     EXPECT_EQ(rgb.rows, 120);

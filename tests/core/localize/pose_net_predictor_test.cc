@@ -1,5 +1,6 @@
 #include "core/localize/pose_predictor.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -33,7 +34,7 @@ TEST(PoseNetPredictor, ForwardsThePoseNetsPredictionsAndShape) {
   cv::Mat rgb(48, 64, CV_8UC3, cv::Scalar(100, 120, 140));
   std::vector<cv::Mat> depths{cv::Mat(48, 64, CV_32FC1, cv::Scalar(3.0f)), cv::Mat(48, 64, CV_32FC1, cv::Scalar(8.0f))};
   const auto direct = shared->Predict(rgb, depths);
-  const auto via = predictor.Predict(rgb, depths, {Pose(), Pose()});
+  const auto via = predictor.Predict(rgb, depths, {}, {Pose(), Pose()});
   ASSERT_EQ(via.size(), 2u);
   for (size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(via[i].delta_t_m, direct[i].delta_t_m);
@@ -64,6 +65,33 @@ TEST(PoseNetPredictor, DrivesTheLearnedLocalizer) {
     EXPECT_EQ(r->has_value(), arch == model::Architecture::kEnforceNet);
     EXPECT_TRUE(r->world_from_camera.IsFinite());
   }
+}
+
+TEST(PoseNetPredictor, IntensityModelGetsTheMapIntensity) {
+  model::ModelConfig config = SmallConfig(model::Architecture::kEnforceNet);
+  config.intensity_input = true;
+  auto net = model::PoseNet::Create(config);
+  ASSERT_TRUE(net.ok()) << net.message();
+  auto predictor = std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(net).value()));
+  EXPECT_TRUE(predictor->wants_intensity());
+  const PointCloud room = MakeSyntheticRoom();
+  auto renderer = std::make_shared<const render::DepthRenderer>(room);
+  const Pose truth = RoomCamera({4, 3, 1.5}, 0.2);
+  Frame frame;
+  frame.camera = RoomCameraIntrinsics();
+  frame.image = *RenderRoomImage(*renderer, frame.camera, truth);
+  const Pose guess = PoseSampler(2).Perturb(truth, PerturbationRange::Paper());
+  auto r = LearnedLocalizer(renderer, predictor).Localize(frame, guess);
+  ASSERT_TRUE(r.ok()) << r.message();
+  EXPECT_FALSE(r->iterations.empty());
+
+  // The same room without intensity: a clear error, not a crash.
+  PointCloud bare = room;
+  bare.intensity.clear();
+  auto no_intensity = LearnedLocalizer(std::make_shared<const render::DepthRenderer>(bare), predictor)
+                          .Localize(frame, guess);
+  ASSERT_FALSE(no_intensity.ok());
+  EXPECT_THAT(no_intensity.message(), ::testing::HasSubstr("intensity"));
 }
 
 }  // namespace

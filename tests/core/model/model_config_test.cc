@@ -92,6 +92,38 @@ TEST(ModelConfigTest, SameNetworkNamesTheDifference) {
   std::string diff;
   EXPECT_FALSE(SameNetwork(a, b, &diff));
   EXPECT_THAT(diff, HasSubstr("hidden_units 256 vs 128"));
+  b = a;
+  b.intensity_input = true;
+  EXPECT_FALSE(SameNetwork(a, b, &diff));
+  EXPECT_THAT(diff, HasSubstr("intensity_input false vs true"));
+  a.intensity_input = true;
+  a.normalization.intensity_scale = 1.0;  // KITTI-like reflectance in [0, 1]
+  EXPECT_FALSE(SameNetwork(a, b, &diff));
+  EXPECT_THAT(diff, HasSubstr("intensity_scale"));
+}
+
+TEST(ModelConfigTest, IntensityPlaneRoundTripsAndOldFilesHaveNone) {
+  ModelConfig c;
+  c.intensity_input = true;
+  c.normalization.intensity_scale = 1.5;
+  EXPECT_EQ(c.input_channels(), 5);
+  auto back = ModelConfigFromJson(ModelConfigToJson(c), "mem");
+  ASSERT_TRUE(back.ok()) << back.message();
+  EXPECT_TRUE(back->intensity_input);
+  EXPECT_EQ(back->normalization.intensity_scale, 1.5);
+  // A config written before the intensity plane existed: 4 planes.
+  nlohmann::json j = nlohmann::json::parse(ModelConfigToJson(ModelConfig()));
+  j.erase("intensity_input");
+  j["normalization"].erase("intensity_scale");
+  j["normalization"].erase("intensity");
+  auto old = ModelConfigFromJson(j.dump(), "old.json");
+  ASSERT_TRUE(old.ok()) << old.message();
+  EXPECT_FALSE(old->intensity_input);
+  EXPECT_EQ(old->input_channels(), 4);
+  c.normalization.intensity_scale = 0;
+  EXPECT_THAT(c.Check().message(), HasSubstr("intensity_scale"));
+  j["intensity_input"] = "yes";
+  EXPECT_THAT(ModelConfigFromJson(j.dump(), "old.json").message(), HasSubstr("intensity_input"));
 }
 
 }  // namespace

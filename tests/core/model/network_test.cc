@@ -55,6 +55,71 @@ TEST(NetworkTest, InputPlanesFollowTheNormalisation) {
   EXPECT_EQ(x[0][3][5][35].item<float>(), 0.0f);
 }
 
+TEST(NetworkTest, IntensityModelsTakeAFifthPlane) {
+  ModelConfig c = SmallConfig(Architecture::kEnforceNet);
+  c.intensity_input = true;
+  auto net = internal::MakeNetwork(c);
+  EXPECT_EQ(net->l1->conv->weight.size(1), 5);
+  const cv::Mat rgb(60, 80, CV_8UC3, cv::Scalar(10, 20, 30));
+  cv::Mat depth(60, 80, CV_32FC1, cv::Scalar(0));
+  depth(cv::Rect(0, 0, 40, 60)).setTo(2.0f);
+  const cv::Mat intensity(60, 80, CV_32FC1, cv::Scalar(51.0f));
+  const auto x = internal::InputFromImages(rgb, {depth}, c, {intensity});
+  ASSERT_EQ(x.sizes(), (std::vector<int64_t>{1, 5, 30, 40}));
+  EXPECT_NEAR(x[0][4][5][5].item<float>(), 51.0 / 255.0, 1e-6);
+  EXPECT_EQ(x[0][4][5][35].item<float>(), 0.0f);  // no return, no intensity
+  EXPECT_EQ(net->forward(x).pose.sizes(), (std::vector<int64_t>{1, 6}));
+  EXPECT_THROW(internal::InputFromImages(rgb, {depth}, c), CheckError);  // intensity missing
+  EXPECT_THROW(internal::InputFromImages(rgb, {depth}, c, {cv::Mat(3, 3, CV_32FC1)}), CheckError);
+  TrainingPair p;
+  p.rgb = rgb;
+  p.depth = depth;
+  EXPECT_THROW(internal::InputFromPairs({p}, c), CheckError);
+  p.intensity = intensity;
+  EXPECT_EQ(internal::InputFromPairs({p}, c).size(1), 5);
+}
+
+// Widening a 4-plane model copies its weights and gives the intensity plane zero weights:
+// the outputs are the stored model's exactly, whatever the intensity.
+TEST(NetworkTest, InitFromModelWidensToTheIntensityPlane) {
+  const std::string dir = camloc::testing::MakeTempDir("widen_test");
+  ModelConfig four = SmallConfig(Architecture::kEnforceNet);
+  four.seed = 3;
+  auto base = internal::MakeNetwork(four);
+  {
+    // Non-trivial batch-norm statistics, so that buffers must be copied too.
+    torch::NoGradGuard no_grad;
+    base->train();
+    base->forward(torch::randn({4, 4, 30, 40}) * 2 + 1);
+  }
+  base->eval();
+  const std::string path = dir + "/four.pt";
+  ASSERT_TRUE(internal::SaveModel(base, four, path).ok());
+
+  ModelConfig five = four;
+  five.intensity_input = true;
+  five.seed = 4;
+  auto wide = internal::MakeNetwork(five);
+  ASSERT_TRUE(internal::InitFromModel(path, five, wide).ok());
+  wide->eval();
+  torch::NoGradGuard no_grad;
+  const auto x4 = torch::randn({2, 4, 30, 40});
+  const auto x5 = torch::cat({x4, torch::rand({2, 1, 30, 40})}, 1);
+  const auto a = base->forward(x4), b = wide->forward(x5);
+  EXPECT_LT((a.pose - b.pose).abs().max().item<float>(), 1e-5);
+  EXPECT_LT((a.value - b.value).abs().max().item<float>(), 1e-5);
+  EXPECT_EQ(wide->l1->conv->weight.slice(1, 4, 5).abs().max().item<float>(), 0.0f);
+
+  // Anything else that differs is refused, naming the field.
+  ModelConfig other = five;
+  other.hidden_units = 8;
+  auto o = internal::MakeNetwork(other);
+  const Status s = internal::InitFromModel(path, other, o);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("hidden_units"), std::string::npos) << s.message();
+  std::filesystem::remove_all(dir);
+}
+
 // Two samples whose errors are worked out by hand (a1 = 100, a2 = 1, a3 = 0.1):
 //   sample 0: t^ - t = (-3, -4, 0) -> 5;  r^ - r = (0.01, 0, 0) -> 0.01;  L = 1 + 5 = 6
 //   sample 1: t^ - t = 0;                 r^ - r = (0, 0.03, 0.04) -> 0.05; L = 5

@@ -68,6 +68,40 @@ TEST(PreprocessTest, ColourPlanesAreNormalisedPerChannel) {
   EXPECT_FLOAT_EQ(planes[3 * 200 + 4 * 20 + 7], static_cast<float>(n.depth_near_m / 1.0));
 }
 
+TEST(PreprocessTest, IntensityFollowsTheReturnTheDepthKeeps) {
+  ModelConfig c;
+  c.input_width = 2;
+  c.input_height = 2;
+  c.normalization.intensity_scale = 100.0;
+  cv::Mat d(8, 8, CV_32FC1, cv::Scalar(0));
+  cv::Mat i(8, 8, CV_32FC1, cv::Scalar(90.0f));  // intensity where there is no return: ignored
+  d.at<float>(5, 6) = 3.0f;  // bottom-right block: the nearer return's intensity is kept
+  i.at<float>(5, 6) = 40.0f;
+  d.at<float>(6, 5) = 9.0f;
+  i.at<float>(6, 5) = 80.0f;
+  d.at<float>(1, 1) = 7.0f;  // top-left: a bright return is clamped to 1
+  i.at<float>(1, 1) = 250.0f;
+  d.at<float>(2, 6) = 4.0f;  // top-right: NaN intensity becomes 0
+  i.at<float>(2, 6) = std::numeric_limits<float>::quiet_NaN();
+  cv::Mat dp, ip;
+  EncodeDepthIntensity(d, i, c, &dp, &ip);
+  ASSERT_EQ(ip.size(), cv::Size(2, 2));
+  ASSERT_EQ(ip.type(), CV_32FC1);
+  EXPECT_FLOAT_EQ(ip.at<float>(1, 1), 0.4f);
+  EXPECT_FLOAT_EQ(ip.at<float>(0, 0), 1.0f);
+  EXPECT_EQ(ip.at<float>(0, 1), 0.0f);
+  EXPECT_EQ(ip.at<float>(1, 0), 0.0f);  // no return
+  EXPECT_GT(dp.at<float>(0, 1), 0.0f);  // the depth plane is EncodeDepth's
+  const cv::Mat plain = EncodeDepth(d, c);
+  EXPECT_EQ(cv::norm(dp, plain, cv::NORM_INF), 0.0);
+
+  std::vector<float> planes(5 * 4);
+  WritePlanes(EncodeColor(cv::Mat(2, 2, CV_8UC3, cv::Scalar(0, 0, 0)), c), dp, planes.data(), ip);
+  EXPECT_FLOAT_EQ(planes[4 * 4 + 3], 0.4f);  // fifth plane, pixel (1, 1)
+  EXPECT_FLOAT_EQ(planes[3 * 4 + 3], dp.at<float>(1, 1));
+  EXPECT_THROW(EncodeDepthIntensity(d, cv::Mat(4, 4, CV_32FC1), c, &dp, &ip), CheckError);
+}
+
 TEST(PreprocessTest, WrongImageTypesBreakThePrecondition) {
   ModelConfig c;
   EXPECT_THROW(EncodeColor(cv::Mat(4, 4, CV_32FC3), c), CheckError);

@@ -144,6 +144,27 @@ TEST_F(TrainCliTest, CustomRangeAndExportOfAnInterruptedRunsCheckpoint) {
   EXPECT_THAT(err_, HasSubstr("--data is required"));
 }
 
+// --intensity: a 4-plane model is widened to take the map intensity, and the localizer
+// renders intensity for it.
+TEST_F(TrainCliTest, IntensityPlaneFromAFourPlaneModel) {
+  const std::string base = *root_ + "/base4.pt", wide = *root_ + "/wide5.pt";
+  ASSERT_EQ(Run(Train(base, "")), 0) << err_;
+  ASSERT_EQ(Run(Train(wide, "--intensity --init-from " + base)), 0) << err_;
+  auto net = model::PoseNet::Load(wide);
+  ASSERT_TRUE(net.ok()) << net.message();
+  EXPECT_TRUE(net->takes_intensity());
+  EXPECT_THAT(net->config().training_data, HasSubstr("with map intensity"));
+  const std::string seq = *root_ + "/data/G0/T1_J0_K0", out = *root_ + "/est-int.tum";
+  ASSERT_EQ(Run("localize --data " + seq + " --model " + wide + " --method enforcenet --candidates 2 "
+                "--iterations 2 --threads 1 --quiet --out " + out),
+            0)
+      << err_;
+  EXPECT_EQ(Lines(out), 4);
+  // Resuming the widened run without --intensity names the difference.
+  EXPECT_NE(Run(Train(*root_ + "/w2.pt", "--resume " + wide + ".train/checkpoints/checkpoint.pt")), 0);
+  EXPECT_THAT(err_, HasSubstr("intensity_input"));
+}
+
 TEST_F(TrainCliTest, BadLossWeightsAreRefused) {
   EXPECT_NE(Run(Train(*root_ + "/bad.pt", "--loss-rot -1")), 0);
   EXPECT_THAT(err_, HasSubstr("loss"));

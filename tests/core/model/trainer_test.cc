@@ -287,6 +287,50 @@ TEST_F(TrainerTest, InitFromStartsAtTheGivenModelsWeights) {
   EXPECT_THAT(both.Check().message(), HasSubstr("init_from"));
 }
 
+// A 4-plane model widened to take intensity predicts about what it did (the new plane's
+// weights start at zero; the one step moves only the batch-norm statistics), whatever the
+// intensity; the reverse, narrowing, is refused. (NetworkTest checks the exact copy.)
+TEST_F(TrainerTest, InitFromAddsTheIntensityPlaneWithZeroWeights) {
+  auto pairs = MakeSyntheticPairs(4, 9, {40, 30});
+  InMemoryPairSource src(pairs);
+  TrainOptions a = Options("base4");
+  ASSERT_TRUE(Train(a, src, nullptr, nullptr).ok());
+  auto base = PoseNet::Load(a.ModelPath());
+  ASSERT_TRUE(base.ok()) << base.message();
+
+  for (auto& p : pairs) {
+    p.intensity = cv::Mat(p.depth.size(), CV_32FC1);
+    cv::randu(p.intensity, 0.0f, 255.0f);
+  }
+  InMemoryPairSource src5(pairs);
+  TrainOptions wide = Options("wide5");
+  wide.model.intensity_input = true;
+  wide.epochs = 1;
+  wide.steps_per_epoch = 1;
+  wide.stage2_start_epoch = 1;
+  wide.learning_rate = 1e-12;
+  wide.init_from = a.ModelPath();
+  auto r = Train(wide, src5, nullptr, nullptr);
+  ASSERT_TRUE(r.ok()) << r.message();
+  auto widened = PoseNet::Load(wide.ModelPath());
+  ASSERT_TRUE(widened.ok()) << widened.message();
+  EXPECT_TRUE(widened->takes_intensity());
+  double diff = 0, scale = 0;
+  for (const auto& p : pairs) {
+    const Prediction b = base->Predict(p.rgb, p.depth);
+    diff += (widened->Predict(p.rgb, p.depth, p.intensity).delta_t_m - b.delta_t_m).norm();
+    scale += b.delta_t_m.norm();
+  }
+  EXPECT_LT(diff, 0.05 * scale) << "widened " << diff << " vs base " << scale;
+  EXPECT_THROW(widened->Predict(pairs[0].rgb, pairs[0].depth), CheckError);  // needs intensity
+
+  TrainOptions narrow = Options("narrow");
+  narrow.init_from = wide.ModelPath();
+  auto n = Train(narrow, src, nullptr, nullptr);
+  ASSERT_FALSE(n.ok());
+  EXPECT_THAT(n.message(), HasSubstr("intensity_input true vs false"));
+}
+
 TEST_F(TrainerTest, CheckpointIsNotAModelUntilExported) {
   InMemoryPairSource src(MakeSyntheticPairs(4, 3, {40, 30}));
   TrainOptions o = Options("export");

@@ -7,6 +7,7 @@
 // x y z w): the camera's position and orientation in the map frame. Without --pose the map
 // is taken to be in the LiDAR frame and the calibration's camera_from_lidar is used, so a
 // KITTI scan lands where P2 * R0_rect * Tr_velo_to_cam puts it.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "core/io/calibration_io.h"
 #include "core/io/image_io.h"
 #include "core/io/point_cloud_io.h"
+#include "core/localize/nmi.h"
 #include "core/render/colormap.h"
 #include "core/render/depth_renderer.h"
 #include "tools/command.h"
@@ -25,7 +27,7 @@ namespace camloc::cli {
 namespace {
 
 struct RenderArgs {
-  std::string map_path, calib_path, pose, out, preview, inpaint = "none", occlusion = "off";
+  std::string map_path, calib_path, pose, out, preview, intensity_out, inpaint = "none", occlusion = "off";
   int width = 0, height = 0, splat = 0, threads = 0, inpaint_radius = 3, occlusion_window = 9;
   double near_m = 0.1, far_m = 200.0, preview_min = 0, preview_max = 0;
   bool quiet = false;
@@ -78,6 +80,10 @@ int Run(const RenderArgs& a) {
   opt.inpaint = *inpaint;
   opt.inpaint_radius_px = a.inpaint_radius;
   opt.threads = a.threads;
+  if (!a.intensity_out.empty()) {
+    if (!cloud->has_intensity()) return Fail(a.map_path + ": the map has no intensity to render (--intensity-out)");
+    opt.intensity = true;
+  }
   Timer timer;
   auto res = render::RenderPoints(*cloud, camera, camera_from_map, opt);
   const double render_ms = timer.Millis();
@@ -90,6 +96,20 @@ int Run(const RenderArgs& a) {
     popt.max_m = a.preview_max;
     const Status p = io::WriteImage(a.preview, render::DepthPreview(res->depth, popt));
     if (!p.ok()) return Fail(p.message());
+  }
+  if (!a.intensity_out.empty()) {
+    // 8-bit grey: the map's 1st..99th intensity percentiles to 1..255, 0 = no return.
+    double lo = 0, hi = 1;
+    localize::MapIntensityRange(*cloud, &lo, &hi);
+    const double scale = 254.0 / std::max(hi - lo, 1e-9);
+    cv::Mat grey(res->depth.size(), CV_8UC1, cv::Scalar(0));
+    for (int y = 0; y < grey.rows; ++y)
+      for (int x = 0; x < grey.cols; ++x)
+        if (res->depth.at<float>(y, x) > 0)
+          grey.at<uint8_t>(y, x) =
+              static_cast<uint8_t>(1 + std::clamp((res->intensity.at<float>(y, x) - lo) * scale, 0.0, 254.0));
+    const Status w = io::WriteImage(a.intensity_out, grey);
+    if (!w.ok()) return Fail(w.message());
   }
   if (!a.quiet)
     std::printf("%s: %zu points, %lld in view, %lld drawn; %dx%d, %.2f ms render, %.2f s total -> %s\n",
@@ -124,6 +144,9 @@ CommandRegistrar registrar("render", 30, [](CLI::App& app) {
   app.add_option("--threads", a->threads, "worker threads (0 = automatic)");
   app.add_option("--out", a->out, "depth image: .png (16-bit mm) or .tif (float32 m)")->required();
   app.add_option("--preview", a->preview, "colour preview (turbo, near red, scale bar in metres)");
+  app.add_option("--intensity-out", a->intensity_out,
+                 "8-bit grey image of the map intensity at the depth's pixels (the map's 1st-99th "
+                 "percentiles stretched to 1-255, 0 = no return); the map must have intensity");
   app.add_option("--preview-min", a->preview_min, "preview range start in metres (0 = automatic)");
   app.add_option("--preview-max", a->preview_max, "preview range end in metres (0 = automatic)");
   app.add_flag("--quiet", a->quiet, "print nothing on success");

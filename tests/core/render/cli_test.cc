@@ -51,6 +51,18 @@ TEST(RenderCli, KittiFrameMatchesTheLibrary) {
 
   // With a pose (world_from_camera, identity) the map is taken in the camera frame.
   ASSERT_EQ(RunCli("--map " + bin + " --calib " + calib_txt + " --width 1242 --height 375 --pose \"0 0 0 0 0 0 1\" --out " + out), 0);
+  // --intensity-out: KITTI reflectance at exactly the depth's pixels.
+  const std::string grey = dir + "/i.png";
+  ASSERT_EQ(RunCli("--map " + bin + " --calib " + calib_txt + " --width 1242 --height 375 --out " + out +
+                   " --intensity-out " + grey),
+            0);
+  auto g = io::ReadImageUnchanged(grey);
+  ASSERT_TRUE(g.ok()) << g.message();
+  ASSERT_EQ(g->type(), CV_8UC1);
+  EXPECT_EQ(cv::countNonZero(*g), cv::countNonZero(ref->depth > 0));
+  double g_max = 0;
+  cv::minMaxLoc(*g, nullptr, &g_max);
+  EXPECT_EQ(g_max, 255.0);  // the 99th percentile and above
   // Errors: missing size for KITTI, bad pose, missing file.
   EXPECT_EQ(RunCli("--map " + bin + " --calib " + calib_txt + " --out " + out + " 2>/dev/null"), 1);
   EXPECT_EQ(RunCli("--map " + bin + " --calib " + calib_txt + " --width 1242 --height 375 --pose \"0 0 0 1\" --out " + out + " 2>/dev/null"), 1);

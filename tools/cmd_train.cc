@@ -31,6 +31,7 @@ struct TrainArgs {
   double loss_rot = 100.0, loss_trans = 1.0, loss_value = 0.1;  // the paper's a1, a2, a3
   uint64_t seed = 1;
   bool intensity = false;
+  int splat = 0;
 };
 
 // "paper", "cmrnet" or "T,R": +-T metres on every axis and +-R degrees on every angle.
@@ -75,6 +76,7 @@ int RunTrain(const TrainArgs& a) {
   po.workers = a.workers;
   po.pairs_per_keyframe = a.pairs_per_keyframe;
   po.render.intensity = a.intensity;
+  po.render.splat_radius_px = a.splat;
   dataset::PairSamplerOptions vo = po;
   vo.seed = a.seed + 1000003;  // validation pairs differ from training pairs
   vo.augmentation.enabled = false;
@@ -88,6 +90,7 @@ int RunTrain(const TrainArgs& a) {
   o.model.input_height = po.height;
   o.model.base_channels = a.base_channels;
   o.model.intensity_input = a.intensity;
+  o.model.depth_splat_px = a.splat;
   o.model.seed = a.seed;
   o.batch_size = a.batch;
   o.epochs = a.epochs;
@@ -107,6 +110,7 @@ int RunTrain(const TrainArgs& a) {
   std::string description = train_set->description + "; perturbation " + a.range + "; seed " +
                             std::to_string(a.seed);
   if (a.intensity) description += "; with map intensity";
+  if (a.splat > 0) description += "; depth splats " + std::to_string(a.splat) + " px";
   if (!a.init_from.empty()) description += "; fine-tuned from " + fs::path(a.init_from).filename().string();
   if (a.loss_rot != 100.0 || a.loss_trans != 1.0 || a.loss_value != 0.1) {
     char w[96];
@@ -177,6 +181,11 @@ CommandRegistrar registrar("train", 40, [](CLI::App& app) {
   app.add_flag("--intensity", a->intensity,
                "Give the network the map's LiDAR intensity as a fifth input plane (the map must have "
                "intensity; with --init-from a 4-plane model, its weights for the new plane start at zero)");
+  app.add_option("--splat", a->splat,
+                 "Render the depth images with point splats of this radius in pixels (0: one pixel a point); "
+                 "stored in the model, the localizer renders the same way")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 32));
   app.add_option("--resume", a->resume, "Checkpoint to continue from");
   app.add_option("--init-from", a->init_from,
                  "Model file to start from (fine-tuning: its weights, a fresh optimizer and step count)");

@@ -141,6 +141,7 @@ Result<LocalizationResult> LearnedLocalizer::Localize(const Frame& frame, const 
   render::RenderOptions ropt = options_.render;
   const bool with_intensity = predictor_->wants_intensity();
   ropt.intensity = with_intensity;
+  ropt.splat_radius_px = predictor_->depth_splat_px();
   if (with_intensity && !renderer_->index().points().has_intensity())
     return Result<LocalizationResult>::Error("the model (" + predictor_->name() +
                                              ") takes map intensity, but the map has none");

@@ -55,7 +55,8 @@ struct LearnedLocalizerOptions {
   bool score_final = true;
   uint64_t seed = 1;
   // Rendering of the depth images the network sees (size: the network's input size).
-  // Keep it as the training pairs were rendered (core/dataset/pair_sampler.h).
+  // Keep it as the training pairs were rendered (core/dataset/pair_sampler.h). The splat
+  // radius and the intensity image are the model's (PosePredictor), not taken from here.
   render::RenderOptions render = DefaultRenderOptions();
   int threads = 0;  // threads rendering the candidates (0 = all hardware threads)
 

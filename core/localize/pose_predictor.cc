@@ -16,6 +16,7 @@ bool PoseNetPredictor::has_value() const { return net_->config().has_value_head(
 std::string PoseNetPredictor::name() const { return model::ArchitectureName(net_->config().arch); }
 
 bool PoseNetPredictor::wants_intensity() const { return net_->takes_intensity(); }
+int PoseNetPredictor::depth_splat_px() const { return net_->config().depth_splat_px; }
 
 std::vector<Prediction> PoseNetPredictor::Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
                                                   const std::vector<cv::Mat>& intensities,

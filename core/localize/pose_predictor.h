@@ -26,6 +26,8 @@ class PosePredictor {
   virtual std::string name() const = 0;
   // True when predictions need the map intensity rendered with each depth image.
   virtual bool wants_intensity() const { return false; }
+  // Splat radius (pixels) the depth images must be rendered with (the model's training).
+  virtual int depth_splat_px() const { return 0; }
 
   // One prediction per depth image, all paired with `rgb` (CV_8UC3 BGR, already at the input
   // size). depths[i] (CV_32FC1 metres, 0 = no return, input size) was rendered at
@@ -47,6 +49,7 @@ class PoseNetPredictor : public PosePredictor {
   bool has_value() const override;
   std::string name() const override;  // "enforcenet" or "poseregression"
   bool wants_intensity() const override;
+  int depth_splat_px() const override;
   std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
                                   const std::vector<cv::Mat>& intensities,
                                   const std::vector<Pose>& world_from_guess) const override;

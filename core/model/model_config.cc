@@ -32,6 +32,7 @@ Status ModelConfig::Check() const {
   if (pool_width < 1 || pool_width > 64) return bad("pool_width", "must be in [1, 64]");
   if (pool_height < 1 || pool_height > 64) return bad("pool_height", "must be in [1, 64]");
   if (hidden_units < 1 || hidden_units > 65536) return bad("hidden_units", "must be in [1, 65536]");
+  if (depth_splat_px < 0 || depth_splat_px > 32) return bad("depth_splat_px", "must be in [0, 32]");
   for (int c = 0; c < 3; ++c) {
     if (!std::isfinite(normalization.bgr_mean[c]))
       return bad("normalization.bgr_mean", "must be finite");
@@ -60,6 +61,7 @@ std::string ModelConfigToJson(const ModelConfig& c) {
   j["pool_height"] = c.pool_height;
   j["hidden_units"] = c.hidden_units;
   j["intensity_input"] = c.intensity_input;
+  j["depth_splat_px"] = c.depth_splat_px;
   j["normalization"] = {
       {"color_order", "bgr"},
       {"color", "(value/255 - mean) / std"},
@@ -117,7 +119,7 @@ Result<ModelConfig> ModelConfigFromJson(const std::string& text, const std::stri
   CAMLOC_RETURN_IF_ERROR(CheckKeys(
       j,
       {"format_version", "arch", "input_width", "input_height", "base_channels", "pool_width",
-       "pool_height", "hidden_units", "intensity_input", "normalization", "training_data", "seed", "trained_steps"},
+       "pool_height", "hidden_units", "intensity_input", "depth_splat_px", "normalization", "training_data", "seed", "trained_steps"},
       source));
   int version = -1;
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "format_version", source, &version));
@@ -140,6 +142,7 @@ Result<ModelConfig> ModelConfigFromJson(const std::string& text, const std::stri
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "pool_height", source, &c.pool_height));
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "hidden_units", source, &c.hidden_units));
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "intensity_input", source, &c.intensity_input));
+  CAMLOC_RETURN_IF_ERROR(ReadField(j, "depth_splat_px", source, &c.depth_splat_px));
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "training_data", source, &c.training_data));
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "seed", source, &c.seed));
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "trained_steps", source, &c.trained_steps));
@@ -185,6 +188,7 @@ bool SameNetwork(const ModelConfig& a, const ModelConfig& b, std::string* differ
       differ("pool_height", a.pool_height, b.pool_height) ||
       differ("hidden_units", a.hidden_units, b.hidden_units) ||
       differ("intensity_input", a.intensity_input, b.intensity_input) ||
+      differ("depth_splat_px", a.depth_splat_px, b.depth_splat_px) ||
       differ("bgr_mean[0]", na.bgr_mean[0], nb.bgr_mean[0]) ||
       differ("bgr_mean[1]", na.bgr_mean[1], nb.bgr_mean[1]) ||
       differ("bgr_mean[2]", na.bgr_mean[2], nb.bgr_mean[2]) ||

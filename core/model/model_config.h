@@ -64,6 +64,10 @@ struct ModelConfig {
   // A fifth input plane: the map's LiDAR intensity rendered at the guessed pose (lane
   // markings, painted stripes: texture the depth image lacks). Needs a map with intensity.
   bool intensity_input = false;
+  // Radius (pixels, at the input size) of the point splats the depth (and intensity) images
+  // are rendered with: 0 = one pixel a point, as the first models were trained. The
+  // localizer renders with the model's value, so a model always sees what it learned on.
+  int depth_splat_px = 0;
   Normalization normalization;
   // Free text: what the network was trained on (garages, sequences, perturbation ranges).
   std::string training_data;
@@ -83,7 +87,7 @@ std::string ModelConfigToJson(const ModelConfig& config);
 Result<ModelConfig> ModelConfigFromJson(const std::string& json, const std::string& source);
 
 // The fields that decide the network's shape and input (all but training_data, seed and
-// trained_steps) are equal. On a difference, `*difference` names the field and both values.
+// trained_steps; depth_splat_px included) are equal. On a difference, `*difference` names the field and both values.
 bool SameNetwork(const ModelConfig& a, const ModelConfig& b, std::string* difference = nullptr);
 
 }  // namespace camloc::model

@@ -349,16 +349,17 @@ Status InitFromModel(const std::string& path, const ModelConfig& config, PoseNet
   ModelConfig stored;
   auto loaded = LoadModel(path, &stored);
   if (!loaded) return loaded.status();
-  std::string diff;
-  const bool same = SameNetwork(stored, config, &diff);
-  if (!same) {
-    // The one difference that can be bridged: the intensity plane added.
-    ModelConfig widened = stored;
-    widened.intensity_input = true;
-    widened.normalization.intensity_scale = config.normalization.intensity_scale;
-    if (stored.intensity_input || !config.intensity_input || !SameNetwork(widened, config))
-      return Status::Error(path + ": its network differs from the one to train (" + diff + ")");
+  // What fine-tuning may change: the splat radius, and the intensity plane added.
+  ModelConfig bridged = stored;
+  bridged.depth_splat_px = config.depth_splat_px;
+  if (!stored.intensity_input && config.intensity_input) {
+    bridged.intensity_input = true;
+    bridged.normalization.intensity_scale = config.normalization.intensity_scale;
   }
+  std::string diff;
+  if (!SameNetwork(bridged, config, &diff))
+    return Status::Error(path + ": its network differs from the one to train (" + diff + ")");
+  const bool widen = !stored.intensity_input && config.intensity_input;
   std::map<std::string, torch::Tensor> source;
   for (const auto& [name, tensor] : NamedTensors(*loaded, nullptr)) source.emplace(name, tensor);
   torch::NoGradGuard no_grad;
@@ -368,7 +369,7 @@ Status InitFromModel(const std::string& path, const ModelConfig& config, PoseNet
     const torch::Tensor& from = it->second;
     if (from.sizes() == tensor.sizes()) {
       tensor.copy_(from);
-    } else if (!same && name == "l1.conv.weight" && from.dim() == 4 && tensor.dim() == 4 &&
+    } else if (widen && name == "l1.conv.weight" && from.dim() == 4 && tensor.dim() == 4 &&
                from.size(1) == 4 && tensor.size(1) == 5) {
       tensor.zero_();
       tensor.slice(1, 0, 4).copy_(from);

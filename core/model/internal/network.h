@@ -107,10 +107,11 @@ Result<ModelConfig> ReadHeader(torch::serialize::InputArchive& archive,
 Status ReadNetwork(torch::serialize::InputArchive& archive, PoseNetwork& net,
                    const std::string& path);
 // Initialises `net` (built from `config`) from the model file `path`. The stored network
-// must be the same as config's, or differ only in config having intensity_input where the
-// stored one has not: then the first convolution's weights for the four shared planes are
-// copied and those of the intensity plane set to zero, so the widened network predicts
-// exactly what the stored one did until training changes it.
+// must be the same as config's but for the depth splat radius (fine-tuning to another
+// rendering is allowed) and the intensity plane: config may add it where the stored one
+// has none; then the first convolution's weights for the four shared planes are copied and
+// those of the intensity plane set to zero, so the widened network predicts exactly what
+// the stored one did until training changes it.
 Status InitFromModel(const std::string& path, const ModelConfig& config, PoseNetwork& net);
 
 // Saves `net` (switched to eval mode for the file's sake is not needed: parameters and

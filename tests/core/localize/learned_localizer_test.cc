@@ -73,6 +73,30 @@ class OraclePredictor : public PosePredictor {
   mutable int calls_ = 0;
 };
 
+// Predicts no correction; records how many depth pixels have a return, and asks for the
+// given splat radius.
+class SplatRecorder : public PosePredictor {
+ public:
+  explicit SplatRecorder(int splat) : splat_(splat) {}
+  int input_width() const override { return 160; }
+  int input_height() const override { return 120; }
+  bool has_value() const override { return false; }
+  std::string name() const override { return "splat-recorder"; }
+  int depth_splat_px() const override { return splat_; }
+  std::vector<Prediction> Predict(const cv::Mat&, const std::vector<cv::Mat>& depths, const std::vector<cv::Mat>&,
+                                  const std::vector<Pose>&) const override {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (const auto& d : depths) returns_ = std::max(returns_, cv::countNonZero(d > 0));
+    return std::vector<Prediction>(depths.size());
+  }
+  int returns() const { return returns_; }
+
+ private:
+  int splat_;
+  mutable std::mutex mu_;
+  mutable int returns_ = 0;
+};
+
 class LearnedLocalizerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -111,6 +135,25 @@ TEST_F(LearnedLocalizerTest, ConvergesFromThePaperRange) {
     // The value of the estimate is its own (score_final): minus its error.
     EXPECT_NEAR(r->value, -GuessError(r->world_from_camera, truth), 1e-9);
   }
+}
+
+// The model's splat radius rules, not the options': a sparse map fills more pixels with it.
+TEST_F(LearnedLocalizerTest, RendersWithTheModelsSplatRadius) {
+  PointCloud sparse;
+  const PointCloud& room = renderer_->index().points();
+  for (size_t i = 0; i < room.size(); i += 40) sparse.xyz.push_back(room.xyz[i]);
+  auto map = std::make_shared<const render::DepthRenderer>(sparse);
+  const Pose truth = Truth(0);
+  auto one = std::make_shared<SplatRecorder>(0), disk = std::make_shared<SplatRecorder>(2);
+  LearnedLocalizerOptions o;
+  o.render.splat_radius_px = 5;  // ignored: the predictor's radius is used
+  ASSERT_TRUE(LearnedLocalizer(map, one, o).Localize(MakeFrame(truth), truth).ok());
+  ASSERT_TRUE(LearnedLocalizer(map, disk, o).Localize(MakeFrame(truth), truth).ok());
+  render::RenderOptions single = LearnedLocalizerOptions::DefaultRenderOptions();
+  auto direct = map->Render(RoomCameraIntrinsics().Rescaled(160, 120), truth.Inverse(), single);
+  ASSERT_TRUE(direct.ok());
+  EXPECT_EQ(one->returns(), cv::countNonZero(direct->depth > 0));
+  EXPECT_GT(disk->returns(), 2 * one->returns());
 }
 
 TEST_F(LearnedLocalizerTest, ValuePicksTheBestCandidate) {

@@ -105,23 +105,35 @@ TEST(ModelConfigTest, SameNetworkNamesTheDifference) {
 TEST(ModelConfigTest, IntensityPlaneRoundTripsAndOldFilesHaveNone) {
   ModelConfig c;
   c.intensity_input = true;
+  c.depth_splat_px = 2;
   c.normalization.intensity_scale = 1.5;
   EXPECT_EQ(c.input_channels(), 5);
   auto back = ModelConfigFromJson(ModelConfigToJson(c), "mem");
   ASSERT_TRUE(back.ok()) << back.message();
   EXPECT_TRUE(back->intensity_input);
   EXPECT_EQ(back->normalization.intensity_scale, 1.5);
+  EXPECT_EQ(back->depth_splat_px, 2);
   // A config written before the intensity plane existed: 4 planes.
   nlohmann::json j = nlohmann::json::parse(ModelConfigToJson(ModelConfig()));
   j.erase("intensity_input");
+  j.erase("depth_splat_px");
   j["normalization"].erase("intensity_scale");
   j["normalization"].erase("intensity");
   auto old = ModelConfigFromJson(j.dump(), "old.json");
   ASSERT_TRUE(old.ok()) << old.message();
   EXPECT_FALSE(old->intensity_input);
   EXPECT_EQ(old->input_channels(), 4);
+  EXPECT_EQ(old->depth_splat_px, 0);  // the first models: one pixel a point
   c.normalization.intensity_scale = 0;
   EXPECT_THAT(c.Check().message(), HasSubstr("intensity_scale"));
+  c = ModelConfig();
+  c.depth_splat_px = 33;
+  EXPECT_THAT(c.Check().message(), HasSubstr("depth_splat_px"));
+  ModelConfig d;
+  d.depth_splat_px = 1;
+  std::string diff;
+  EXPECT_FALSE(SameNetwork(ModelConfig(), d, &diff));
+  EXPECT_THAT(diff, HasSubstr("depth_splat_px 0 vs 1"));
   j["intensity_input"] = "yes";
   EXPECT_THAT(ModelConfigFromJson(j.dump(), "old.json").message(), HasSubstr("intensity_input"));
 }

@@ -98,6 +98,7 @@ TEST(NetworkTest, InitFromModelWidensToTheIntensityPlane) {
 
   ModelConfig five = four;
   five.intensity_input = true;
+  five.depth_splat_px = 1;  // fine-tuning to another rendering is allowed
   five.seed = 4;
   auto wide = internal::MakeNetwork(five);
   ASSERT_TRUE(internal::InitFromModel(path, five, wide).ok());

@@ -22,7 +22,7 @@ void OnSigint(int) { g_cancel.Cancel(); }
 
 struct TrainArgs {
   std::string data, setting = "SPDT-mix", out, arch = "enforcenet", resume, init_from, range = "paper", eval_part = "val";
-  std::string export_checkpoint;
+  std::string export_checkpoint, trunk = "stacked";
   int epochs = 20, threads = 0, workers = 1, batch = 16, stage2 = -1, base_channels = 16;
   int64_t steps = 500, val_pairs = 256, checkpoint_every = 500;
   int pairs_per_keyframe = 50;
@@ -89,6 +89,9 @@ int RunTrain(const TrainArgs& a) {
   o.model.input_width = po.width;
   o.model.input_height = po.height;
   o.model.base_channels = a.base_channels;
+  auto trunk = model::ParseTrunk(a.trunk);
+  if (!trunk.ok()) return Fail(trunk.message());
+  o.model.trunk = *trunk;
   o.model.intensity_input = a.intensity;
   o.model.depth_splat_px = a.splat;
   o.model.seed = a.seed;
@@ -110,6 +113,7 @@ int RunTrain(const TrainArgs& a) {
   std::string description = train_set->description + "; perturbation " + a.range + "; seed " +
                             std::to_string(a.seed);
   if (a.intensity) description += "; with map intensity";
+  if (o.model.trunk != model::Trunk::kStacked) description += "; " + a.trunk + " trunk";
   if (a.splat > 0) description += "; depth splats " + std::to_string(a.splat) + " px";
   if (!a.init_from.empty()) description += "; fine-tuned from " + fs::path(a.init_from).filename().string();
   if (a.loss_rot != 100.0 || a.loss_trans != 1.0 || a.loss_value != 0.1) {
@@ -169,6 +173,10 @@ CommandRegistrar registrar("train", 40, [](CLI::App& app) {
   app.add_option("--steps", a->steps, "Optimizer steps per epoch")->capture_default_str();
   app.add_option("--batch", a->batch, "Batch size (the paper: 16)")->capture_default_str();
   app.add_option("--stage2-epoch", a->stage2, "First epoch training the value head too (-1: half way)")
+      ->capture_default_str();
+  app.add_option("--trunk", a->trunk,
+                 "stacked (the paper's: colour and depth as input planes of one ConvNet) | correlation "
+                 "(separate encoders and a correlation layer, CMRNet-like)")
       ->capture_default_str();
   app.add_option("--base-channels", a->base_channels, "Channels of the first convolution")->capture_default_str();
   app.add_option("--lr", a->lr, "RMSProp learning rate (the paper: 1e-3)")->capture_default_str();

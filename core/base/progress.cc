@@ -25,6 +25,20 @@ double EstimateRemainingSeconds(double elapsed_s, int64_t first_done, int64_t do
   return elapsed_s * static_cast<double>(total - done) / static_cast<double>(done - first_done);
 }
 
+void RecentRate::Add(double t_s, int64_t done) {
+  if (!samples_.empty() && done < samples_.back().second) samples_.clear();
+  samples_.emplace_back(t_s, done);
+  // Keep one sample at or before the window's start as the anchor.
+  while (samples_.size() > 2 && samples_[1].first <= t_s - window_s_) samples_.pop_front();
+}
+
+double RecentRate::Remaining(int64_t total) const {
+  if (samples_.size() < 2) return total > 0 && !samples_.empty() && samples_.back().second >= total ? 0 : -1;
+  const auto& a = samples_.front();
+  const auto& b = samples_.back();
+  return EstimateRemainingSeconds(b.first - a.first, a.second, b.second, total);
+}
+
 ConsoleProgress::ConsoleProgress(const CancelFlag* cancel, double min_interval_s, bool enabled)
     : cancel_(cancel), min_interval_s_(min_interval_s), enabled_(enabled),
       start_(std::chrono::steady_clock::now()), last_(start_) {}
@@ -38,15 +52,13 @@ void ConsoleProgress::Report(int64_t done, int64_t total, const std::string& wha
   const auto now = std::chrono::steady_clock::now();
   const double since_last = std::chrono::duration<double>(now - last_).count();
   const bool final_report = total > 0 && done >= total;
-  if (first_done_ < 0) {
-    first_done_ = done;
-    first_time_ = now;  // the rate counts from here: setup before (loading) is not work done
-  }
+  // The rate counts from the first report: setup before it (loading) is not work done.
+  const double t = std::chrono::duration<double>(now - start_).count();
+  if (rate_.last_time() < 0 || t - rate_.last_time() >= 0.25 || final_report) rate_.Add(t, done);
   if (since_last >= min_interval_s_ || final_report || !printed_) {
     last_ = now;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double left = EstimateRemainingSeconds(std::chrono::duration<double>(now - first_time_).count(),
-                                                 first_done_, done, total);
+    const double left = rate_.Remaining(total);
     const std::string eta = left < 0 ? "?" : FormatDuration(left);
     const double pct = total > 0 ? 100.0 * done / total : 0.0;
     std::fprintf(stderr, "\r%s  %lld/%lld  %5.1f%%  elapsed %s  ETA %s\033[K", what.c_str(),

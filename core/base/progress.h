@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <string>
 
@@ -42,9 +43,28 @@ class CancelFlag {
 // resumed at unit first_done (a training from its checkpoint) is timed by what this run did.
 double EstimateRemainingSeconds(double elapsed_s, int64_t first_done, int64_t done, int64_t total);
 
+// Time left from the recent rate: of the samples (seconds, done) added, those of the last
+// `window_s` seconds plus one older anchor. A job that speeds up (a first epoch reading
+// every image from disk, caches warming) or slows down gets an ETA from how it goes now,
+// not from its average since the start; a job resumed part-way is timed by this run only.
+// A sample with fewer units done than the one before starts afresh (a new phase).
+class RecentRate {
+ public:
+  explicit RecentRate(double window_s = 60.0) : window_s_(window_s) {}
+  void Add(double t_s, int64_t done);
+  // Seconds left to `total`; negative when that cannot be told yet.
+  double Remaining(int64_t total) const;
+  double last_time() const { return samples_.empty() ? -1.0 : samples_.back().first; }
+
+ private:
+  double window_s_;
+  std::deque<std::pair<double, int64_t>> samples_;
+};
+
 // Prints "what  done/total  pct%  elapsed  ETA" on one terminal line (stderr), at most
-// every `min_interval_s` seconds, and a final line at the end. The ETA counts from the
-// first report's `done`, so a job that resumes part-way gets an honest one.
+// every `min_interval_s` seconds, and a final line at the end. The ETA comes from the rate
+// over the last minute (RecentRate), so a job that resumes part-way or speeds up after a
+// slow start gets an honest one.
 class ConsoleProgress : public Progress {
  public:
   explicit ConsoleProgress(const CancelFlag* cancel = nullptr, double min_interval_s = 0.5,
@@ -59,8 +79,7 @@ class ConsoleProgress : public Progress {
   double min_interval_s_;
   bool enabled_;
   bool printed_ = false;
-  int64_t first_done_ = -1;  // `done` of the first report, and when it came
-  std::chrono::steady_clock::time_point first_time_;
+  RecentRate rate_;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_;
   std::atomic<bool> busy_{false};

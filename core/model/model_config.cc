@@ -21,6 +21,12 @@ Result<Architecture> ParseArchitecture(const std::string& name) {
   return ParseName(kArchitectureNames, name, "architecture");
 }
 
+constexpr EnumName<Trunk> kTrunkNames[] = {{Trunk::kStacked, "stacked"}, {Trunk::kCorrelation, "correlation"}};
+
+std::string TrunkName(Trunk trunk) { return NameOf(kTrunkNames, trunk); }
+
+Result<Trunk> ParseTrunk(const std::string& name) { return ParseName(kTrunkNames, name, "trunk"); }
+
 Status ModelConfig::Check() const {
   auto bad = [](const std::string& field, const std::string& what) {
     return Status::Error("model config: " + field + " " + what);
@@ -33,6 +39,7 @@ Status ModelConfig::Check() const {
   if (pool_height < 1 || pool_height > 64) return bad("pool_height", "must be in [1, 64]");
   if (hidden_units < 1 || hidden_units > 65536) return bad("hidden_units", "must be in [1, 65536]");
   if (depth_splat_px < 0 || depth_splat_px > 32) return bad("depth_splat_px", "must be in [0, 32]");
+  if (correlation_radius < 1 || correlation_radius > 8) return bad("correlation_radius", "must be in [1, 8]");
   for (int c = 0; c < 3; ++c) {
     if (!std::isfinite(normalization.bgr_mean[c]))
       return bad("normalization.bgr_mean", "must be finite");
@@ -54,6 +61,8 @@ std::string ModelConfigToJson(const ModelConfig& c) {
   json j;
   j["format_version"] = kModelFormatVersion;
   j["arch"] = ArchitectureName(c.arch);
+  j["trunk"] = TrunkName(c.trunk);
+  j["correlation_radius"] = c.correlation_radius;
   j["input_width"] = c.input_width;
   j["input_height"] = c.input_height;
   j["base_channels"] = c.base_channels;
@@ -118,7 +127,7 @@ Result<ModelConfig> ModelConfigFromJson(const std::string& text, const std::stri
   if (!j.is_object()) return Result<ModelConfig>::Error(source + ": model config must be a JSON object");
   CAMLOC_RETURN_IF_ERROR(CheckKeys(
       j,
-      {"format_version", "arch", "input_width", "input_height", "base_channels", "pool_width",
+      {"format_version", "arch", "trunk", "correlation_radius", "input_width", "input_height", "base_channels", "pool_width",
        "pool_height", "hidden_units", "intensity_input", "depth_splat_px", "normalization", "training_data", "seed", "trained_steps"},
       source));
   int version = -1;
@@ -135,6 +144,14 @@ Result<ModelConfig> ModelConfigFromJson(const std::string& text, const std::stri
   if (!parsed) return Result<ModelConfig>::Error(source + ": field 'arch': " + parsed.message());
   ModelConfig c;
   c.arch = *parsed;
+  if (j.contains("trunk")) {
+    std::string trunk;
+    CAMLOC_RETURN_IF_ERROR(ReadField(j, "trunk", source, &trunk));
+    auto t = ParseTrunk(trunk);
+    if (!t) return Result<ModelConfig>::Error(source + ": field 'trunk': " + t.message());
+    c.trunk = *t;
+  }
+  CAMLOC_RETURN_IF_ERROR(ReadField(j, "correlation_radius", source, &c.correlation_radius));
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "input_width", source, &c.input_width));
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "input_height", source, &c.input_height));
   CAMLOC_RETURN_IF_ERROR(ReadField(j, "base_channels", source, &c.base_channels));
@@ -181,6 +198,8 @@ bool SameNetwork(const ModelConfig& a, const ModelConfig& b, std::string* differ
   const auto& nb = b.normalization;
   const bool different =
       differ("arch", ArchitectureName(a.arch), ArchitectureName(b.arch)) ||
+      differ("trunk", TrunkName(a.trunk), TrunkName(b.trunk)) ||
+      (a.trunk == Trunk::kCorrelation && differ("correlation_radius", a.correlation_radius, b.correlation_radius)) ||
       differ("input_width", a.input_width, b.input_width) ||
       differ("input_height", a.input_height, b.input_height) ||
       differ("base_channels", a.base_channels, b.base_channels) ||

@@ -23,6 +23,16 @@ enum class Architecture {
 std::string ArchitectureName(Architecture arch);
 Result<Architecture> ParseArchitecture(const std::string& name);
 
+// How the trunk compares the colour image with the depth image.
+enum class Trunk {
+  kStacked,      // the paper's: colour and depth stacked as input planes of one ConvNet
+  kCorrelation,  // CMRNet-like: separate colour and depth encoders, a correlation layer
+                 // between their 1/8-resolution feature maps, then the shared layers
+};
+// "stacked" / "correlation"
+std::string TrunkName(Trunk trunk);
+Result<Trunk> ParseTrunk(const std::string& name);
+
 // How images become the input planes of the network (4, or 5 with the intensity plane).
 //
 // Colour: the 8-bit colour image in OpenCV's BGR channel order (as io::ReadColorImage
@@ -52,6 +62,10 @@ struct Normalization {
 
 struct ModelConfig {
   Architecture arch = Architecture::kEnforceNet;
+  Trunk trunk = Trunk::kStacked;
+  // Correlation trunk: displacements of +-correlation_radius cells (of 8 input pixels) in x
+  // and y are compared, (2r + 1)^2 correlation channels.
+  int correlation_radius = 3;
   int input_width = 160;   // pixels; inputs of any size are resized to this
   int input_height = 120;
   // Channels of the first convolution; every stride-2 layer doubles them (16 -> 128).

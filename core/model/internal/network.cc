@@ -23,12 +23,26 @@ torch::Tensor ConvBnImpl::forward(const torch::Tensor& x) { return bn->forward(c
 
 PoseNetworkImpl::PoseNetworkImpl(const ModelConfig& c) : config(c) {
   const int ch = c.base_channels;
-  l1 = register_module("l1", ConvBn(c.input_channels(), ch, 2));
-  l2 = register_module("l2", ConvBn(ch, 2 * ch, 2));
-  l3 = register_module("l3", ConvBn(2 * ch, 2 * ch, 1));
-  l4 = register_module("l4", ConvBn(2 * ch, 4 * ch, 2));
-  l5 = register_module("l5", ConvBn(4 * ch, 4 * ch, 1));
-  l6 = register_module("l6", ConvBn(4 * ch, 8 * ch, 2));
+  if (c.trunk == Trunk::kStacked) {
+    l1 = register_module("l1", ConvBn(c.input_channels(), ch, 2));
+    l2 = register_module("l2", ConvBn(ch, 2 * ch, 2));
+    l3 = register_module("l3", ConvBn(2 * ch, 2 * ch, 1));
+    l4 = register_module("l4", ConvBn(2 * ch, 4 * ch, 2));
+    l5 = register_module("l5", ConvBn(4 * ch, 4 * ch, 1));
+    l6 = register_module("l6", ConvBn(4 * ch, 8 * ch, 2));
+  } else {
+    auto encoder = [&](const std::string& p, int in, ConvBn* e1, ConvBn* e2, ConvBn* e3, ConvBn* e4, ConvBn* e5) {
+      *e1 = register_module(p + "1", ConvBn(in, ch, 2));
+      *e2 = register_module(p + "2", ConvBn(ch, 2 * ch, 2));
+      *e3 = register_module(p + "3", ConvBn(2 * ch, 2 * ch, 1));
+      *e4 = register_module(p + "4", ConvBn(2 * ch, 4 * ch, 2));
+      *e5 = register_module(p + "5", ConvBn(4 * ch, 4 * ch, 1));
+    };
+    encoder("r", 3, &r1, &r2, &r3, &r4, &r5);
+    encoder("d", c.input_channels() - 3, &d1, &d2, &d3, &d4, &d5);
+    const int side = 2 * c.correlation_radius + 1;
+    l6 = register_module("l6", ConvBn(side * side + 4 * ch, 8 * ch, 2));
+  }
   l7 = register_module("l7", ConvBn(8 * ch, 8 * ch, 1));
   pool = register_module(
       "pool", torch::nn::AdaptiveAvgPool2d(torch::nn::AdaptiveAvgPool2dOptions({c.pool_height, c.pool_width})));
@@ -47,12 +61,39 @@ PoseNetworkImpl::PoseNetworkImpl(const ModelConfig& c) : config(c) {
   }
 }
 
+torch::Tensor Correlation(const torch::Tensor& a, const torch::Tensor& b, int radius) {
+  CAMLOC_CHECK(a.dim() == 4 && a.sizes() == b.sizes(), "correlation needs two N x C x H x W maps of one shape");
+  CAMLOC_CHECK(radius >= 0);
+  const int64_t h = a.size(2), w = a.size(3);
+  const auto padded = torch::constant_pad_nd(b, {radius, radius, radius, radius}, 0.0);
+  std::vector<torch::Tensor> out;
+  out.reserve(static_cast<size_t>((2 * radius + 1) * (2 * radius + 1)));
+  for (int dy = 0; dy <= 2 * radius; ++dy)
+    for (int dx = 0; dx <= 2 * radius; ++dx)
+      out.push_back((a * padded.slice(2, dy, dy + h).slice(3, dx, dx + w)).mean(1, /*keepdim=*/true));
+  return torch::cat(out, 1);
+}
+
 NetOutput PoseNetworkImpl::forward(const torch::Tensor& x) {
-  auto h = torch::relu(l1->forward(x));
-  h = torch::relu(l2->forward(h));
-  h = torch::relu(l3->forward(h) + h);
-  h = torch::relu(l4->forward(h));
-  h = torch::relu(l5->forward(h) + h);
+  torch::Tensor h;
+  if (config.trunk == Trunk::kStacked) {
+    h = torch::relu(l1->forward(x));
+    h = torch::relu(l2->forward(h));
+    h = torch::relu(l3->forward(h) + h);
+    h = torch::relu(l4->forward(h));
+    h = torch::relu(l5->forward(h) + h);
+  } else {
+    auto encode = [](const torch::Tensor& in, ConvBn& e1, ConvBn& e2, ConvBn& e3, ConvBn& e4, ConvBn& e5) {
+      auto f = torch::relu(e1->forward(in));
+      f = torch::relu(e2->forward(f));
+      f = torch::relu(e3->forward(f) + f);
+      f = torch::relu(e4->forward(f));
+      return torch::relu(e5->forward(f) + f);
+    };
+    const auto fr = encode(x.slice(1, 0, 3), r1, r2, r3, r4, r5);
+    const auto fd = encode(x.slice(1, 3, x.size(1)), d1, d2, d3, d4, d5);
+    h = torch::cat({Correlation(fr, fd, config.correlation_radius), fr}, 1);
+  }
   h = torch::relu(l6->forward(h));
   h = torch::relu(l7->forward(h) + h);
   h = pool->forward(h).flatten(1);
@@ -369,10 +410,11 @@ Status InitFromModel(const std::string& path, const ModelConfig& config, PoseNet
     const torch::Tensor& from = it->second;
     if (from.sizes() == tensor.sizes()) {
       tensor.copy_(from);
-    } else if (widen && name == "l1.conv.weight" && from.dim() == 4 && tensor.dim() == 4 &&
-               from.size(1) == 4 && tensor.size(1) == 5) {
+    } else if (widen && (name == "l1.conv.weight" || name == "d1.conv.weight") && from.dim() == 4 &&
+               tensor.dim() == 4 && from.size(1) + 1 == tensor.size(1)) {
+      // The first convolution that sees the depth: the intensity plane's weights start at 0.
       tensor.zero_();
-      tensor.slice(1, 0, 4).copy_(from);
+      tensor.slice(1, 0, from.size(1)).copy_(from);
     } else {
       return Status::Error(path + ": tensor '" + name + "' has shape " + ShapeText(from) + ", the network to train " +
                            ShapeText(tensor));

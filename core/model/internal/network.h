@@ -31,13 +31,17 @@ struct ConvBnImpl : torch::nn::Module {
 };
 TORCH_MODULE(ConvBn);
 
-// The 7 convolution layers (c = base_channels, input C x H x W, C = 4 or 5 with the
-// intensity plane):
+// Stacked trunk (the paper's), 7 convolution layers (c = base_channels, input C x H x W,
+// C = 4 or 5 with the intensity plane):
 //   1: C -> c, stride 2
 //   2: c -> 2c, stride 2;   3: 2c -> 2c, + output of 2 (residual)
 //   4: 2c -> 4c, stride 2;  5: 4c -> 4c, + output of 4
 //   6: 4c -> 8c, stride 2;  7: 8c -> 8c, + output of 6
-// then adaptive average pooling to pool_height x pool_width, flatten, a shared fully
+// Correlation trunk: the colour planes and the depth (+ intensity) planes each go through
+// an encoder of the shape of layers 1-5 (r1..r5, d1..d5, 1/8 resolution, 4c channels);
+// their correlation over displacements of +-r cells, (2r + 1)^2 channels, is stacked with
+// the colour features and goes through 6 ((2r + 1)^2 + 4c -> 8c) and 7.
+// Both then: adaptive average pooling to pool_height x pool_width, flatten, a shared fully
 // connected layer with ReLU, and the heads: pose (6) and, for EnforceNet, value (1).
 struct PoseNetworkImpl : torch::nn::Module {
   explicit PoseNetworkImpl(const ModelConfig& config);
@@ -46,10 +50,16 @@ struct PoseNetworkImpl : torch::nn::Module {
   ModelConfig config;
   ConvBn l1{nullptr}, l2{nullptr}, l3{nullptr}, l4{nullptr}, l5{nullptr}, l6{nullptr},
       l7{nullptr};
+  ConvBn r1{nullptr}, r2{nullptr}, r3{nullptr}, r4{nullptr}, r5{nullptr};  // correlation:
+  ConvBn d1{nullptr}, d2{nullptr}, d3{nullptr}, d4{nullptr}, d5{nullptr};  // encoders
   torch::nn::AdaptiveAvgPool2d pool{nullptr};
   torch::nn::Linear fc{nullptr}, pose_head{nullptr}, value_head{nullptr};
 };
 TORCH_MODULE(PoseNetwork);
+
+// Correlation of two feature maps (N x C x H x W each): channel k = dy * (2r + 1) + dx of
+// the output is mean_c a[c, y, x] * b[c, y + dy - r, x + dx - r] (b zero outside).
+torch::Tensor Correlation(const torch::Tensor& a, const torch::Tensor& b, int radius);
 
 // Builds a network with weights initialised from config.seed (torch's global generator is
 // seeded with it).
@@ -109,8 +119,8 @@ Status ReadNetwork(torch::serialize::InputArchive& archive, PoseNetwork& net,
 // Initialises `net` (built from `config`) from the model file `path`. The stored network
 // must be the same as config's but for the depth splat radius (fine-tuning to another
 // rendering is allowed) and the intensity plane: config may add it where the stored one
-// has none; then the first convolution's weights for the four shared planes are copied and
-// those of the intensity plane set to zero, so the widened network predicts exactly what
+// has none; then the weights of the first convolution that sees the depth for the planes
+// both have are copied and those of the intensity plane set to zero, so the widened network predicts exactly what
 // the stored one did until training changes it.
 Status InitFromModel(const std::string& path, const ModelConfig& config, PoseNetwork& net);
 

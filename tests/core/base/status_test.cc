@@ -68,5 +68,24 @@ TEST(ProgressTest, RemainingTimeCountsFromTheFirstReport) {
   EXPECT_LT(EstimateRemainingSeconds(10, 0, 5, 0), 0);              // unknown total
 }
 
+TEST(ProgressTest, RemainingTimeFollowsTheRecentRate) {
+  RecentRate r(60);
+  EXPECT_LT(r.Remaining(1000), 0);
+  r.Add(0, 0);
+  EXPECT_LT(r.Remaining(1000), 0);  // one sample: no rate yet
+  // A slow first minute (1 unit/s), then 10 units/s: the ETA follows the fast rate once the
+  // slow part has left the window.
+  for (int t = 1; t <= 60; ++t) r.Add(t, t);
+  EXPECT_DOUBLE_EQ(r.Remaining(1000), 940);
+  for (int t = 61; t <= 130; ++t) r.Add(t, 60 + 10 * (t - 60));
+  // done 760 at 130 s; the anchor is the sample at 70 s (160 done): 600 units in 60 s.
+  EXPECT_DOUBLE_EQ(r.Remaining(1000), 24);
+  // A new phase (fewer units done) starts afresh.
+  r.Add(131, 5);
+  EXPECT_LT(r.Remaining(1000), 0);
+  r.Add(141, 105);
+  EXPECT_DOUBLE_EQ(r.Remaining(1000), 89.5);
+}
+
 }  // namespace
 }  // namespace camloc

@@ -106,6 +106,8 @@ TEST(ModelConfigTest, IntensityPlaneRoundTripsAndOldFilesHaveNone) {
   ModelConfig c;
   c.intensity_input = true;
   c.depth_splat_px = 2;
+  c.trunk = Trunk::kCorrelation;
+  c.correlation_radius = 4;
   c.normalization.intensity_scale = 1.5;
   EXPECT_EQ(c.input_channels(), 5);
   auto back = ModelConfigFromJson(ModelConfigToJson(c), "mem");
@@ -113,10 +115,16 @@ TEST(ModelConfigTest, IntensityPlaneRoundTripsAndOldFilesHaveNone) {
   EXPECT_TRUE(back->intensity_input);
   EXPECT_EQ(back->normalization.intensity_scale, 1.5);
   EXPECT_EQ(back->depth_splat_px, 2);
+  EXPECT_EQ(back->trunk, Trunk::kCorrelation);
+  EXPECT_EQ(back->correlation_radius, 4);
+  std::string trunk_diff;
+  EXPECT_TRUE(SameNetwork(c, *back, &trunk_diff)) << trunk_diff;
   // A config written before the intensity plane existed: 4 planes.
   nlohmann::json j = nlohmann::json::parse(ModelConfigToJson(ModelConfig()));
   j.erase("intensity_input");
   j.erase("depth_splat_px");
+  j.erase("trunk");
+  j.erase("correlation_radius");
   j["normalization"].erase("intensity_scale");
   j["normalization"].erase("intensity");
   auto old = ModelConfigFromJson(j.dump(), "old.json");
@@ -124,6 +132,7 @@ TEST(ModelConfigTest, IntensityPlaneRoundTripsAndOldFilesHaveNone) {
   EXPECT_FALSE(old->intensity_input);
   EXPECT_EQ(old->input_channels(), 4);
   EXPECT_EQ(old->depth_splat_px, 0);  // the first models: one pixel a point
+  EXPECT_EQ(old->trunk, Trunk::kStacked);
   c.normalization.intensity_scale = 0;
   EXPECT_THAT(c.Check().message(), HasSubstr("intensity_scale"));
   c = ModelConfig();
@@ -134,6 +143,9 @@ TEST(ModelConfigTest, IntensityPlaneRoundTripsAndOldFilesHaveNone) {
   std::string diff;
   EXPECT_FALSE(SameNetwork(ModelConfig(), d, &diff));
   EXPECT_THAT(diff, HasSubstr("depth_splat_px 0 vs 1"));
+  j["trunk"] = "siamese";
+  EXPECT_THAT(ModelConfigFromJson(j.dump(), "old.json").message(), HasSubstr("unknown trunk 'siamese'"));
+  j.erase("trunk");
   j["intensity_input"] = "yes";
   EXPECT_THAT(ModelConfigFromJson(j.dump(), "old.json").message(), HasSubstr("intensity_input"));
 }

@@ -55,6 +55,62 @@ TEST(NetworkTest, InputPlanesFollowTheNormalisation) {
   EXPECT_EQ(x[0][3][5][35].item<float>(), 0.0f);
 }
 
+TEST(NetworkTest, CorrelationPeaksAtTheShift) {
+  torch::manual_seed(2);
+  const int r = 2;
+  const auto a = torch::randn({1, 8, 6, 7});
+  // b[y, x + 1] = a[y, x]: a's match lies one cell to the right, channel (dy, dx) = (r, r + 1).
+  auto b = torch::zeros_like(a);
+  b.slice(3, 1, 7).copy_(a.slice(3, 0, 6));
+  const auto c = internal::Correlation(a, b, r);
+  ASSERT_EQ(c.sizes(), (std::vector<int64_t>{1, 25, 6, 7}));
+  const auto interior = c.slice(2, 2, 4).slice(3, 2, 5).mean({0, 2, 3});  // away from the padding
+  EXPECT_EQ(interior.argmax().item<int64_t>(), r * 5 + r + 1);
+  // By hand: ones against ones give 1 where the displaced cell lies inside, 0 outside.
+  const auto ones = torch::ones({1, 3, 4, 4});
+  const auto k = internal::Correlation(ones, ones, 1);
+  EXPECT_FLOAT_EQ(k[0][4][0][0].item<float>(), 1.0f);  // no displacement
+  EXPECT_FLOAT_EQ(k[0][0][0][0].item<float>(), 0.0f);  // (-1, -1) from the corner: outside
+  EXPECT_FLOAT_EQ(k[0][0][1][1].item<float>(), 1.0f);
+}
+
+TEST(NetworkTest, CorrelationTrunkShapesAndFiles) {
+  const std::string dir = camloc::testing::MakeTempDir("corr_test");
+  for (bool intensity : {false, true}) {
+    for (Architecture arch : {Architecture::kEnforceNet, Architecture::kPoseRegression}) {
+      ModelConfig c = SmallConfig(arch);
+      c.trunk = Trunk::kCorrelation;
+      c.correlation_radius = 2;
+      c.intensity_input = intensity;
+      auto net = internal::MakeNetwork(c);
+      EXPECT_EQ(net->d1->conv->weight.size(1), intensity ? 2 : 1);
+      EXPECT_EQ(net->r1->conv->weight.size(1), 3);
+      EXPECT_EQ(net->l6->conv->weight.size(1), 25 + 4 * c.base_channels);
+      EXPECT_FALSE(net->l1);  // the stacked trunk's first layers do not exist
+      net->eval();
+      torch::NoGradGuard no_grad;
+      const auto x = torch::randn({3, c.input_channels(), 30, 40});
+      const auto out = net->forward(x);
+      EXPECT_EQ(out.pose.sizes(), (std::vector<int64_t>{3, 6}));
+      EXPECT_EQ(out.value.defined(), arch == Architecture::kEnforceNet);
+      const std::string path = dir + "/corr.pt";
+      ASSERT_TRUE(internal::SaveModel(net, c, path).ok());
+      ModelConfig back;
+      auto loaded = internal::LoadModel(path, &back);
+      ASSERT_TRUE(loaded.ok()) << loaded.message();
+      EXPECT_EQ(back.trunk, Trunk::kCorrelation);
+      EXPECT_LT(((*loaded)->forward(x).pose - out.pose).abs().max().item<float>(), 1e-6);
+    }
+  }
+  // A correlation model cannot initialise a stacked one.
+  ModelConfig stacked = SmallConfig(Architecture::kPoseRegression);
+  auto s = internal::MakeNetwork(stacked);
+  const Status st = internal::InitFromModel(dir + "/corr.pt", stacked, s);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("trunk"), std::string::npos) << st.message();
+  std::filesystem::remove_all(dir);
+}
+
 TEST(NetworkTest, IntensityModelsTakeAFifthPlane) {
   ModelConfig c = SmallConfig(Architecture::kEnforceNet);
   c.intensity_input = true;

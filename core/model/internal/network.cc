@@ -23,21 +23,18 @@ torch::Tensor ConvBnImpl::forward(const torch::Tensor& x) { return bn->forward(c
 
 PoseNetworkImpl::PoseNetworkImpl(const ModelConfig& c) : config(c) {
   const int ch = c.base_channels;
+  // Layers 1-5 (stacked trunk) and the two encoders (correlation trunk) share one shape.
+  auto encoder = [&](const std::string& p, int in, ConvBn* e1, ConvBn* e2, ConvBn* e3, ConvBn* e4, ConvBn* e5) {
+    *e1 = register_module(p + "1", ConvBn(in, ch, 2));
+    *e2 = register_module(p + "2", ConvBn(ch, 2 * ch, 2));
+    *e3 = register_module(p + "3", ConvBn(2 * ch, 2 * ch, 1));
+    *e4 = register_module(p + "4", ConvBn(2 * ch, 4 * ch, 2));
+    *e5 = register_module(p + "5", ConvBn(4 * ch, 4 * ch, 1));
+  };
   if (c.trunk == Trunk::kStacked) {
-    l1 = register_module("l1", ConvBn(c.input_channels(), ch, 2));
-    l2 = register_module("l2", ConvBn(ch, 2 * ch, 2));
-    l3 = register_module("l3", ConvBn(2 * ch, 2 * ch, 1));
-    l4 = register_module("l4", ConvBn(2 * ch, 4 * ch, 2));
-    l5 = register_module("l5", ConvBn(4 * ch, 4 * ch, 1));
+    encoder("l", c.input_channels(), &l1, &l2, &l3, &l4, &l5);
     l6 = register_module("l6", ConvBn(4 * ch, 8 * ch, 2));
   } else {
-    auto encoder = [&](const std::string& p, int in, ConvBn* e1, ConvBn* e2, ConvBn* e3, ConvBn* e4, ConvBn* e5) {
-      *e1 = register_module(p + "1", ConvBn(in, ch, 2));
-      *e2 = register_module(p + "2", ConvBn(ch, 2 * ch, 2));
-      *e3 = register_module(p + "3", ConvBn(2 * ch, 2 * ch, 1));
-      *e4 = register_module(p + "4", ConvBn(2 * ch, 4 * ch, 2));
-      *e5 = register_module(p + "5", ConvBn(4 * ch, 4 * ch, 1));
-    };
     encoder("r", 3, &r1, &r2, &r3, &r4, &r5);
     encoder("d", c.input_channels() - 3, &d1, &d2, &d3, &d4, &d5);
     const int side = 2 * c.correlation_radius + 1;
@@ -75,21 +72,17 @@ torch::Tensor Correlation(const torch::Tensor& a, const torch::Tensor& b, int ra
 }
 
 NetOutput PoseNetworkImpl::forward(const torch::Tensor& x) {
+  auto encode = [](const torch::Tensor& in, ConvBn& e1, ConvBn& e2, ConvBn& e3, ConvBn& e4, ConvBn& e5) {
+    auto f = torch::relu(e1->forward(in));
+    f = torch::relu(e2->forward(f));
+    f = torch::relu(e3->forward(f) + f);
+    f = torch::relu(e4->forward(f));
+    return torch::relu(e5->forward(f) + f);
+  };
   torch::Tensor h;
   if (config.trunk == Trunk::kStacked) {
-    h = torch::relu(l1->forward(x));
-    h = torch::relu(l2->forward(h));
-    h = torch::relu(l3->forward(h) + h);
-    h = torch::relu(l4->forward(h));
-    h = torch::relu(l5->forward(h) + h);
+    h = encode(x, l1, l2, l3, l4, l5);
   } else {
-    auto encode = [](const torch::Tensor& in, ConvBn& e1, ConvBn& e2, ConvBn& e3, ConvBn& e4, ConvBn& e5) {
-      auto f = torch::relu(e1->forward(in));
-      f = torch::relu(e2->forward(f));
-      f = torch::relu(e3->forward(f) + f);
-      f = torch::relu(e4->forward(f));
-      return torch::relu(e5->forward(f) + f);
-    };
     const auto fr = encode(x.slice(1, 0, 3), r1, r2, r3, r4, r5);
     const auto fd = encode(x.slice(1, 3, x.size(1)), d1, d2, d3, d4, d5);
     h = torch::cat({Correlation(fr, fd, config.correlation_radius), fr}, 1);

@@ -120,8 +120,8 @@ Status ReadNetwork(torch::serialize::InputArchive& archive, PoseNetwork& net,
 // must be the same as config's but for the depth splat radius (fine-tuning to another
 // rendering is allowed) and the intensity plane: config may add it where the stored one
 // has none; then the weights of the first convolution that sees the depth for the planes
-// both have are copied and those of the intensity plane set to zero, so the widened network predicts exactly what
-// the stored one did until training changes it.
+// both have are copied and those of the intensity plane set to zero, so the widened
+// network predicts exactly what the stored one did until training changes it.
 Status InitFromModel(const std::string& path, const ModelConfig& config, PoseNetwork& net);
 
 // Saves `net` (switched to eval mode for the file's sake is not needed: parameters and

@@ -57,13 +57,12 @@ void ConsoleProgress::Report(int64_t done, int64_t total, const std::string& wha
   if (rate_.last_time() < 0 || t - rate_.last_time() >= 0.25 || final_report) rate_.Add(t, done);
   if (since_last >= min_interval_s_ || final_report || !printed_) {
     last_ = now;
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
     const double left = rate_.Remaining(total);
     const std::string eta = left < 0 ? "?" : FormatDuration(left);
     const double pct = total > 0 ? 100.0 * done / total : 0.0;
     std::fprintf(stderr, "\r%s  %lld/%lld  %5.1f%%  elapsed %s  ETA %s\033[K", what.c_str(),
                  static_cast<long long>(done), static_cast<long long>(total), pct,
-                 FormatDuration(elapsed).c_str(), eta.c_str());
+                 FormatDuration(t).c_str(), eta.c_str());
     std::fflush(stderr);
     printed_ = true;
   }

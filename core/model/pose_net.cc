@@ -54,7 +54,8 @@ std::vector<Prediction> PoseNet::Predict(const cv::Mat& rgb, const std::vector<c
   if (depths.empty()) return out;
   c10::InferenceMode inference;
   const auto input = internal::InputFromImages(rgb, depths, impl_->config, intensities);
-  const auto result = impl_->net->forward(input);
+  // One colour image against every depth view: the correlation trunk encodes it once.
+  const auto result = impl_->net->forward(input, /*same_colour=*/true);
   const auto pose = result.pose.to(torch::kFloat64).contiguous();
   const auto p = pose.accessor<double, 2>();
   torch::Tensor value;

@@ -2,6 +2,7 @@
 // training throughput, at the default input size (160 x 120).
 //
 //   camloc-bench-model [--threads N] [--channels C] [--train-steps S] [--reps R]
+//                      [--trunk stacked|correlation] [--radius R]
 //
 // The last line is `summary infer1_ms=<x> infer8_ms=<y> train_samples_s=<z>` (medians of
 // R forward calls; samples/s over S training steps of batch 16, validation excluded).
@@ -32,7 +33,8 @@ double Median(std::vector<double> v) {
 
 int Usage() {
   std::fprintf(stderr,
-               "usage: camloc-bench-model [--threads N] [--channels C] [--train-steps S] [--reps R]\n");
+               "usage: camloc-bench-model [--threads N] [--channels C] [--train-steps S] [--reps R]\n"
+               "                          [--trunk stacked|correlation] [--radius R]\n");
   return 2;
 }
 
@@ -43,20 +45,26 @@ int main(int argc, char** argv) {
   int channels = ModelConfig{}.base_channels;
   int train_steps = 30;
   int reps = 30;
+  ModelConfig config;  // 160 x 120, EnforceNet
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (i + 1 >= argc) return Usage();
+    if (arg == "--trunk") {
+      auto trunk = ParseTrunk(argv[++i]);
+      if (!trunk.ok()) return Usage();
+      config.trunk = *trunk;
+      continue;
+    }
     const int v = std::atoi(argv[++i]);
     if (arg == "--threads") threads = v;
     else if (arg == "--channels") channels = v;
     else if (arg == "--train-steps") train_steps = v;
     else if (arg == "--reps") reps = v;
+    else if (arg == "--radius") config.correlation_radius = v;
     else return Usage();
     if (v <= 0) return Usage();
   }
   SetComputeThreads(threads);
-
-  ModelConfig config;  // 160 x 120, EnforceNet
   config.base_channels = channels;
   SyntheticPairOptions synth;
   synth.width = config.input_width;
@@ -68,9 +76,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n", net.message().c_str());
     return 1;
   }
-  std::printf("network: %s %dx%d, base channels %d, %lld parameters, %d threads\n",
-              ArchitectureName(config.arch).c_str(), config.input_width, config.input_height,
-              channels, static_cast<long long>(net->parameter_count()), threads);
+  std::printf("network: %s, %s trunk, %dx%d, base channels %d, %lld parameters, %d threads\n",
+              ArchitectureName(config.arch).c_str(), TrunkName(config.trunk).c_str(), config.input_width,
+              config.input_height, channels, static_cast<long long>(net->parameter_count()), threads);
 
   auto latency = [&](int n) {
     std::vector<cv::Mat> depths;

@@ -71,7 +71,7 @@ torch::Tensor Correlation(const torch::Tensor& a, const torch::Tensor& b, int ra
   return torch::cat(out, 1);
 }
 
-NetOutput PoseNetworkImpl::forward(const torch::Tensor& x) {
+NetOutput PoseNetworkImpl::forward(const torch::Tensor& x, bool same_colour) {
   auto encode = [](const torch::Tensor& in, ConvBn& e1, ConvBn& e2, ConvBn& e3, ConvBn& e4, ConvBn& e5) {
     auto f = torch::relu(e1->forward(in));
     f = torch::relu(e2->forward(f));
@@ -83,7 +83,10 @@ NetOutput PoseNetworkImpl::forward(const torch::Tensor& x) {
   if (config.trunk == Trunk::kStacked) {
     h = encode(x, l1, l2, l3, l4, l5);
   } else {
-    const auto fr = encode(x.slice(1, 0, 3), r1, r2, r3, r4, r5);
+    CAMLOC_CHECK(!same_colour || !is_training(), "same_colour is for inference: batch norm must be in eval mode");
+    const auto colour = x.slice(1, 0, 3);
+    const auto fr = same_colour ? encode(colour.slice(0, 0, 1), r1, r2, r3, r4, r5).expand({x.size(0), -1, -1, -1})
+                                : encode(colour, r1, r2, r3, r4, r5);
     const auto fd = encode(x.slice(1, 3, x.size(1)), d1, d2, d3, d4, d5);
     h = torch::cat({Correlation(fr, fd, config.correlation_radius), fr}, 1);
   }

@@ -45,7 +45,11 @@ TORCH_MODULE(ConvBn);
 // connected layer with ReLU, and the heads: pose (6) and, for EnforceNet, value (1).
 struct PoseNetworkImpl : torch::nn::Module {
   explicit PoseNetworkImpl(const ModelConfig& config);
-  NetOutput forward(const torch::Tensor& x);  // x: N x C x H x W (float)
+  // x: N x C x H x W (float). same_colour: every sample has the colour planes of sample 0
+  // (one image against N depth views, as the localizer asks); the correlation trunk then
+  // encodes the colour once. Inference only (batch norm in eval mode); the stacked trunk,
+  // which mixes colour and depth from its first layer, ignores it.
+  NetOutput forward(const torch::Tensor& x, bool same_colour = false);
 
   ModelConfig config;
   ConvBn l1{nullptr}, l2{nullptr}, l3{nullptr}, l4{nullptr}, l5{nullptr}, l6{nullptr},

@@ -74,6 +74,28 @@ TEST(NetworkTest, CorrelationPeaksAtTheShift) {
   EXPECT_FLOAT_EQ(k[0][0][1][1].item<float>(), 1.0f);
 }
 
+TEST(NetworkTest, CorrelationMatchesItsDefinition) {
+  torch::manual_seed(3);
+  const int r = 2, side = 2 * r + 1;
+  const auto a = torch::randn({2, 5, 4, 6});
+  const auto b = torch::randn({2, 5, 4, 6});
+  const auto c = internal::Correlation(a, b, r);
+  ASSERT_EQ(c.sizes(), (std::vector<int64_t>{2, side * side, 4, 6}));
+  const auto pa = a.accessor<float, 4>(), pb = b.accessor<float, 4>();
+  const auto pc = c.accessor<float, 4>();
+  for (int n = 0; n < 2; ++n)
+    for (int dy = 0; dy < side; ++dy)
+      for (int dx = 0; dx < side; ++dx)
+        for (int y = 0; y < 4; ++y)
+          for (int x = 0; x < 6; ++x) {
+            const int yy = y + dy - r, xx = x + dx - r;
+            double sum = 0;
+            if (yy >= 0 && yy < 4 && xx >= 0 && xx < 6)
+              for (int ch = 0; ch < 5; ++ch) sum += pa[n][ch][y][x] * pb[n][ch][yy][xx];
+            ASSERT_NEAR(pc[n][dy * side + dx][y][x], sum / 5, 1e-5) << n << " " << dy << " " << dx << " " << y << " " << x;
+          }
+}
+
 TEST(NetworkTest, CorrelationTrunkShapesAndFiles) {
   const std::string dir = camloc::testing::MakeTempDir("corr_test");
   for (bool intensity : {false, true}) {
@@ -109,6 +131,37 @@ TEST(NetworkTest, CorrelationTrunkShapesAndFiles) {
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.message().find("trunk"), std::string::npos) << st.message();
   std::filesystem::remove_all(dir);
+}
+
+TEST(NetworkTest, SharedColourEncodingGivesTheSameOutputs) {
+  for (Trunk trunk : {Trunk::kCorrelation, Trunk::kStacked}) {
+    ModelConfig c = SmallConfig(Architecture::kEnforceNet);
+    c.trunk = trunk;
+    c.correlation_radius = 2;
+    auto net = internal::MakeNetwork(c);
+    net->eval();
+    torch::NoGradGuard no_grad;
+    // Moved running statistics, so that eval-mode batch norm is not the identity.
+    for (auto& b : net->named_buffers()) {
+      if (b.key().find("running_var") != std::string::npos) b.value().uniform_(0.5, 1.5);
+      if (b.key().find("running_mean") != std::string::npos) b.value().normal_(0.0, 0.1);
+    }
+    net->pose_head->weight.normal_();  // outputs of order 1, not 0.01
+    net->value_head->weight.normal_();
+    auto x = torch::randn({4, 4, 30, 40});
+    x.slice(1, 0, 3).copy_(x.slice(0, 0, 1).slice(1, 0, 3).expand({4, -1, -1, -1}));
+    const auto full = net->forward(x);
+    const auto shared = net->forward(x, /*same_colour=*/true);
+    EXPECT_LT((full.pose - shared.pose).abs().max().item<float>(), 1e-6);
+    EXPECT_LT((full.value - shared.value).abs().max().item<float>(), 1e-6);
+    // Different depth views still give different outputs.
+    EXPECT_GT((shared.pose[0] - shared.pose[1]).abs().max().item<float>(), 0.0f);
+  }
+  ModelConfig c = SmallConfig(Architecture::kEnforceNet);
+  c.trunk = Trunk::kCorrelation;
+  auto net = internal::MakeNetwork(c);
+  net->train();
+  EXPECT_THROW(net->forward(torch::randn({2, 4, 30, 40}), true), std::exception);
 }
 
 TEST(NetworkTest, IntensityModelsTakeAFifthPlane) {

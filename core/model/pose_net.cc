@@ -1,6 +1,10 @@
 #include "core/model/pose_net.h"
 
 #include <atomic>
+#include <cstring>
+#include <deque>
+#include <mutex>
+#include <utility>
 
 #include "core/model/internal/network.h"
 
@@ -19,9 +23,41 @@ void SetComputeThreads(int threads) {
   internal::SetThreads(threads);
 }
 
+namespace {
+bool SameImage(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  const size_t row = a.cols * a.elemSize();
+  for (int y = 0; y < a.rows; ++y)
+    if (std::memcmp(a.ptr(y), b.ptr(y), row) != 0) return false;
+  return true;
+}
+}  // namespace
+
 struct PoseNet::Impl {
   ModelConfig config;
   mutable internal::PoseNetwork net{nullptr};  // forward() is not const in LibTorch
+
+  // Correlation trunk: the colour encoder's features of the last few images, compared by
+  // content. The localizer calls Predict several times with one image (every iteration,
+  // then the final score), so the image is encoded once a frame, not once a call. The
+  // weights never change after Load/Create, so entries never go stale.
+  static constexpr size_t kColourCacheSize = 4;  // a few frames localized in parallel
+  mutable std::mutex cache_mu;
+  mutable std::deque<std::pair<cv::Mat, torch::Tensor>> colour_cache;
+
+  // `colour`: the 1 x 3 x H x W network input planes of `rgb`.
+  torch::Tensor ColourFeatures(const cv::Mat& rgb, const torch::Tensor& colour) const {
+    {
+      std::lock_guard<std::mutex> lock(cache_mu);
+      for (const auto& [image, features] : colour_cache)
+        if (SameImage(image, rgb)) return features;
+    }
+    torch::Tensor features = net->encode_colour(colour);
+    std::lock_guard<std::mutex> lock(cache_mu);
+    colour_cache.emplace_front(rgb.clone(), features);
+    if (colour_cache.size() > kColourCacheSize) colour_cache.pop_back();
+    return features;
+  }
 };
 
 PoseNet::PoseNet(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -54,8 +90,12 @@ std::vector<Prediction> PoseNet::Predict(const cv::Mat& rgb, const std::vector<c
   if (depths.empty()) return out;
   c10::InferenceMode inference;
   const auto input = internal::InputFromImages(rgb, depths, impl_->config, intensities);
-  // One colour image against every depth view: the correlation trunk encodes it once.
-  const auto result = impl_->net->forward(input, /*same_colour=*/true);
+  // One colour image against every depth view: the correlation trunk encodes it once
+  // (and reuses the features of an image it saw in an earlier call).
+  const auto result =
+      impl_->config.trunk == Trunk::kCorrelation
+          ? impl_->net->forward_with_colour(input, impl_->ColourFeatures(rgb, input.slice(0, 0, 1).slice(1, 0, 3)))
+          : impl_->net->forward(input);
   const auto pose = result.pose.to(torch::kFloat64).contiguous();
   const auto p = pose.accessor<double, 2>();
   torch::Tensor value;

@@ -61,35 +61,57 @@ PoseNetworkImpl::PoseNetworkImpl(const ModelConfig& c) : config(c) {
 torch::Tensor Correlation(const torch::Tensor& a, const torch::Tensor& b, int radius) {
   CAMLOC_CHECK(a.dim() == 4 && a.sizes() == b.sizes(), "correlation needs two N x C x H x W maps of one shape");
   CAMLOC_CHECK(radius >= 0);
-  const int64_t h = a.size(2), w = a.size(3);
+  const int64_t n = a.size(0), c = a.size(1), h = a.size(2), w = a.size(3);
+  const int64_t s = 2 * radius + 1, wp = w + 2 * radius;
+  // One batched matrix product rather than a product and a sum per displacement: for each
+  // row y, the C-vectors of a's row against those of b's padded rows y - r .. y + r
+  // (N*H x W x C times N*H x C x S*Wp); the wanted displacements are the band
+  // x' = x + dx of the result, read through a strided view. It computes 3.7x the products
+  // needed (whole rows), yet here it trains 2.4x faster (the per-displacement slices'
+  // gradients are each scattered into a padded zero map) and the network's forward pass
+  // is 1.5x faster with it (camloc-bench-model, README).
   const auto padded = torch::constant_pad_nd(b, {radius, radius, radius, radius}, 0.0);
-  std::vector<torch::Tensor> out;
-  out.reserve(static_cast<size_t>((2 * radius + 1) * (2 * radius + 1)));
-  for (int dy = 0; dy <= 2 * radius; ++dy)
-    for (int dx = 0; dx <= 2 * radius; ++dx)
-      out.push_back((a * padded.slice(2, dy, dy + h).slice(3, dx, dx + w)).mean(1, /*keepdim=*/true));
-  return torch::cat(out, 1);
+  const auto rows = padded.unfold(2, s, 1).permute({0, 2, 1, 4, 3}).reshape({n * h, c, s * wp});
+  const auto cols = a.permute({0, 2, 3, 1}).reshape({n * h, w, c});
+  const auto m = torch::bmm(cols, rows);  // N*H x W x S*Wp
+  const auto band = m.as_strided({n * h, w, s, s}, {w * s * wp, s * wp + 1, wp, 1}, m.storage_offset());
+  return band.reshape({n, h, w, s * s}).permute({0, 3, 1, 2}).div(static_cast<double>(c));
 }
 
-NetOutput PoseNetworkImpl::forward(const torch::Tensor& x, bool same_colour) {
-  auto encode = [](const torch::Tensor& in, ConvBn& e1, ConvBn& e2, ConvBn& e3, ConvBn& e4, ConvBn& e5) {
-    auto f = torch::relu(e1->forward(in));
-    f = torch::relu(e2->forward(f));
-    f = torch::relu(e3->forward(f) + f);
-    f = torch::relu(e4->forward(f));
-    return torch::relu(e5->forward(f) + f);
-  };
-  torch::Tensor h;
-  if (config.trunk == Trunk::kStacked) {
-    h = encode(x, l1, l2, l3, l4, l5);
-  } else {
-    CAMLOC_CHECK(!same_colour || !is_training(), "same_colour is for inference: batch norm must be in eval mode");
-    const auto colour = x.slice(1, 0, 3);
-    const auto fr = same_colour ? encode(colour.slice(0, 0, 1), r1, r2, r3, r4, r5).expand({x.size(0), -1, -1, -1})
-                                : encode(colour, r1, r2, r3, r4, r5);
-    const auto fd = encode(x.slice(1, 3, x.size(1)), d1, d2, d3, d4, d5);
-    h = torch::cat({Correlation(fr, fd, config.correlation_radius), fr}, 1);
-  }
+namespace {
+// Layers 1-5 of the stacked trunk, or one encoder of the correlation trunk.
+torch::Tensor Encode(const torch::Tensor& in, ConvBn& e1, ConvBn& e2, ConvBn& e3, ConvBn& e4, ConvBn& e5) {
+  auto f = torch::relu(e1->forward(in));
+  f = torch::relu(e2->forward(f));
+  f = torch::relu(e3->forward(f) + f);
+  f = torch::relu(e4->forward(f));
+  return torch::relu(e5->forward(f) + f);
+}
+}  // namespace
+
+NetOutput PoseNetworkImpl::forward(const torch::Tensor& x) {
+  if (config.trunk == Trunk::kStacked) return tail(Encode(x, l1, l2, l3, l4, l5));
+  return forward_with_colour(x, encode_colour(x.slice(1, 0, 3)));
+}
+
+torch::Tensor PoseNetworkImpl::encode_colour(const torch::Tensor& colour) {
+  CAMLOC_CHECK(config.trunk == Trunk::kCorrelation, "only the correlation trunk has a colour encoder");
+  return Encode(colour, r1, r2, r3, r4, r5);
+}
+
+NetOutput PoseNetworkImpl::forward_with_colour(const torch::Tensor& x, const torch::Tensor& colour_features) {
+  CAMLOC_CHECK(config.trunk == Trunk::kCorrelation, "only the correlation trunk takes colour features");
+  const auto fd = Encode(x.slice(1, 3, x.size(1)), d1, d2, d3, d4, d5);
+  CAMLOC_CHECK(colour_features.dim() == 4 && (colour_features.size(0) == 1 || colour_features.size(0) == x.size(0)) &&
+                   colour_features.sizes().slice(1) == fd.sizes().slice(1),
+               "colour features must be 1 or N x C x H x W of the depth encoder's shape");
+  CAMLOC_CHECK(colour_features.size(0) == x.size(0) || !is_training(),
+               "shared colour features are for inference: batch norm must be in eval mode");
+  const auto fr = colour_features.expand_as(fd);
+  return tail(torch::cat({Correlation(fr, fd, config.correlation_radius), fr}, 1));
+}
+
+NetOutput PoseNetworkImpl::tail(torch::Tensor h) {
   h = torch::relu(l6->forward(h));
   h = torch::relu(l7->forward(h) + h);
   h = pool->forward(h).flatten(1);

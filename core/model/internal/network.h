@@ -45,11 +45,13 @@ TORCH_MODULE(ConvBn);
 // connected layer with ReLU, and the heads: pose (6) and, for EnforceNet, value (1).
 struct PoseNetworkImpl : torch::nn::Module {
   explicit PoseNetworkImpl(const ModelConfig& config);
-  // x: N x C x H x W (float). same_colour: every sample has the colour planes of sample 0
-  // (one image against N depth views, as the localizer asks); the correlation trunk then
-  // encodes the colour once. Inference only (batch norm in eval mode); the stacked trunk,
-  // which mixes colour and depth from its first layer, ignores it.
-  NetOutput forward(const torch::Tensor& x, bool same_colour = false);
+  NetOutput forward(const torch::Tensor& x);  // x: N x C x H x W (float)
+  // Correlation trunk only. The colour encoder's features (r1..r5) of N x 3 x H x W colour
+  // planes, and the rest of the network with those features given: `colour_features` is
+  // N x ... or 1 x ... (one image against N depth views, as the localizer asks), so that an
+  // image's features can be computed once and reused (PoseNet::Predict does).
+  torch::Tensor encode_colour(const torch::Tensor& colour);
+  NetOutput forward_with_colour(const torch::Tensor& x, const torch::Tensor& colour_features);
 
   ModelConfig config;
   ConvBn l1{nullptr}, l2{nullptr}, l3{nullptr}, l4{nullptr}, l5{nullptr}, l6{nullptr},
@@ -58,6 +60,9 @@ struct PoseNetworkImpl : torch::nn::Module {
   ConvBn d1{nullptr}, d2{nullptr}, d3{nullptr}, d4{nullptr}, d5{nullptr};  // encoders
   torch::nn::AdaptiveAvgPool2d pool{nullptr};
   torch::nn::Linear fc{nullptr}, pose_head{nullptr}, value_head{nullptr};
+
+ private:
+  NetOutput tail(torch::Tensor h);  // layers 6, 7, pooling, fc and the heads
 };
 TORCH_MODULE(PoseNetwork);
 

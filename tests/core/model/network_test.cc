@@ -96,6 +96,35 @@ TEST(NetworkTest, CorrelationMatchesItsDefinition) {
           }
 }
 
+TEST(NetworkTest, CorrelationGradientsMatchASliceByShiftReference) {
+  torch::manual_seed(4);
+  const int r = 2;
+  auto reference = [r](const torch::Tensor& a, const torch::Tensor& b) {
+    const int64_t h = a.size(2), w = a.size(3);
+    const auto padded = torch::constant_pad_nd(b, {r, r, r, r}, 0.0);
+    std::vector<torch::Tensor> out;
+    for (int dy = 0; dy <= 2 * r; ++dy)
+      for (int dx = 0; dx <= 2 * r; ++dx)
+        out.push_back((a * padded.slice(2, dy, dy + h).slice(3, dx, dx + w)).mean(1, true));
+    return torch::cat(out, 1);
+  };
+  const auto a0 = torch::randn({2, 6, 5, 7}), b0 = torch::randn({2, 6, 5, 7});
+  const auto g = torch::randn({2, 25, 5, 7});
+  auto grads = [&](bool fast) {
+    auto a = a0.clone().requires_grad_(true), b = b0.clone().requires_grad_(true);
+    const auto c = fast ? internal::Correlation(a, b, r) : reference(a, b);
+    (c * g).sum().backward();
+    return std::make_tuple(c.detach(), a.grad(), b.grad());
+  };
+  const auto [c, ga, gb] = grads(true);
+  const auto [rc, ra, rb] = grads(false);
+  EXPECT_LT((c - rc).abs().max().item<float>(), 1e-5);
+
+  EXPECT_LT((ga - ra).abs().max().item<float>(), 1e-5);
+  EXPECT_LT((gb - rb).abs().max().item<float>(), 1e-5);
+  EXPECT_GT(ga.abs().max().item<float>(), 0.1f);
+}
+
 TEST(NetworkTest, CorrelationTrunkShapesAndFiles) {
   const std::string dir = camloc::testing::MakeTempDir("corr_test");
   for (bool intensity : {false, true}) {
@@ -133,35 +162,34 @@ TEST(NetworkTest, CorrelationTrunkShapesAndFiles) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(NetworkTest, SharedColourEncodingGivesTheSameOutputs) {
-  for (Trunk trunk : {Trunk::kCorrelation, Trunk::kStacked}) {
-    ModelConfig c = SmallConfig(Architecture::kEnforceNet);
-    c.trunk = trunk;
-    c.correlation_radius = 2;
-    auto net = internal::MakeNetwork(c);
-    net->eval();
-    torch::NoGradGuard no_grad;
-    // Moved running statistics, so that eval-mode batch norm is not the identity.
-    for (auto& b : net->named_buffers()) {
-      if (b.key().find("running_var") != std::string::npos) b.value().uniform_(0.5, 1.5);
-      if (b.key().find("running_mean") != std::string::npos) b.value().normal_(0.0, 0.1);
-    }
-    net->pose_head->weight.normal_();  // outputs of order 1, not 0.01
-    net->value_head->weight.normal_();
-    auto x = torch::randn({4, 4, 30, 40});
-    x.slice(1, 0, 3).copy_(x.slice(0, 0, 1).slice(1, 0, 3).expand({4, -1, -1, -1}));
-    const auto full = net->forward(x);
-    const auto shared = net->forward(x, /*same_colour=*/true);
-    EXPECT_LT((full.pose - shared.pose).abs().max().item<float>(), 1e-6);
-    EXPECT_LT((full.value - shared.value).abs().max().item<float>(), 1e-6);
-    // Different depth views still give different outputs.
-    EXPECT_GT((shared.pose[0] - shared.pose[1]).abs().max().item<float>(), 0.0f);
-  }
+TEST(NetworkTest, SharedColourFeaturesGiveTheSameOutputs) {
   ModelConfig c = SmallConfig(Architecture::kEnforceNet);
   c.trunk = Trunk::kCorrelation;
+  c.correlation_radius = 2;
   auto net = internal::MakeNetwork(c);
+  net->eval();
+  torch::NoGradGuard no_grad;
+  // Moved running statistics, so that eval-mode batch norm is not the identity.
+  for (auto& b : net->named_buffers()) {
+    if (b.key().find("running_var") != std::string::npos) b.value().uniform_(0.5, 1.5);
+    if (b.key().find("running_mean") != std::string::npos) b.value().normal_(0.0, 0.1);
+  }
+  net->pose_head->weight.normal_();  // outputs of order 1, not 0.01
+  net->value_head->weight.normal_();
+  auto x = torch::randn({4, 4, 30, 40});
+  x.slice(1, 0, 3).copy_(x.slice(0, 0, 1).slice(1, 0, 3).expand({4, -1, -1, -1}));
+  const auto full = net->forward(x);
+  const auto shared = net->forward_with_colour(x, net->encode_colour(x.slice(0, 0, 1).slice(1, 0, 3)));
+  EXPECT_LT((full.pose - shared.pose).abs().max().item<float>(), 1e-6);
+  EXPECT_LT((full.value - shared.value).abs().max().item<float>(), 1e-6);
+  // Different depth views still give different outputs.
+  EXPECT_GT((shared.pose[0] - shared.pose[1]).abs().max().item<float>(), 1e-4);
+  // Features of the wrong shape, a stacked trunk, or shared features in training: refused.
+  EXPECT_THROW(net->forward_with_colour(x, torch::zeros({1, 3, 4, 5})), std::exception);
   net->train();
-  EXPECT_THROW(net->forward(torch::randn({2, 4, 30, 40}), true), std::exception);
+  EXPECT_THROW(net->forward_with_colour(x, net->encode_colour(x.slice(0, 0, 1).slice(1, 0, 3))), std::exception);
+  auto stacked = internal::MakeNetwork(SmallConfig(Architecture::kEnforceNet));
+  EXPECT_THROW(stacked->encode_colour(x.slice(1, 0, 3)), std::exception);
 }
 
 TEST(NetworkTest, IntensityModelsTakeAFifthPlane) {

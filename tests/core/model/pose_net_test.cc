@@ -54,6 +54,40 @@ TEST_F(PoseNetTest, OnePredictionPerDepthImageOfAnySize) {
   EXPECT_GT(net->parameter_count(), 1000);
 }
 
+TEST_F(PoseNetTest, CorrelationModelsReuseColourFeaturesOnlyForTheSameImage) {
+  ModelConfig config = SmallConfig(Architecture::kEnforceNet);
+  config.trunk = Trunk::kCorrelation;
+  config.correlation_radius = 1;
+  auto net = PoseNet::Create(config);
+  auto fresh = PoseNet::Create(config);  // same seed, same weights, nothing cached
+  ASSERT_TRUE(net.ok() && fresh.ok());
+  const auto pairs = MakeSyntheticPairs(2, 4, {40, 30});
+  const std::vector<cv::Mat> depths = {pairs[0].depth, pairs[1].depth};
+  auto same = [](const std::vector<Prediction>& x, const std::vector<Prediction>& y) {
+    if (x.size() != y.size()) return false;
+    for (size_t i = 0; i < x.size(); ++i)
+      if (x[i].delta_t_m != y[i].delta_t_m || x[i].delta_r_rad != y[i].delta_r_rad || x[i].value != y[i].value)
+        return false;
+    return true;
+  };
+  cv::Mat rgb = pairs[0].rgb.clone();
+  const auto a = net->Predict(rgb, depths);
+  EXPECT_TRUE(same(net->Predict(rgb, depths), a));  // the cached features
+  EXPECT_TRUE(same(fresh->Predict(rgb, depths), a));
+  // The same buffer with another image in it: not the features of the first.
+  pairs[1].rgb.copyTo(rgb);
+  const auto b = net->Predict(rgb, depths);
+  EXPECT_FALSE(same(b, a));
+  auto fresh2 = PoseNet::Create(config);
+  EXPECT_TRUE(same(fresh2->Predict(rgb, depths), b));
+  // The first image again (a copy elsewhere in memory): its own features.
+  EXPECT_TRUE(same(net->Predict(pairs[0].rgb.clone(), depths), a));
+  // Depth views in a batch or one by one give the same predictions.
+  const Prediction single = net->Predict(rgb, depths[1]);
+  EXPECT_NEAR((single.delta_t_m - b[1].delta_t_m).norm(), 0.0, 1e-6 * (1 + b[1].delta_t_m.norm()));
+  EXPECT_NEAR(single.value, b[1].value, 1e-6 * (1 + std::abs(b[1].value)));
+}
+
 TEST_F(PoseNetTest, PoseRegressionHasNoValue) {
   auto net = PoseNet::Create(SmallConfig(Architecture::kPoseRegression));
   ASSERT_TRUE(net.ok());

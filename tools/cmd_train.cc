@@ -22,7 +22,7 @@ void OnSigint(int) { g_cancel.Cancel(); }
 
 struct TrainArgs {
   std::string data, setting = "SPDT-mix", out, arch = "enforcenet", resume, init_from, range = "paper", eval_part = "val";
-  std::string export_checkpoint, trunk = "stacked";
+  std::string export_checkpoint, trunk = "stacked", input = "160x120";
   int epochs = 20, threads = 0, workers = 1, batch = 16, stage2 = -1, base_channels = 16;
   int64_t steps = 500, val_pairs = 256, checkpoint_every = 500;
   int pairs_per_keyframe = 50;
@@ -47,6 +47,26 @@ Result<PerturbationRange> ParseRange(const std::string& text) {
                                           "not both 0), got '" + text + "'");
 }
 
+// "WxH": the network input size (width and height even, 32..1280 x 24..960).
+Status ParseInputSize(const std::string& text, int* w, int* h) {
+  const size_t x = text.find('x');
+  char* end = nullptr;
+  bool ok = x != std::string::npos && x > 0;
+  long pw = 0, ph = 0;
+  if (ok) {
+    const std::string ws = text.substr(0, x), hs = text.substr(x + 1);
+    pw = std::strtol(ws.c_str(), &end, 10);
+    ok = *end == '\0' && !hs.empty();
+    ph = std::strtol(hs.c_str(), &end, 10);
+    ok = ok && *end == '\0';
+  }
+  if (!ok || pw < 32 || pw > 1280 || ph < 24 || ph > 960 || pw % 2 || ph % 2)
+    return Status::Error("--input must be WIDTHxHEIGHT, even, 32-1280 x 24-960 (e.g. 320x240), got '" + text + "'");
+  *w = static_cast<int>(pw);
+  *h = static_cast<int>(ph);
+  return Status::Ok();
+}
+
 int RunExport(const TrainArgs& a) {
   if (Status s = model::ExportCheckpointAsModel(a.export_checkpoint, a.out); !s.ok()) return Fail(s.message());
   std::printf("model %s written from checkpoint %s\n", a.out.c_str(), a.export_checkpoint.c_str());
@@ -58,6 +78,8 @@ int RunTrain(const TrainArgs& a) {
   if (a.data.empty()) return Fail("--data is required (unless --export)");
   auto range = ParseRange(a.range);
   if (!range.ok()) return Fail(range.message());
+  int input_w = 0, input_h = 0;
+  if (Status s = ParseInputSize(a.input, &input_w, &input_h); !s.ok()) return Fail(s.message());
   auto dataset = dataset::Dataset::Open(a.data);
   if (!dataset.ok()) return Fail(dataset.message());
   dataset::MapCache maps(&*dataset);
@@ -71,6 +93,8 @@ int RunTrain(const TrainArgs& a) {
   if (!val_set.ok()) return Fail(val_set.message());
 
   dataset::PairSamplerOptions po;
+  po.width = input_w;
+  po.height = input_h;
   po.range = *range;
   po.seed = a.seed;
   po.workers = a.workers;
@@ -115,6 +139,7 @@ int RunTrain(const TrainArgs& a) {
   if (a.intensity) description += "; with map intensity";
   if (o.model.trunk != model::Trunk::kStacked) description += "; " + a.trunk + " trunk";
   if (a.splat > 0) description += "; depth splats " + std::to_string(a.splat) + " px";
+  if (a.input != "160x120") description += "; input " + a.input;
   if (!a.init_from.empty()) description += "; fine-tuned from " + fs::path(a.init_from).filename().string();
   if (a.loss_rot != 100.0 || a.loss_trans != 1.0 || a.loss_value != 0.1) {
     char w[96];
@@ -179,6 +204,10 @@ CommandRegistrar registrar("train", 40, [](CLI::App& app) {
                  "(separate encoders and a correlation layer, CMRNet-like)")
       ->capture_default_str();
   app.add_option("--base-channels", a->base_channels, "Channels of the first convolution")->capture_default_str();
+  app.add_option("--input", a->input,
+                 "Network input size WIDTHxHEIGHT (images and depth are resized to it; the camera's aspect "
+                 "ratio should match)")
+      ->capture_default_str();
   app.add_option("--lr", a->lr, "RMSProp learning rate (the paper: 1e-3)")->capture_default_str();
   app.add_option("--loss-rot", a->loss_rot, "Loss weight a1 on |dr - dr^| (radians; the paper: 100)")->capture_default_str();
   app.add_option("--loss-trans", a->loss_trans, "Loss weight a2 on |dt - dt^| (metres; the paper: 1)")->capture_default_str();

@@ -54,6 +54,26 @@ class TrainCliTest : public ::testing::Test {
 };
 std::string* TrainCliTest::root_ = nullptr;
 
+TEST_F(TrainCliTest, InputSizeIsStoredAndTheLocalizerRendersAtIt) {
+  const std::string model = *root_ + "/small-input.pt";
+  ASSERT_EQ(Run(Train(model, "--input 48x36 --trunk correlation")), 0) << err_;
+  auto net = model::PoseNet::Load(model);
+  ASSERT_TRUE(net.ok()) << net.message();
+  EXPECT_EQ(net->config().input_width, 48);
+  EXPECT_EQ(net->config().input_height, 36);
+  EXPECT_THAT(net->config().training_data, HasSubstr("input 48x36"));
+  const std::string seq = *root_ + "/data/G0/T1_J0_K0", out = *root_ + "/est-small.tum";
+  ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --method enforcenet --iterations 2 --threads 1 "
+                "--quiet --out " + out),
+            0)
+      << err_;
+  EXPECT_EQ(Lines(out), 4);
+  for (const std::string bad : {"48", "48x", "x36", "48x36x2", "47x36", "16x12", "48x-36", "ax36"}) {
+    EXPECT_NE(Run(Train(*root_ + "/bad.pt", "--input " + bad)), 0) << bad;
+    EXPECT_THAT(err_, HasSubstr("--input must be WIDTHxHEIGHT")) << bad;
+  }
+}
+
 TEST_F(TrainCliTest, TrainsWithLossWeightsAndTheLocalizerUsesTheModel) {
   const std::string model = *root_ + "/m.pt";
   ASSERT_EQ(Run(Train(model, "--loss-trans 5")), 0) << err_;

@@ -408,9 +408,13 @@ Status InitFromModel(const std::string& path, const ModelConfig& config, PoseNet
   ModelConfig stored;
   auto loaded = LoadModel(path, &stored);
   if (!loaded) return loaded.status();
-  // What fine-tuning may change: the splat radius, and the intensity plane added.
+  // What fine-tuning may change: the splat radius, the input size (every layer is
+  // convolutional up to the adaptive pooling, so the weights fit any size), and the
+  // intensity plane added.
   ModelConfig bridged = stored;
   bridged.depth_splat_px = config.depth_splat_px;
+  bridged.input_width = config.input_width;
+  bridged.input_height = config.input_height;
   if (!stored.intensity_input && config.intensity_input) {
     bridged.intensity_input = true;
     bridged.normalization.intensity_scale = config.normalization.intensity_scale;

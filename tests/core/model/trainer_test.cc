@@ -274,6 +274,18 @@ TEST_F(TrainerTest, InitFromStartsAtTheGivenModelsWeights) {
   EXPECT_LT(d_tuned, 0.2 * d_fresh) << "tuned " << d_tuned << " vs fresh " << d_fresh;
   EXPECT_EQ(tuned->config().trained_steps, 1);  // the step count starts afresh
 
+  // Another input size is fine: the layers are convolutions up to the adaptive pooling.
+  const auto larger = MakeSyntheticPairs(4, 9, {48, 36});
+  InMemoryPairSource larger_src(larger);
+  TrainOptions resized = tune;
+  resized.output_dir = dir_ + "/resized";
+  resized.model.input_width = 48;
+  resized.model.input_height = 36;
+  ASSERT_TRUE(Train(resized, larger_src, nullptr, nullptr).ok());
+  auto at48 = PoseNet::Load(resized.ModelPath());
+  ASSERT_TRUE(at48.ok()) << at48.message();
+  EXPECT_EQ(at48->config().input_width, 48);
+
   // The network must match; a checkpoint to resume from is another thing.
   TrainOptions wide = tune;
   wide.output_dir = dir_ + "/wide";

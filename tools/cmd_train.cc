@@ -139,7 +139,8 @@ int RunTrain(const TrainArgs& a) {
   if (a.intensity) description += "; with map intensity";
   if (o.model.trunk != model::Trunk::kStacked) description += "; " + a.trunk + " trunk";
   if (a.splat > 0) description += "; depth splats " + std::to_string(a.splat) + " px";
-  if (a.input != "160x120") description += "; input " + a.input;
+  if (input_w != 160 || input_h != 120)
+    description += "; input " + std::to_string(input_w) + "x" + std::to_string(input_h);
   if (!a.init_from.empty()) description += "; fine-tuned from " + fs::path(a.init_from).filename().string();
   if (a.loss_rot != 100.0 || a.loss_trans != 1.0 || a.loss_value != 0.1) {
     char w[96];

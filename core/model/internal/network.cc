@@ -67,9 +67,9 @@ torch::Tensor Correlation(const torch::Tensor& a, const torch::Tensor& b, int ra
   // row y, the C-vectors of a's row against those of b's padded rows y - r .. y + r
   // (N*H x W x C times N*H x C x S*Wp); the wanted displacements are the band
   // x' = x + dx of the result, read through a strided view. It computes 3.7x the products
-  // needed (whole rows), yet here it trains 2.4x faster (the per-displacement slices'
-  // gradients are each scattered into a padded zero map) and the network's forward pass
-  // is 1.5x faster with it (camloc-bench-model, README).
+  // needed (whole rows), yet with it the trunk's training rate rose from 0.45x to about
+  // 0.7x the stacked trunk's (camloc-bench-model, README): the per-displacement slices'
+  // gradients were each scattered into a padded zero map.
   const auto padded = torch::constant_pad_nd(b, {radius, radius, radius, radius}, 0.0);
   const auto rows = padded.unfold(2, s, 1).permute({0, 2, 1, 4, 3}).reshape({n * h, c, s * wp});
   const auto cols = a.permute({0, 2, 3, 1}).reshape({n * h, w, c});

@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <string_view>
 
 #include "core/base/progress.h"
 #include "core/dataset/dataset.h"
@@ -49,19 +50,14 @@ Result<PerturbationRange> ParseRange(const std::string& text) {
 
 // "WxH": the network input size (width and height even, 32..1280 x 24..960).
 Status ParseInputSize(const std::string& text, int* w, int* h) {
-  const size_t x = text.find('x');
-  char* end = nullptr;
-  bool ok = x != std::string::npos && x > 0;
-  long pw = 0, ph = 0;
-  if (ok) {
-    const std::string ws = text.substr(0, x), hs = text.substr(x + 1);
-    pw = std::strtol(ws.c_str(), &end, 10);
-    ok = *end == '\0' && !hs.empty();
-    ph = std::strtol(hs.c_str(), &end, 10);
-    ok = ok && *end == '\0';
-  }
-  if (!ok || pw < 32 || pw > 1280 || ph < 24 || ph > 960 || pw % 2 || ph % 2)
-    return Status::Error("--input must be WIDTHxHEIGHT, even, 32-1280 x 24-960 (e.g. 320x240), got '" + text + "'");
+  const std::string_view t(text);
+  const size_t x = t.find('x');
+  int64_t pw = 0, ph = 0;
+  if (x == std::string_view::npos || !io::internal::ParseInt64(t.substr(0, x), &pw) ||
+      !io::internal::ParseInt64(t.substr(x + 1), &ph) || pw < 32 || pw > 1280 || ph < 24 || ph > 960 || pw % 2 ||
+      ph % 2)
+    return Status::Error("--input must be WIDTHxHEIGHT, even, 32-1280 x 24-960 (e.g. 320x240), got " +
+                         io::internal::Quote(text));
   *w = static_cast<int>(pw);
   *h = static_cast<int>(ph);
   return Status::Ok();

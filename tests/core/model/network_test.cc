@@ -119,7 +119,6 @@ TEST(NetworkTest, CorrelationGradientsMatchASliceByShiftReference) {
   const auto [c, ga, gb] = grads(true);
   const auto [rc, ra, rb] = grads(false);
   EXPECT_LT((c - rc).abs().max().item<float>(), 1e-5);
-
   EXPECT_LT((ga - ra).abs().max().item<float>(), 1e-5);
   EXPECT_LT((gb - rb).abs().max().item<float>(), 1e-5);
   EXPECT_GT(ga.abs().max().item<float>(), 0.1f);

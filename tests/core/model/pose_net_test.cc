@@ -78,8 +78,7 @@ TEST_F(PoseNetTest, CorrelationModelsReuseColourFeaturesOnlyForTheSameImage) {
   pairs[1].rgb.copyTo(rgb);
   const auto b = net->Predict(rgb, depths);
   EXPECT_FALSE(same(b, a));
-  auto fresh2 = PoseNet::Create(config);
-  EXPECT_TRUE(same(fresh2->Predict(rgb, depths), b));
+  EXPECT_TRUE(same(fresh->Predict(rgb, depths), b));  // new to `fresh` too
   // The first image again (a copy elsewhere in memory): its own features.
   EXPECT_TRUE(same(net->Predict(pairs[0].rgb.clone(), depths), a));
   // Depth views in a batch or one by one give the same predictions.

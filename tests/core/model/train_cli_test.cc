@@ -68,7 +68,7 @@ TEST_F(TrainCliTest, InputSizeIsStoredAndTheLocalizerRendersAtIt) {
             0)
       << err_;
   EXPECT_EQ(Lines(out), 4);
-  for (const std::string bad : {"48", "48x", "x36", "48x36x2", "47x36", "16x12", "48x-36", "ax36"}) {
+  for (const std::string bad : {"48", "48x", "x36", "48xx36", "48x36x2", "47x36", "16x12", "48x-36", "ax36"}) {
     EXPECT_NE(Run(Train(*root_ + "/bad.pt", "--input " + bad)), 0) << bad;
     EXPECT_THAT(err_, HasSubstr("--input must be WIDTHxHEIGHT")) << bad;
   }

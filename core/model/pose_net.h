@@ -64,7 +64,9 @@ class PoseNet {
 
 // Sets LibTorch's thread count for training and inference (<= 0: all hardware threads).
 // LibTorch here starts with 1 thread; PoseNet::Load/Create set all hardware threads once
-// unless this was called before.
+// unless this was called before. Either also keeps freed memory in the process
+// (RetainFreedMemory, core/base/memory.h), which makes LibTorch calls here several times
+// faster.
 void SetComputeThreads(int threads);
 
 }  // namespace camloc::model

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/base/memory.h"
 #include "core/base/parallel.h"
 #include "core/model/preprocess.h"
 
@@ -445,6 +446,11 @@ Status InitFromModel(const std::string& path, const ModelConfig& config, PoseNet
   return Status::Ok();
 }
 
-void SetThreads(int threads) { torch::set_num_threads(threads <= 0 ? HardwareThreads() : threads); }
+void SetThreads(int threads) {
+  // Every call allocates and frees the activations; keeping the freed memory avoids
+  // page-faulting them in anew each time (core/base/memory.h).
+  RetainFreedMemory();
+  torch::set_num_threads(threads <= 0 ? HardwareThreads() : threads);
+}
 
 }  // namespace camloc::model::internal

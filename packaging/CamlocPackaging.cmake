@@ -59,11 +59,18 @@ set(CAMLOC_DEB_DEPENDS
     libc6 libgcc-s1 libstdc++6
     libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libopencv-photo406
     libpcl-io1.13 libembree3-3 libtorch1.13)
+get_property(camloc_links_openmp GLOBAL PROPERTY CAMLOC_LINKS_OPENMP)
+if(camloc_links_openmp)
+  list(APPEND CAMLOC_DEB_DEPENDS libgomp1)
+endif()
 if(CAMLOC_BUILD_GUI)
   list(APPEND CAMLOC_DEB_DEPENDS libqt5core5a libqt5gui5 libqt5widgets5 libqt5charts5
        libvtk9.1 libvtk9.1-qt)
 endif()
 string(REPLACE ";" ", " CPACK_DEBIAN_PACKAGE_DEPENDS "${CAMLOC_DEB_DEPENDS}")
+# LibTorch's matrix products go through libblas.so.3; Debian's reference BLAS (libblas3)
+# makes the network several times slower than OpenBLAS (README, "The pose network").
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libopenblas0-openmp")
 include(CPack)
 
 # tests/packaging: ResourceDir() unit test and the .deb check (label "package").

@@ -4,14 +4,27 @@
 set(CAMLOC_LOCALIZE_SRCS localizer.cc chained_localizer.cc learned_localizer.cc nelder_mead.cc nmi.cc nmi_localizer.cc
     synthetic_room.cc trace_io.cc)
 set(CAMLOC_LOCALIZE_DEPS camloc::render camloc::map camloc::geometry opencv_core Eigen3::Eigen)
+set(CAMLOC_LOCALIZE_PRIVATE_DEPS opencv_imgproc nlohmann_json::nlohmann_json)
 if(TARGET camloc_model)
   list(APPEND CAMLOC_LOCALIZE_SRCS pose_predictor.cc)
   list(APPEND CAMLOC_LOCALIZE_DEPS camloc::model)
+  # The learned localizer renders its candidates on the OpenMP threads LibTorch uses. Only
+  # with GCC: LibTorch here runs on GCC's libgomp, and a second OpenMP runtime (clang's
+  # libomp) in the process would compete with it.
+  find_package(OpenMP COMPONENTS CXX)
+  if(OpenMP_CXX_FOUND AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    list(APPEND CAMLOC_LOCALIZE_PRIVATE_DEPS OpenMP::OpenMP_CXX)
+    set(CAMLOC_LOCALIZE_OPENMP ON)
+    set_property(GLOBAL PROPERTY CAMLOC_LINKS_OPENMP ON)  # packaging: libgomp1 in Depends
+  endif()
 endif()
 camloc_add_library(NAME localize CORE
   SRCS ${CAMLOC_LOCALIZE_SRCS}
   PUBLIC_DEPS ${CAMLOC_LOCALIZE_DEPS}
-  PRIVATE_DEPS opencv_imgproc nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS ${CAMLOC_LOCALIZE_PRIVATE_DEPS})
+if(CAMLOC_LOCALIZE_OPENMP)
+  target_compile_definitions(camloc_localize PRIVATE CAMLOC_LOCALIZE_OPENMP=1)
+endif()
 
 if(CAMLOC_BUILD_BENCHMARKS AND TARGET camloc_model)
   camloc_add_executable(NAME camloc-bench-localize

@@ -163,26 +163,36 @@ Result<LocalizationResult> LearnedLocalizer::Localize(const Frame& frame, const 
     depths.assign(poses.size(), cv::Mat());
     intensities.assign(with_intensity ? poses.size() : 0, cv::Mat());
     std::mutex mu;
-    ParallelFor(static_cast<int64_t>(poses.size()), poses.size() > 1 ? threads : 1,
-                [&](int64_t b, int64_t e, int) {
-                  for (int64_t i = b; i < e; ++i) {
-                    auto r = renderer_->Render(camera, poses[i].Inverse(), ropt);
-                    if (!r.ok()) {
-                      std::lock_guard<std::mutex> lock(mu);
-                      if (error->empty()) *error = r.message();
-                      continue;
-                    }
-                    if (with_intensity) {
-                      if (r->intensity.empty()) {
-                        std::lock_guard<std::mutex> lock(mu);
-                        if (error->empty()) *error = "the renderer produced no intensity image";
-                        continue;
-                      }
-                      intensities[i] = std::move(r->intensity);
-                    }
-                    depths[i] = std::move(r->depth);
-                  }
-                });
+    auto render_one = [&](int64_t i) {
+      auto r = renderer_->Render(camera, poses[i].Inverse(), ropt);
+      if (!r.ok()) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (error->empty()) *error = r.message();
+        return;
+      }
+      if (with_intensity) {
+        if (r->intensity.empty()) {
+          std::lock_guard<std::mutex> lock(mu);
+          if (error->empty()) *error = "the renderer produced no intensity image";
+          return;
+        }
+        intensities[i] = std::move(r->intensity);
+      }
+      depths[i] = std::move(r->depth);
+    };
+    const int64_t n = static_cast<int64_t>(poses.size());
+    const int workers = n > 1 ? static_cast<int>(std::min<int64_t>(threads, n)) : 1;
+#if defined(CAMLOC_LOCALIZE_OPENMP)
+    // On the OpenMP threads LibTorch runs on: after a network call they spin-wait for the
+    // next one, and threads of our own would compete with them for the cores (rendering
+    // took about 1.6x as long; README, "Localization", "Benchmark").
+#pragma omp parallel for num_threads(workers) schedule(dynamic, 1)
+    for (int64_t i = 0; i < n; ++i) render_one(i);
+#else
+    ParallelFor(n, workers, [&](int64_t b, int64_t e, int) {
+      for (int64_t i = b; i < e; ++i) render_one(i);
+    });
+#endif
     return error->empty();
   };
 

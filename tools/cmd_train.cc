@@ -23,7 +23,7 @@ void OnSigint(int) { g_cancel.Cancel(); }
 
 struct TrainArgs {
   std::string data, setting = "SPDT-mix", out, arch = "enforcenet", resume, init_from, range = "paper", eval_part = "val";
-  std::string export_checkpoint, trunk = "stacked", input = "160x120";
+  std::string export_checkpoint, trunk = "stacked", input = "160x120", colour_from = "image";
   int epochs = 20, threads = 0, workers = 1, batch = 16, stage2 = -1, base_channels = 16;
   int64_t steps = 500, val_pairs = 256, checkpoint_every = 500;
   int pairs_per_keyframe = 50;
@@ -97,6 +97,7 @@ int RunTrain(const TrainArgs& a) {
   po.pairs_per_keyframe = a.pairs_per_keyframe;
   po.render.intensity = a.intensity;
   po.render.splat_radius_px = a.splat;
+  po.colour_from_true_depth = a.colour_from == "true-depth";
   dataset::PairSamplerOptions vo = po;
   vo.seed = a.seed + 1000003;  // validation pairs differ from training pairs
   vo.augmentation.enabled = false;
@@ -137,6 +138,7 @@ int RunTrain(const TrainArgs& a) {
   if (a.splat > 0) description += "; depth splats " + std::to_string(a.splat) + " px";
   if (input_w != 160 || input_h != 120)
     description += "; input " + std::to_string(input_w) + "x" + std::to_string(input_h);
+  if (po.colour_from_true_depth) description += "; colour input = map depth at the true pose (diagnostic)";
   if (!a.init_from.empty()) description += "; fine-tuned from " + fs::path(a.init_from).filename().string();
   if (a.loss_rot != 100.0 || a.loss_trans != 1.0 || a.loss_value != 0.1) {
     char w[96];
@@ -220,6 +222,11 @@ CommandRegistrar registrar("train", 40, [](CLI::App& app) {
                  "stored in the model, the localizer renders the same way")
       ->capture_default_str()
       ->check(CLI::Range(0, 32));
+  app.add_option("--colour-from", a->colour_from,
+                 "Colour input: image (the camera image) or true-depth (diagnostic: the map's depth at the true "
+                 "pose as grey, so both inputs are depth; such a model cannot localize a camera image)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"image", "true-depth"}));
   app.add_option("--resume", a->resume, "Checkpoint to continue from");
   app.add_option("--init-from", a->init_from,
                  "Model file to start from (fine-tuning: its weights, a fresh optimizer and step count)");

@@ -1,5 +1,6 @@
 #include "core/dataset/pair_sampler.h"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -57,6 +58,20 @@ void Augment(const PhotometricAugmentation& a, uint64_t seed, cv::Mat* bgr) {
 }
 
 }  // namespace
+
+cv::Mat TrueDepthAsColour(const cv::Mat& depth) {
+  CAMLOC_CHECK(depth.type() == CV_32FC1, "TrueDepthAsColour needs a CV_32FC1 depth image");
+  cv::Mat grey(depth.size(), CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < depth.rows; ++y) {
+    const float* d = depth.ptr<float>(y);
+    uint8_t* g = grey.ptr<uint8_t>(y);
+    for (int x = 0; x < depth.cols; ++x)
+      if (d[x] > 0 && std::isfinite(d[x])) g[x] = static_cast<uint8_t>(std::min(255.0, std::round(510.0 / d[x])));
+  }
+  cv::Mat bgr;
+  cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
+  return bgr;
+}
 
 Status PairSamplerOptions::Check() const {
   CAMLOC_RETURN_IF_ERROR(range.Check());
@@ -123,8 +138,15 @@ Result<model::TrainingPair> PairSampler::MakePair(int64_t index) const {
   auto r = maps_[kf.map_index]->Render(cam, world_from_guess.Inverse(), options_.render);
   if (!r.ok()) return Result<model::TrainingPair>::Error("pair sampler: " + kf.image_path + ": " + r.message());
   model::TrainingPair pair;
-  pair.rgb = small->clone();
-  Augment(options_.augmentation, PairSeed(options_.seed, index, 2), &pair.rgb);
+  if (options_.colour_from_true_depth) {
+    auto truth = maps_[kf.map_index]->Render(cam, kf.world_from_camera.Inverse(), options_.render);
+    if (!truth.ok())
+      return Result<model::TrainingPair>::Error("pair sampler: " + kf.image_path + ": " + truth.message());
+    pair.rgb = TrueDepthAsColour(truth->depth);
+  } else {
+    pair.rgb = small->clone();
+    Augment(options_.augmentation, PairSeed(options_.seed, index, 2), &pair.rgb);
+  }
   pair.depth = r->depth;
   if (options_.render.intensity) {
     if (r->intensity.empty())

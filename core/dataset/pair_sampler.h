@@ -54,6 +54,11 @@ struct PairSamplerOptions {
   render::RenderOptions render;    // near/far, occlusion filter, intensity (for models
                                    // with the intensity plane), ...
   PhotometricAugmentation augmentation;
+  // Diagnostic, never for a model meant to localize: the colour input is the map's depth
+  // rendered at the true pose P_i (TrueDepthAsColour) instead of the camera image, so the
+  // network sees two views of one modality. What it learns then bounds what the network
+  // and the map's geometry allow, apart from matching colour to depth.
+  bool colour_from_true_depth = false;
   Status Check() const;
   PairSamplerOptions() {
     render.occlusion_filter = true;
@@ -61,6 +66,11 @@ struct PairSamplerOptions {
     render.threads = 1;  // parallelism comes from the workers
   }
 };
+
+// A depth image (CV_32FC1, metres, 0 = no return) as an 8-bit BGR image: grey
+// min(255, round(510 / z)) (2 m and nearer white, 10 m 51, 30 m 17), black where there is
+// no return.
+cv::Mat TrueDepthAsColour(const cv::Mat& depth);
 
 class PairSampler : public model::PairSource {
  public:

@@ -185,7 +185,7 @@ Result<LocalizationResult> LearnedLocalizer::Localize(const Frame& frame, const 
 #if defined(CAMLOC_LOCALIZE_OPENMP)
     // On the OpenMP threads LibTorch runs on: after a network call they spin-wait for the
     // next one, and threads of our own would compete with them for the cores (rendering
-    // took about 1.6x as long; README, "Localization", "Benchmark").
+    // took 1.6-2.1x as long; README, "Localization", "Benchmark").
 #pragma omp parallel for num_threads(workers) schedule(dynamic, 1)
     for (int64_t i = 0; i < n; ++i) render_one(i);
 #else

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "core/io/image_io.h"
@@ -135,6 +136,45 @@ TEST(PairSamplerTest, IntensityComesWithTheDepthWhenAsked) {
   auto missing = PairSampler(s.keyframes, bare_maps, o).MakePair(3);
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.message().find("intensity"), std::string::npos) << missing.message();
+  fs::remove_all(s.dir);
+}
+
+TEST(PairSamplerTest, TrueDepthAsColourMapsInverseDepthToGrey) {
+  cv::Mat depth(1, 6, CV_32FC1);
+  depth.at<float>(0, 0) = 0.0f;  // no return
+  depth.at<float>(0, 1) = 1.0f;  // nearer than 2 m: white
+  depth.at<float>(0, 2) = 2.0f;
+  depth.at<float>(0, 3) = 10.0f;
+  depth.at<float>(0, 4) = 30.0f;
+  depth.at<float>(0, 5) = std::numeric_limits<float>::quiet_NaN();
+  const cv::Mat bgr = TrueDepthAsColour(depth);
+  ASSERT_EQ(bgr.type(), CV_8UC3);
+  const int expected[] = {0, 255, 255, 51, 17, 0};
+  for (int x = 0; x < 6; ++x)
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(bgr.at<cv::Vec3b>(0, x)[c], expected[x]) << "pixel " << x << " channel " << c;
+}
+
+TEST(PairSamplerTest, ColourFromTrueDepthIsTheMapSeenFromTheTruePose) {
+  Scene s = MakeScene();
+  PairSamplerOptions o;
+  o.workers = 0;
+  const auto image_pair = PairSampler(s.keyframes, s.maps, o).MakePair(5);
+  o.colour_from_true_depth = true;
+  PairSampler sampler(s.keyframes, s.maps, o);
+  auto pair = sampler.MakePair(5);
+  ASSERT_TRUE(pair.ok() && image_pair.ok()) << pair.message();
+  int k = -1;
+  sampler.Guess(5, &k);
+  auto truth = s.maps[0]->Render(s.keyframes[k].camera.Rescaled(160, 120), s.keyframes[k].world_from_camera.Inverse(),
+                                 o.render);
+  ASSERT_TRUE(truth.ok()) << truth.message();
+  EXPECT_EQ(cv::norm(pair->rgb, TrueDepthAsColour(truth->depth), cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::countNonZero(truth->depth > 0), 500);
+  // The depth and the label are those of the ordinary pair; only the colour input differs
+  // (and it is not the guess's depth: the guess is off the true pose).
+  EXPECT_EQ(cv::norm(pair->depth, image_pair->depth, cv::NORM_INF), 0.0);
+  EXPECT_EQ(pair->delta_t_m, image_pair->delta_t_m);
+  EXPECT_GT(cv::norm(pair->rgb, TrueDepthAsColour(pair->depth), cv::NORM_L1), 0.0);
   fs::remove_all(s.dir);
 }
 

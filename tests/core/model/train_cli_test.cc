@@ -130,10 +130,12 @@ TEST_F(TrainCliTest, TrainsWithLossWeightsAndTheLocalizerUsesTheModel) {
 
 TEST_F(TrainCliTest, CustomRangeAndExportOfAnInterruptedRunsCheckpoint) {
   const std::string model = *root_ + "/r.pt";
-  ASSERT_EQ(Run(Train(model, "--range 0.25,1")), 0) << err_;
+  // (--colour-from true-depth: the diagnostic's colour input, said in the description.)
+  ASSERT_EQ(Run(Train(model, "--range 0.25,1 --colour-from true-depth")), 0) << err_;
   auto trained = model::PoseNet::Load(model);
   ASSERT_TRUE(trained.ok()) << trained.message();
   EXPECT_THAT(trained->config().training_data, HasSubstr("perturbation 0.25,1"));
+  EXPECT_THAT(trained->config().training_data, HasSubstr("map depth at the true pose (diagnostic)"));
 
   // --export writes the checkpoint's network as a model file that loads and predicts like it.
   const std::string exported = *root_ + "/exported.pt";
@@ -160,6 +162,9 @@ TEST_F(TrainCliTest, CustomRangeAndExportOfAnInterruptedRunsCheckpoint) {
     EXPECT_EQ(Run(Train(*root_ + "/bad-range.pt", "--range " + bad)), 1) << bad;
     EXPECT_THAT(err_, HasSubstr("--range must be")) << bad;
   }
+  EXPECT_NE(Run(Train(*root_ + "/bad-colour.pt", "--colour-from depth")), 0);
+  EXPECT_THAT(err_, HasSubstr("--colour-from"));
+  EXPECT_FALSE(fs::exists(*root_ + "/bad-colour.pt"));
   EXPECT_EQ(Run("train --out " + *root_ + "/no-data.pt"), 1);
   EXPECT_THAT(err_, HasSubstr("--data is required"));
 }

@@ -13,6 +13,7 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 #include <cmath>
+#include <initializer_list>
 
 namespace camloc::widgets {
 
@@ -36,6 +37,18 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   cand->addWidget(candidates_);
   cand->addWidget(fusion_);
   form->addRow(tr("Candidates"), cand);
+  max_iterations_ = new QSpinBox(this);
+  max_iterations_->setRange(1, 50);
+  max_iterations_->setValue(3);
+  max_iterations_->setToolTip(tr("Learned methods: Run stops after this many iterations, or earlier when an "
+                                 "update moves less than 1 cm and 0.1 degrees"));
+  form->addRow(tr("Iterations"), max_iterations_);
+  nmi_channel_ = new QComboBox(this);
+  nmi_channel_->addItems({"auto", "intensity", "depth-edges", "both"});
+  nmi_channel_->setToolTip(tr("nmi: what the grey image is compared with: the map's intensity, its "
+                              "inverse-depth edges (image gradients against them), or both; auto: "
+                              "intensity when the map has it"));
+  form->addRow(tr("NMI compares"), nmi_channel_);
   init_ = new QComboBox(this);
   init_->addItems({tr("ground truth + noise"), tr("previous estimate"), tr("by hand")});
   form->addRow(tr("Initial guess"), init_);
@@ -105,6 +118,8 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   status_->setWordWrap(true);
   v->addWidget(status_);
 
+  connect(method_, &QComboBox::currentTextChanged, this, [this] { UpdateEnabled(); });
+  UpdateEnabled();
   connect(step_, &QPushButton::clicked, this, &LocalizerPanel::StepRequested);
   connect(run_, &QPushButton::clicked, this, &LocalizerPanel::RunRequested);
   connect(reset_, &QPushButton::clicked, this, &LocalizerPanel::ResetRequested);
@@ -120,6 +135,8 @@ LocalizerPanelValues LocalizerPanel::values() const {
   v.method = method_->currentText();
   v.candidates = candidates_->value();
   v.fusion = fusion_->currentText();
+  v.max_iterations = max_iterations_->value();
+  v.nmi_channel = nmi_channel_->currentText();
   v.init_mode = init_->currentIndex();
   v.trans_noise_m = trans_noise_->value();
   v.rot_noise_deg = rot_noise_->value();
@@ -137,6 +154,19 @@ void LocalizerPanel::SetCandidates(int k, const QString& fusion) {
   candidates_->setValue(k);
   const int i = fusion_->findText(fusion);
   if (i >= 0) fusion_->setCurrentIndex(i);
+}
+
+void LocalizerPanel::SetMaxIterations(int n) { max_iterations_->setValue(n); }
+
+void LocalizerPanel::SetNmiChannel(const QString& channel) {
+  const int i = nmi_channel_->findText(channel);
+  if (i >= 0) nmi_channel_->setCurrentIndex(i);
+}
+
+void LocalizerPanel::UpdateEnabled() {
+  const bool nmi = method_->currentText() == "nmi";
+  for (QWidget* w : std::initializer_list<QWidget*>{candidates_, fusion_, max_iterations_}) w->setEnabled(!nmi);
+  nmi_channel_->setEnabled(nmi);
 }
 
 void LocalizerPanel::SetManualPose(const std::array<double, 6>& p) {

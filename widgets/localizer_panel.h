@@ -19,6 +19,8 @@ struct LocalizerPanelValues {
   QString method;           // "enforcenet", "poseregression", "nmi"
   int candidates = 4;       // learned: poses scored per iteration
   QString fusion = "best";  // learned: "best" (by value), "mean" or "weighted"
+  int max_iterations = 3;   // learned: Run stops after this many iterations
+  QString nmi_channel = "auto";  // nmi: "auto", "intensity", "depth-edges" or "both"
   int init_mode = 0;        // 0 ground truth + noise, 1 previous estimate, 2 by hand
   double trans_noise_m = 0.5;
   double rot_noise_deg = 5.0;
@@ -42,6 +44,8 @@ class LocalizerPanel : public QWidget {
   LocalizerPanelValues values() const;
   void SetMethod(const QString& method);
   void SetCandidates(int k, const QString& fusion);
+  void SetMaxIterations(int n);
+  void SetNmiChannel(const QString& channel);
   void SetManualPose(const std::array<double, 6>& xyz_rpy_deg);
   void SetIterations(const std::vector<IterationRow>& rows);
   void SelectIteration(int row);
@@ -59,10 +63,14 @@ class LocalizerPanel : public QWidget {
   void IterationSelected(int row);  // -1: the initial guess row
 
  private:
+  void UpdateEnabled();  // the learned methods' options or NMI's, by method
+
   QComboBox* method_;
   QComboBox* init_;
   QSpinBox* candidates_;
   QComboBox* fusion_;
+  QSpinBox* max_iterations_;
+  QComboBox* nmi_channel_;
   QDoubleSpinBox* trans_noise_;
   QDoubleSpinBox* rot_noise_;
   QSpinBox* seed_;

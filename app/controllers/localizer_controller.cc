@@ -80,9 +80,13 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   using R = Result<std::shared_ptr<const localize::Localizer>>;
   auto renderer = session_->renderer();
   if (!renderer) return R::Error("no map is open");
-  const QString method = panel_->values().method;
+  const auto values = panel_->values();
+  const QString method = values.method;
   if (method == "nmi") {
     localize::NmiLocalizerOptions o;
+    auto channel = localize::ParseNmiChannel(values.nmi_channel.toStdString());
+    if (!channel.ok()) return channel.status();
+    o.channel = *channel;
     if (single_iteration >= 0) {
       o.step_trans_m *= std::pow(o.level_shrink, single_iteration);
       o.step_rot_deg *= std::pow(o.level_shrink, single_iteration);
@@ -96,9 +100,9 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     return R::Error("the open model is a " + model::ArchitectureName(net_->config().arch) + " model, not " +
                     method.toStdString());
   localize::LearnedLocalizerOptions o;
-  const auto values = panel_->values();
   o.seed = static_cast<uint64_t>(values.seed);
   o.num_candidates = values.candidates;
+  o.max_iterations = values.max_iterations;
   auto fusion = localize::ParseCandidateFusion(values.fusion.toStdString());
   if (!fusion.ok()) return fusion.status();
   o.fusion = *fusion;

@@ -135,6 +135,8 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   // One localizer step (NMI needs no model): an iteration appears in the table, in the
   // frame poses and in the 3-D view, and the depth pane shows it.
   window.localizer_panel()->SetMethod("nmi");
+  window.localizer_panel()->SetNmiChannel("depth-edges");
+  EXPECT_EQ(window.localizer_panel()->values().nmi_channel, "depth-edges");
   const int before_step = window.frame_view()->renders_done();
   window.localizer_controller()->Step();
   ASSERT_TRUE(jobs.WaitForIdle(120000));
@@ -174,6 +176,13 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     for (const auto& c : it.candidates) mean += c.corrected.translation() / 8.0;
     EXPECT_LT((it.pose_after.translation() - mean).norm(), 1e-9);
   }
+  // Run stops after the panel's iteration count (3 by default).
+  window.localizer_panel()->SetMaxIterations(1);
+  EXPECT_EQ(window.localizer_panel()->values().max_iterations, 1);
+  window.localizer_controller()->Run();
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  EXPECT_EQ(window.localizer_controller()->iterations().size(), 1u);
 
   // Picking: the map point picked in 3-D is marked in the image panes where it projects.
   PickController* pick = window.pick_controller();

@@ -132,8 +132,6 @@ Result<model::TrainingPair> PairSampler::MakePair(int64_t index) const {
   const Keyframe& kf = keyframes_[k];
   if (kf.map_index < 0 || kf.map_index >= static_cast<int>(maps_.size()) || !maps_[kf.map_index])
     return Result<model::TrainingPair>::Error("pair sampler: keyframe " + kf.image_path + " has no map");
-  auto small = SmallImage(k);
-  if (!small.ok()) return small.status();
   const PinholeCamera cam = kf.camera.Rescaled(options_.width, options_.height);
   auto r = maps_[kf.map_index]->Render(cam, world_from_guess.Inverse(), options_.render);
   if (!r.ok()) return Result<model::TrainingPair>::Error("pair sampler: " + kf.image_path + ": " + r.message());
@@ -144,6 +142,8 @@ Result<model::TrainingPair> PairSampler::MakePair(int64_t index) const {
       return Result<model::TrainingPair>::Error("pair sampler: " + kf.image_path + ": " + truth.message());
     pair.rgb = TrueDepthAsColour(truth->depth);
   } else {
+    auto small = SmallImage(k);
+    if (!small.ok()) return small.status();
     pair.rgb = small->clone();
     Augment(options_.augmentation, PairSeed(options_.seed, index, 2), &pair.rgb);
   }

@@ -11,8 +11,9 @@ namespace camloc {
 // network call then touches new pages and page-faults them in. This keeps freed memory in
 // the process instead (blocks up to 32 MiB come from the heap, the heap is trimmed only
 // above 512 MiB free). Measured with camloc-bench-model (README, "The pose network"):
-// batch-8 inference about 4x and training about 2.8x faster; the cost is that the process
-// keeps its peak working set.
+// batch-8 inference 3.3-4.5x and training 2.0-2.2x faster (with OpenBLAS; 3.0-3.8x and
+// 1.8-2.0x with the reference BLAS); the cost is that the process keeps its peak working
+// set.
 //
 // Applied once per process; later calls do nothing. Not applied (returns false, with the
 // reason in *why) when the environment already sets glibc's malloc tunables

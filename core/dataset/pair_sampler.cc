@@ -137,7 +137,9 @@ Result<model::TrainingPair> PairSampler::MakePair(int64_t index) const {
   if (!r.ok()) return Result<model::TrainingPair>::Error("pair sampler: " + kf.image_path + ": " + r.message());
   model::TrainingPair pair;
   if (options_.colour_from_true_depth) {
-    auto truth = maps_[kf.map_index]->Render(cam, kf.world_from_camera.Inverse(), options_.render);
+    render::RenderOptions depth_only = options_.render;
+    depth_only.intensity = false;  // only its depth is used
+    auto truth = maps_[kf.map_index]->Render(cam, kf.world_from_camera.Inverse(), depth_only);
     if (!truth.ok())
       return Result<model::TrainingPair>::Error("pair sampler: " + kf.image_path + ": " + truth.message());
     pair.rgb = TrueDepthAsColour(truth->depth);

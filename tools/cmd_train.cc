@@ -25,7 +25,7 @@ struct TrainArgs {
   std::string data, setting = "SPDT-mix", out, arch = "enforcenet", resume, init_from, range = "paper", eval_part = "val";
   std::string export_checkpoint, trunk = "stacked", input = "160x120", colour_from = "image";
   int epochs = 20, threads = 0, workers = 1, batch = 16, stage2 = -1, base_channels = 16;
-  int64_t steps = 500, val_pairs = 256, checkpoint_every = 500;
+  int64_t steps = 500, val_pairs = 256, checkpoint_every = 500, stop_after = 0;
   int pairs_per_keyframe = 50;
   double final_lr_fraction = 1.0;
   double lr = 1e-3;
@@ -123,6 +123,7 @@ int RunTrain(const TrainArgs& a) {
   o.threads = a.threads;
   o.val_pairs = a.val_pairs;
   o.checkpoint_every_steps = a.checkpoint_every;
+  o.stop_after_steps = a.stop_after;
   o.resume_from = a.resume;
   o.init_from = a.init_from;
   o.final_learning_rate_fraction = a.final_lr_fraction;
@@ -174,6 +175,11 @@ int RunTrain(const TrainArgs& a) {
   std::error_code ec;
   fs::copy_file(summary->model_path, a.out, fs::copy_options::overwrite_existing, ec);
   if (ec) return Fail("cannot write " + a.out + ": " + ec.message());
+  if (summary->stopped_early) {
+    std::fprintf(stderr, "stopped after step %lld of %lld (--stop-after); checkpoint %s continues it (--resume)\n",
+                 static_cast<long long>(summary->steps_done), static_cast<long long>(o.TotalSteps()),
+                 summary->checkpoint_path.c_str());
+  }
   std::printf("model %s (%lld parameters), %lld steps in %.0f s, %.1f samples/s\n", a.out.c_str(),
               static_cast<long long>(summary->parameters), static_cast<long long>(summary->steps_done),
               summary->train_seconds, summary->samples_per_s);
@@ -244,6 +250,10 @@ CommandRegistrar registrar("train", 40, [](CLI::App& app) {
                  "test-pose-loss curve)")
       ->capture_default_str();
   app.add_option("--checkpoint-every", a->checkpoint_every, "Steps between checkpoints")->capture_default_str();
+  app.add_option("--stop-after", a->stop_after,
+                 "Stop after this step and write the model, keeping the learning-rate schedule of all "
+                 "epochs (repeats the first steps of the full run; 0: all steps)")
+      ->capture_default_str();
   app.add_option("--seed", a->seed, "Seed of weights, pairs and augmentation")->capture_default_str();
   return [a] { return RunTrain(*a); };
 });

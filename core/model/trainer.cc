@@ -41,6 +41,9 @@ Status TrainOptions::Check() const {
   if (output_dir.empty()) return bad("output_dir", "must be set");
   if (checkpoint_every_steps < 0) return bad("checkpoint_every_steps", "must be >= 0");
   if (val_pairs < 0) return bad("val_pairs", "must be >= 0");
+  if (stop_after_steps < 0 || stop_after_steps > TotalSteps())
+    return bad("stop_after_steps", "must be in [0, epochs x steps_per_epoch = " +
+                                       std::to_string(TotalSteps()) + "]");
   if (!init_from.empty() && !resume_from.empty())
     return bad("init_from", "cannot be combined with resume_from (a checkpoint has its own weights)");
   return Status::Ok();
@@ -321,6 +324,13 @@ Result<TrainSummary> Train(const TrainOptions& options, PairSource& train, PairS
   net->train();
   summary.parameters = internal::CountParameters(net);
   summary.steps_done = state.step;
+  const int64_t total = options.TotalSteps();
+  const int64_t last_step = options.stop_after_steps > 0 ? options.stop_after_steps : total;
+  if (state.step >= last_step && last_step < total) {
+    return Status::Error("train options: stop_after_steps " + std::to_string(last_step) +
+                         " is not beyond the checkpoint's step " + std::to_string(state.step) +
+                         " (" + options.resume_from + ")");
+  }
 
   const std::string val_csv = (fs::path(options.output_dir) / "validation.csv").string();
   const std::string log_csv = (fs::path(options.output_dir) / "train_log.csv").string();
@@ -334,22 +344,23 @@ Result<TrainSummary> Train(const TrainOptions& options, PairSource& train, PairS
   std::ofstream val_out(val_csv, std::ios::app);
 
   const std::string ckpt_path = options.CheckpointPath();
+  int64_t checkpoint_step = -1;  // the step of the last checkpoint written by this run
   auto checkpoint = [&]() -> Status {
     log.flush();
     val_out.flush();
     CAMLOC_RETURN_IF_ERROR(SaveCheckpoint(ckpt_path, net, *optimizer, config, options, state));
     summary.checkpoint_path = ckpt_path;
+    checkpoint_step = state.step;
     return Status::Ok();
   };
 
-  const int64_t total = options.TotalSteps();
   const int stage2_epoch = options.ResolvedStage2Epoch();
   const int batch = options.batch_size;
   bool warned_seek = false;
   std::vector<TrainingPair> pairs;
   double train_seconds = 0;
   int64_t samples = 0;
-  while (state.step < total) {
+  while (state.step < last_step) {
     if (progress->Cancelled()) {
       CAMLOC_RETURN_IF_ERROR(checkpoint());
       summary.cancelled = true;
@@ -432,7 +443,8 @@ Result<TrainSummary> Train(const TrainOptions& options, PairSource& train, PairS
   summary.train_seconds = train_seconds;
   summary.samples_per_s = train_seconds > 0 ? samples / train_seconds : 0;
   if (!summary.cancelled) {
-    if (summary.checkpoint_path.empty()) CAMLOC_RETURN_IF_ERROR(checkpoint());
+    summary.stopped_early = state.step < total;
+    if (checkpoint_step != state.step) CAMLOC_RETURN_IF_ERROR(checkpoint());
     config.trained_steps = state.step;
     net->eval();
     CAMLOC_RETURN_IF_ERROR(internal::SaveModel(net, config, options.ModelPath()));

@@ -57,6 +57,12 @@ struct TrainOptions {
   // (its weights for it start at zero). Not together with resume_from.
   std::string init_from;
   int64_t val_pairs = 256;  // validation pairs per epoch (at most the source's Size())
+  // Stops after this many steps (counted from step 0, also when resumed) as if the run had
+  // been interrupted there, but writes the model and a checkpoint at that step; the
+  // learning-rate schedule stays that of all epochs x steps_per_epoch, so a run stopped at
+  // step N repeats the first N steps of the full run exactly, and resuming its checkpoint
+  // continues it. 0: run all steps.
+  int64_t stop_after_steps = 0;
 
   Status Check() const;
   int ResolvedStage2Epoch() const;
@@ -88,6 +94,7 @@ struct EpochMetrics {
 struct TrainSummary {
   int64_t start_step = 0;  // > 0 when resumed
   int64_t steps_done = 0;  // step count reached (of TotalSteps())
+  bool stopped_early = false;  // stopped at stop_after_steps before TotalSteps()
   bool cancelled = false;  // stopped by Progress::Cancelled(); a checkpoint was saved
   double train_seconds = 0;
   double samples_per_s = 0;  // training throughput, validation and saving excluded

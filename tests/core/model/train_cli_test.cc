@@ -131,9 +131,12 @@ TEST_F(TrainCliTest, TrainsWithLossWeightsAndTheLocalizerUsesTheModel) {
 TEST_F(TrainCliTest, CustomRangeAndExportOfAnInterruptedRunsCheckpoint) {
   const std::string model = *root_ + "/r.pt";
   // (--colour-from true-depth: the diagnostic's colour input, said in the description.)
-  ASSERT_EQ(Run(Train(model, "--range 0.25,1 --colour-from true-depth")), 0) << err_;
+  // (--stop-after: 4 of the 6 steps, the model written as at the end of a run.)
+  ASSERT_EQ(Run(Train(model, "--range 0.25,1 --colour-from true-depth --stop-after 4")), 0) << err_;
+  EXPECT_THAT(err_, HasSubstr("stopped after step 4 of 6 (--stop-after)"));
   auto trained = model::PoseNet::Load(model);
   ASSERT_TRUE(trained.ok()) << trained.message();
+  EXPECT_EQ(trained->config().trained_steps, 4);
   EXPECT_THAT(trained->config().training_data, HasSubstr("perturbation 0.25,1"));
   EXPECT_THAT(trained->config().training_data, HasSubstr("map depth at the true pose (diagnostic)"));
 
@@ -193,6 +196,9 @@ TEST_F(TrainCliTest, IntensityPlaneFromAFourPlaneModel) {
 TEST_F(TrainCliTest, BadLossWeightsAreRefused) {
   EXPECT_NE(Run(Train(*root_ + "/bad.pt", "--loss-rot -1")), 0);
   EXPECT_THAT(err_, HasSubstr("loss"));
+  EXPECT_FALSE(fs::exists(*root_ + "/bad.pt"));
+  EXPECT_NE(Run(Train(*root_ + "/bad.pt", "--stop-after 7")), 0);
+  EXPECT_THAT(err_, HasSubstr("stop_after_steps must be in [0, epochs x steps_per_epoch = 6]"));
   EXPECT_FALSE(fs::exists(*root_ + "/bad.pt"));
 }
 

@@ -211,6 +211,55 @@ TEST_F(TrainerTest, ResumeGivesTheSameStepsAsUninterruptedTraining) {
   EXPECT_EQ(lines, 4);
 }
 
+// A run stopped with stop_after_steps repeats the first steps of the full run (the learning
+// rate follows the full schedule), writes a model, and its checkpoint continues it exactly.
+TEST_F(TrainerTest, StopAfterRepeatsTheFullRunAndItsCheckpointContinuesIt) {
+  const auto pairs = MakeSyntheticPairs(6, 4, {40, 30});
+  TrainOptions of = Options("full");
+  of.final_learning_rate_fraction = 0.1;  // a falling rate: a shorter schedule would differ
+  InMemoryPairSource src_a(pairs), val_a(pairs);
+  auto full = Train(of, src_a, &val_a, nullptr);
+  ASSERT_TRUE(full.ok()) << full.message();
+  ASSERT_EQ(full->steps.size(), 6u);
+  EXPECT_FALSE(full->stopped_early);
+
+  TrainOptions os = of;
+  os.output_dir = dir_ + "/stopped";
+  os.stop_after_steps = 3;  // mid-epoch: the last checkpoint before it is at step 2
+  InMemoryPairSource src_b(pairs), val_b(pairs);
+  auto stopped = Train(os, src_b, &val_b, nullptr);
+  ASSERT_TRUE(stopped.ok()) << stopped.message();
+  EXPECT_TRUE(stopped->stopped_early);
+  EXPECT_FALSE(stopped->cancelled);
+  EXPECT_EQ(stopped->steps_done, 3);
+  ASSERT_EQ(stopped->steps.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(stopped->steps[i].loss, full->steps[i].loss) << i;
+  ASSERT_TRUE(fs::exists(stopped->model_path));
+  auto model = PoseNet::Load(stopped->model_path);
+  ASSERT_TRUE(model.ok()) << model.message();
+  EXPECT_EQ(model->config().trained_steps, 3);
+
+  // Its checkpoint is at step 3, so resuming it without the stop gives the full run's steps 4-6.
+  TrainOptions orr = os;
+  orr.stop_after_steps = 0;
+  orr.resume_from = os.CheckpointPath();
+  InMemoryPairSource src_c(pairs), val_c(pairs);
+  auto rest = Train(orr, src_c, &val_c, nullptr);
+  ASSERT_TRUE(rest.ok()) << rest.message();
+  EXPECT_EQ(rest->start_step, 3);
+  ASSERT_EQ(rest->steps.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(rest->steps[i].loss, full->steps[3 + i].loss) << i;
+
+  // A stop at or before the checkpoint's step, or beyond the schedule, is an error.
+  orr.stop_after_steps = 2;
+  orr.resume_from = of.CheckpointPath();  // the full run's, at step 6
+  auto early = Train(orr, src_c, &val_c, nullptr);
+  ASSERT_FALSE(early.ok());
+  EXPECT_THAT(early.message(), HasSubstr("not beyond the checkpoint's step 6"));
+  os.stop_after_steps = 7;
+  EXPECT_THAT(os.Check().message(), HasSubstr("stop_after_steps must be in [0, epochs x steps_per_epoch = 6]"));
+}
+
 TEST_F(TrainerTest, ResumeWithOtherOptionsIsRejected) {
   const auto pairs = MakeSyntheticPairs(4, 3, {40, 30});
   InMemoryPairSource src(pairs);

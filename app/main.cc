@@ -1,5 +1,5 @@
 // camloc: the inspection GUI.
-//   camloc [PATH] [--sequence NAME] [--model MODEL] [--frame N]
+//   camloc [PATH] [--sequence NAME] [--model MODEL] [--refine-model MODEL] [--frame N]
 //          [--localize] [--screenshot out.png [--pane all|rgb|depth|overlay|map]]
 //   camloc --calibrate --calib-image IMG --calib-scan SCAN --calib CALIB [--calib-extrinsic JSON]
 //          [--kitti-camera N] [--calib-perturb "dx dy dz dr dp dy"] [--calib-sweep AXIS[,AXIS]]
@@ -109,6 +109,8 @@ int main(int argc, char** argv) {
   cli.addPositionalArgument("path", "A dataset root, garage, sequence folder, map or trajectory file.");
   QCommandLineOption seq_opt("sequence", "Sequence of a dataset root to open (e.g. G0/T0_J0_K0).", "name");
   QCommandLineOption model_opt("model", "Model file for the learned localizer.", "model");
+  QCommandLineOption refine_opt("refine-model", "Second model, run after the first from its estimate (refine stage).",
+                                "model");
   QCommandLineOption frame_opt("frame", "Frame to show first.", "n", "0");
   QCommandLineOption localize_opt("localize", "Localize the shown frame before the screenshot.");
   QCommandLineOption shot_opt("screenshot", "Render the window (or --pane) to a PNG and exit.", "png");
@@ -122,7 +124,7 @@ int main(int argc, char** argv) {
   QCommandLineOption calib_perturb_opt("calib-perturb", "Calibration debugger: start from the calibration corrected by "
                                        "\"dx dy dz droll dpitch dyaw\" (m, deg, camera frame); Blink shows the given one.", "six numbers");
   QCommandLineOption calib_sweep_opt("calib-sweep", "Calibration debugger: sweep this axis (or two, \"yaw,pitch\") once open.", "axes");
-  for (auto* o : {&seq_opt, &model_opt, &frame_opt, &localize_opt, &shot_opt, &pane_opt, &calibrate_opt, &calib_image_opt,
+  for (auto* o : {&seq_opt, &model_opt, &refine_opt, &frame_opt, &localize_opt, &shot_opt, &pane_opt, &calibrate_opt, &calib_image_opt,
                   &calib_scan_opt, &calib_opt, &calib_ext_opt, &kitti_cam_opt, &calib_perturb_opt, &calib_sweep_opt})
     cli.addOption(*o);
   cli.process(qapp);
@@ -150,6 +152,13 @@ int main(int argc, char** argv) {
     // The bundled model, from the build tree or the installed share/camloc.
     const QString bundled = QString::fromStdString(camloc::ResourcePath("models/enforcenet.pt"));
     if (QFileInfo::exists(bundled)) window.open_controller()->OpenModel(bundled);
+  }
+  if (cli.isSet(refine_opt)) {
+    window.open_controller()->OpenRefineModel(cli.value(refine_opt));
+  } else if (!cli.isSet(model_opt)) {
+    // The bundled refine stage goes with the bundled model.
+    const QString bundled = QString::fromStdString(camloc::ResourcePath("models/enforcenet-refine.pt"));
+    if (QFileInfo::exists(bundled)) window.open_controller()->OpenRefineModel(bundled);
   }
   if (!args.isEmpty()) window.open_controller()->Open(args.front(), cli.value(seq_opt));
 

@@ -206,6 +206,10 @@ void MainWindow::BuildMenus() {
     const QString f = QFileDialog::getOpenFileName(this, tr("Open model"), {}, tr("Models (*.pt)"));
     if (!f.isEmpty()) open_->OpenModel(f);
   });
+  file->addAction(tr("Open &refine model..."), this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, tr("Open refine model"), {}, tr("Models (*.pt)"));
+    if (!f.isEmpty()) open_->OpenRefineModel(f);
+  });
   recent_menu_ = file->addMenu(tr("Recent"));
   connect(open_, &OpenController::RecentFilesChanged, this, &MainWindow::UpdateRecentMenu);
   UpdateRecentMenu();

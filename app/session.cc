@@ -51,6 +51,11 @@ void Session::SetModelPath(const QString& path) {
   Q_EMIT ModelChanged();
 }
 
+void Session::SetRefineModelPath(const QString& path) {
+  refine_model_path_ = path;
+  Q_EMIT RefineModelChanged();
+}
+
 std::optional<Pose> Session::GroundTruth(int frame) const {
   if (!sequence_ || frame < 0 || frame >= static_cast<int>(sequence_->gt.size())) return std::nullopt;
   return sequence_->gt.poses[frame];

@@ -55,6 +55,7 @@ class Session : public QObject {
   void SetFrame(int index);
   void SetDatasetRoot(const QString& root) { dataset_root_ = root; }
   void SetModelPath(const QString& path);
+  void SetRefineModelPath(const QString& path);
 
   std::shared_ptr<const PointCloud> map() const { return map_; }
   std::shared_ptr<const render::DepthRenderer> renderer() const { return renderer_; }
@@ -65,6 +66,7 @@ class Session : public QObject {
   const QString& map_path() const { return map_path_; }
   const QString& dataset_root() const { return dataset_root_; }
   const QString& model_path() const { return model_path_; }
+  const QString& refine_model_path() const { return refine_model_path_; }
   // Ground-truth pose of the current frame, if any.
   std::optional<Pose> GroundTruth(int frame) const;
 
@@ -82,6 +84,7 @@ class Session : public QObject {
   void EstimatesChanged();
   void FrameChanged(int frame);
   void ModelChanged();
+  void RefineModelChanged();
   void FramePosesChanged();
   // level: 0 info, 1 warning, 2 error.
   void Log(int level, const QString& message);
@@ -91,7 +94,7 @@ class Session : public QObject {
   std::shared_ptr<const render::DepthRenderer> renderer_;
   std::shared_ptr<const SequenceData> sequence_;
   std::map<std::string, Estimate> estimates_;
-  QString map_path_, dataset_root_, model_path_;
+  QString map_path_, dataset_root_, model_path_, refine_model_path_;
   int frame_ = 0;
   std::vector<std::pair<std::string, Pose>> frame_poses_;
   void ResetFramePoses();

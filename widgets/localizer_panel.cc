@@ -43,6 +43,17 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   max_iterations_->setToolTip(tr("Learned methods: Run stops after this many iterations, or earlier when an "
                                  "update moves less than 1 cm and 0.1 degrees"));
   form->addRow(tr("Iterations"), max_iterations_);
+  auto* refine = new QHBoxLayout();
+  refine_iterations_ = new QSpinBox(this);
+  refine_iterations_->setRange(0, 10);
+  refine_iterations_->setValue(1);
+  refine_iterations_->setSuffix(tr(" it."));
+  refine_iterations_->setToolTip(tr("Learned methods: iterations of the refine model (File > Open refine model), "
+                                    "plain regression from the first model's estimate; 0: off"));
+  refine_model_ = new QLabel(tr("no refine model"), this);
+  refine->addWidget(refine_iterations_);
+  refine->addWidget(refine_model_, 1);
+  form->addRow(tr("Refine"), refine);
   nmi_channel_ = new QComboBox(this);
   nmi_channel_->addItems({"auto", "intensity", "depth-edges", "both"});
   nmi_channel_->setToolTip(tr("nmi: what the grey image is compared with: the map's intensity, its "
@@ -136,6 +147,7 @@ LocalizerPanelValues LocalizerPanel::values() const {
   v.candidates = candidates_->value();
   v.fusion = fusion_->currentText();
   v.max_iterations = max_iterations_->value();
+  v.refine_iterations = refine_iterations_->value();
   v.nmi_channel = nmi_channel_->currentText();
   v.init_mode = init_->currentIndex();
   v.trans_noise_m = trans_noise_->value();
@@ -158,6 +170,14 @@ void LocalizerPanel::SetCandidates(int k, const QString& fusion) {
 
 void LocalizerPanel::SetMaxIterations(int n) { max_iterations_->setValue(n); }
 
+void LocalizerPanel::SetRefineIterations(int n) { refine_iterations_->setValue(n); }
+
+void LocalizerPanel::SetRefineModel(const QString& name) {
+  has_refine_model_ = !name.isEmpty();
+  refine_model_->setText(has_refine_model_ ? name : tr("no refine model"));
+  UpdateEnabled();
+}
+
 void LocalizerPanel::SetNmiChannel(const QString& channel) {
   const int i = nmi_channel_->findText(channel);
   if (i >= 0) nmi_channel_->setCurrentIndex(i);
@@ -166,6 +186,7 @@ void LocalizerPanel::SetNmiChannel(const QString& channel) {
 void LocalizerPanel::UpdateEnabled() {
   const bool nmi = method_->currentText() == "nmi";
   for (QWidget* w : std::initializer_list<QWidget*>{candidates_, fusion_, max_iterations_}) w->setEnabled(!nmi);
+  refine_iterations_->setEnabled(!nmi && has_refine_model_);
   nmi_channel_->setEnabled(nmi);
 }
 

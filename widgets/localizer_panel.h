@@ -20,6 +20,7 @@ struct LocalizerPanelValues {
   int candidates = 4;       // learned: poses scored per iteration
   QString fusion = "best";  // learned: "best" (by value), "mean" or "weighted"
   int max_iterations = 3;   // learned: Run stops after this many iterations
+  int refine_iterations = 1;  // learned, with a refine model open: its iterations after those (0: off)
   QString nmi_channel = "auto";  // nmi: "auto", "intensity", "depth-edges" or "both"
   int init_mode = 0;        // 0 ground truth + noise, 1 previous estimate, 2 by hand
   double trans_noise_m = 0.5;
@@ -45,6 +46,9 @@ class LocalizerPanel : public QWidget {
   void SetMethod(const QString& method);
   void SetCandidates(int k, const QString& fusion);
   void SetMaxIterations(int n);
+  void SetRefineIterations(int n);
+  // The refine model's file name, or empty when none is open (its options are disabled then).
+  void SetRefineModel(const QString& name);
   void SetNmiChannel(const QString& channel);
   void SetManualPose(const std::array<double, 6>& xyz_rpy_deg);
   void SetIterations(const std::vector<IterationRow>& rows);
@@ -70,6 +74,9 @@ class LocalizerPanel : public QWidget {
   QSpinBox* candidates_;
   QComboBox* fusion_;
   QSpinBox* max_iterations_;
+  QSpinBox* refine_iterations_;
+  QLabel* refine_model_;
+  bool has_refine_model_ = false;
   QComboBox* nmi_channel_;
   QDoubleSpinBox* trans_noise_;
   QDoubleSpinBox* rot_noise_;

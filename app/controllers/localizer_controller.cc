@@ -10,6 +10,7 @@
 #include "core/geometry/perturb.h"
 #include "core/io/image_io.h"
 #include "core/io/trajectory_io.h"
+#include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/nmi_localizer.h"
 #include "core/localize/pose_predictor.h"
@@ -42,6 +43,7 @@ LocalizerController::LocalizerController(Session* session, JobRunner* jobs, widg
   connect(panel_, &widgets::LocalizerPanel::SaveRequested, this, &LocalizerController::Save);
   connect(panel_, &widgets::LocalizerPanel::IterationSelected, this, &LocalizerController::SelectIteration);
   connect(session_, &Session::ModelChanged, this, &LocalizerController::LoadModel);
+  connect(session_, &Session::RefineModelChanged, this, &LocalizerController::LoadRefineModel);
   connect(jobs_, &JobRunner::JobFinished, this, [this](int id, const QString&, bool, const QString&) {
     if (id != sequence_job_) return;
     busy_ = false;
@@ -76,8 +78,27 @@ void LocalizerController::LoadModel() {
   });
 }
 
-Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLocalizer(int single_iteration) const {
+void LocalizerController::LoadRefineModel() {
+  const QString path = session_->refine_model_path();
+  jobs_->Start(tr("load refine model %1").arg(QFileInfo(path).fileName()),
+               [this, path](Progress&) -> JobRunner::Continuation {
+    auto net = model::PoseNet::Load(path.toStdString());
+    if (!net.ok()) throw std::runtime_error(net.message());
+    auto shared = std::make_shared<const model::PoseNet>(std::move(*net));
+    return [this, shared, path] {
+      refine_net_ = shared;
+      panel_->SetRefineModel(QFileInfo(path).fileName());
+      Q_EMIT session_->Log(0, tr("refine model %1: %2, %3 parameters").arg(path,
+                                   QString::fromStdString(model::ArchitectureName(shared->config().arch)))
+                                   .arg(shared->parameter_count()));
+    };
+  });
+}
+
+Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLocalizer(int single_iteration,
+                                                                                     int* stage) const {
   using R = Result<std::shared_ptr<const localize::Localizer>>;
+  if (stage) *stage = 0;
   auto renderer = session_->renderer();
   if (!renderer) return R::Error("no map is open");
   const auto values = panel_->values();
@@ -99,6 +120,22 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   if ((method == "enforcenet") != is_enforcenet)
     return R::Error("the open model is a " + model::ArchitectureName(net_->config().arch) + " model, not " +
                     method.toStdString());
+  // The refine stage: plain regression (one pose an iteration) with the second model.
+  const bool refine = refine_net_ && values.refine_iterations > 0;
+  auto make_refine = [&](int iterations) -> R {
+    localize::LearnedLocalizerOptions ro;
+    ro.seed = static_cast<uint64_t>(values.seed);
+    ro.num_candidates = 1;
+    ro.max_iterations = iterations;
+    ro.use_value = refine_net_->config().has_value_head();
+    if (Status s = ro.Check(); !s.ok()) return s;
+    return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
+        renderer, std::make_shared<const localize::PoseNetPredictor>(refine_net_), ro));
+  };
+  if (refine && single_iteration >= values.max_iterations) {
+    if (stage) *stage = 1;
+    return make_refine(1);
+  }
   localize::LearnedLocalizerOptions o;
   o.seed = static_cast<uint64_t>(values.seed);
   o.num_candidates = values.candidates;
@@ -113,7 +150,12 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     o.seed += static_cast<uint64_t>(single_iteration) * 7919;
   }
   auto predictor = std::make_shared<const localize::PoseNetPredictor>(net_);
-  return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(renderer, predictor, o));
+  auto first = std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(renderer, predictor, o));
+  if (!refine || single_iteration >= 0) return first;
+  auto second = make_refine(values.refine_iterations);
+  if (!second.ok()) return second.status();
+  return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ChainedLocalizer>(
+      std::vector<std::shared_ptr<const localize::Localizer>>{first, *second}));
 }
 
 Result<localize::Frame> LocalizerController::LoadFrame(const SequenceData* seq, int frame) {
@@ -163,7 +205,8 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
   if (busy_) return;
   if (!initial_) Reset();
   if (!initial_) return;
-  auto loc = MakeLocalizer(single_step ? static_cast<int>(iterations_.size()) : -1);
+  int stage = 0;
+  auto loc = MakeLocalizer(single_step ? static_cast<int>(iterations_.size()) : -1, &stage);
   if (!loc.ok()) {
     Q_EMIT session_->Log(2, QString::fromStdString(loc.message()));
     return;
@@ -181,9 +224,9 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
   auto localizer = *loc;
   auto f = *frame;
   const QString name = single_step ? tr("localizer step") : tr("localize frame %1").arg(at_frame);
-  jobs_->Start(name, [this, localizer, f, start, at_frame, single_step](Progress& p) -> JobRunner::Continuation {
+  jobs_->Start(name, [this, localizer, f, start, at_frame, single_step, stage](Progress& p) -> JobRunner::Continuation {
     auto r = localizer->Localize(f, start, &p);
-    return [this, r, at_frame, single_step] {
+    return [this, r, at_frame, single_step, stage] {
       busy_ = false;
       panel_->SetBusy(false);
       if (!r.ok()) {
@@ -192,7 +235,10 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
       }
       if (session_->frame() != at_frame) return;  // the user moved on
       if (single_step) {
-        if (!r->iterations.empty()) iterations_.push_back(r->iterations.front());
+        if (!r->iterations.empty()) {
+          iterations_.push_back(r->iterations.front());
+          iterations_.back().stage = stage;
+        }
       } else {
         iterations_ = r->iterations;
         panel_->SetStatus(tr("%1 after %2 iterations, %3 ms")
@@ -280,8 +326,8 @@ void LocalizerController::ShowIterations() {
   }
   for (size_t k = 0; k < iterations_.size(); ++k) {
     const auto& it = iterations_[k];
-    rows.push_back(row_for(it.pose_after, it.value, it.total_ms,
-                           QStringLiteral("%1 cm, %2°").arg(it.step_trans_m * 100, 0, 'f', 1).arg(it.step_rot_deg, 0, 'f', 2)));
+    const QString step = QStringLiteral("%1 cm, %2°").arg(it.step_trans_m * 100, 0, 'f', 1).arg(it.step_rot_deg, 0, 'f', 2);
+    rows.push_back(row_for(it.pose_after, it.value, it.total_ms, it.stage > 0 ? tr("refine: %1").arg(step) : step));
     session_->SetFramePose("iteration " + std::to_string(k + 1), it.pose_after);
   }
   panel_->SetIterations(rows);

@@ -38,14 +38,17 @@ class LocalizerController : public QObject {
   const std::vector<localize::IterationTrace>& iterations() const { return iterations_; }
   std::optional<Pose> initial() const { return initial_; }
   bool model_loaded() const { return static_cast<bool>(net_); }
+  bool refine_model_loaded() const { return static_cast<bool>(refine_net_); }
 
  Q_SIGNALS:
   void Updated();
 
  private:
   // A localizer for the panel's method; `iteration` scales the learned localizer's spread
-  // and the NMI step for a single Step; -1 = the full schedule.
-  Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(int single_iteration) const;
+  // and the NMI step for a single Step; -1 = the full schedule. With a refine model and
+  // refine iterations, the full schedule chains it after the learned method, and a Step
+  // past the method's iterations is a refine step (*stage = 1; 0 otherwise).
+  Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(int single_iteration, int* stage = nullptr) const;
   // One iteration from the current estimate (Step) or a full run from the initial guess.
   void LocalizeCurrentFrame(bool single_step);
   static Result<localize::Frame> LoadFrame(const SequenceData* seq, int frame);
@@ -53,6 +56,7 @@ class LocalizerController : public QObject {
   void ShowIterations();
   void SelectIteration(int k);
   void LoadModel();
+  void LoadRefineModel();
   void Save();
 
   Session* session_;
@@ -60,6 +64,7 @@ class LocalizerController : public QObject {
   widgets::LocalizerPanel* panel_;
   widgets::ViewOptions* view_options_;
   std::shared_ptr<const model::PoseNet> net_;
+  std::shared_ptr<const model::PoseNet> refine_net_;
   std::optional<Pose> initial_;
   std::vector<localize::IterationTrace> iterations_;
   bool busy_ = false;

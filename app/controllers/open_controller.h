@@ -24,6 +24,8 @@ class OpenController : public QObject {
   void OpenMap(const QString& path);
   void OpenEstimate(const QString& path);
   void OpenModel(const QString& path);
+  // A second model for the learned localizer's refine stage (e.g. one trained for translation).
+  void OpenRefineModel(const QString& path);
   // Generates the demo data set into `dir` in the background (progress, cancel), then opens it.
   void GenerateDemo(const QString& dir);
   QStringList sequences() const { return sequences_; }

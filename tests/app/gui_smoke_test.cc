@@ -183,6 +183,42 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
   EXPECT_EQ(window.localizer_controller()->iterations().size(), 1u);
+  // A refine model (here the same file) chains its iterations after the first model's;
+  // a Step past the first model's iterations is a refine step; 0 refine iterations: off.
+  ASSERT_FALSE(window.localizer_controller()->refine_model_loaded());
+  window.open_controller()->OpenRefineModel(QString(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet.pt");
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_TRUE(window.localizer_controller()->refine_model_loaded());
+  window.localizer_panel()->SetRefineIterations(2);
+  window.localizer_controller()->Run();
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  {
+    const auto& its = window.localizer_controller()->iterations();
+    ASSERT_GE(its.size(), 2u);
+    ASSERT_LE(its.size(), 3u);
+    EXPECT_EQ(its.front().stage, 0);
+    EXPECT_EQ(its.front().candidates.size(), 8u);
+    EXPECT_EQ(its.back().stage, 1);
+    EXPECT_EQ(its.back().candidates.size(), 1u);  // plain regression
+    EXPECT_EQ(its[1].pose_before.translation(), its[0].pose_after.translation());
+  }
+  const size_t after_run = window.localizer_controller()->iterations().size();
+  window.localizer_controller()->Step();
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_EQ(window.localizer_controller()->iterations().size(), after_run + 1);
+  EXPECT_EQ(window.localizer_controller()->iterations().back().stage, 1);
+  EXPECT_EQ(window.localizer_panel()->iteration_rows(), static_cast<int>(after_run) + 2);
+  window.localizer_panel()->SetRefineIterations(0);
+  window.localizer_controller()->Run();
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  EXPECT_EQ(window.localizer_controller()->iterations().size(), 1u);
+  // A missing refine model is reported and the loaded one kept.
+  window.open_controller()->OpenRefineModel("/nonexistent/refine.pt");
+  ASSERT_FALSE(errors.empty());
+  EXPECT_NE(errors.back().indexOf("does not exist"), -1) << errors.back().toStdString();
+  EXPECT_TRUE(window.localizer_controller()->refine_model_loaded());
+  errors.clear();
 
   // Picking: the map point picked in 3-D is marked in the image panes where it projects.
   PickController* pick = window.pick_controller();

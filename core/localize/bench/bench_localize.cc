@@ -1,11 +1,12 @@
 // camloc-bench-localize: time per frame of the learned localizer at its default settings,
 // on the synthetic box room (core/localize/synthetic_room.h) with a freshly initialised
-// EnforceNet (or the model given with --model). Prints the settings, then
+// EnforceNet (or the model given with --model), optionally followed by a refine stage
+// (--refine-model, plain regression, as camloc-cli localize). Prints the settings, then
 //   summary median_ms=<x> p95_ms=<y>
 // as the last line.
 //
 //   camloc-bench-localize [--frames N] [--model MODEL] [--candidates K] [--iterations I]
-//                         [--threads T]
+//                         [--threads T] [--refine-model MODEL2 [--refine-iterations N]]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +18,7 @@
 #include "core/base/parallel.h"
 #include "core/base/timer.h"
 #include "core/geometry/perturb.h"
+#include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/synthetic_room.h"
 #include "core/model/pose_net.h"
@@ -35,7 +37,8 @@ double Quantile(std::vector<double> v, double q) {  // linear, as numpy.percenti
 
 int main(int argc, char** argv) {
   int frames = 40, threads = 0;
-  std::string model_path;
+  std::string model_path, refine_path;
+  int refine_iterations = 1;
   localize::LearnedLocalizerOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -51,9 +54,11 @@ int main(int argc, char** argv) {
     else if (a == "--candidates") options.num_candidates = std::atoi(next());
     else if (a == "--iterations") options.max_iterations = std::atoi(next());
     else if (a == "--threads") threads = std::atoi(next());
+    else if (a == "--refine-model") refine_path = next();
+    else if (a == "--refine-iterations") refine_iterations = std::atoi(next());
     else {
       std::fprintf(stderr, "usage: camloc-bench-localize [--frames N] [--model MODEL] [--candidates K] "
-                           "[--iterations I] [--threads T]\n");
+                           "[--iterations I] [--threads T] [--refine-model MODEL2 [--refine-iterations N]]\n");
       return 2;
     }
   }
@@ -76,7 +81,30 @@ int main(int argc, char** argv) {
       std::make_shared<const model::PoseNet>(std::move(net).value()));
   const PointCloud room = localize::MakeSyntheticRoom();
   auto renderer = std::make_shared<const render::DepthRenderer>(room);
-  const localize::LearnedLocalizer localizer(renderer, predictor, options);
+  std::shared_ptr<const localize::Localizer> localizer =
+      std::make_shared<const localize::LearnedLocalizer>(renderer, predictor, options);
+  localize::LearnedLocalizerOptions refine_options;
+  if (!refine_path.empty()) {
+    auto refine_net = model::PoseNet::Load(refine_path);
+    if (!refine_net.ok()) {
+      std::fprintf(stderr, "error: --refine-model: %s\n", refine_net.message().c_str());
+      return 1;
+    }
+    refine_options.num_candidates = 1;
+    refine_options.max_iterations = refine_iterations;
+    refine_options.use_value = refine_net->config().has_value_head();
+    refine_options.threads = threads;
+    if (const Status rs = refine_options.Check(); !rs.ok()) {
+      std::fprintf(stderr, "error: --refine-iterations: %s\n", rs.message().c_str());
+      return 2;
+    }
+    auto refine = std::make_shared<const localize::LearnedLocalizer>(
+        renderer,
+        std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))),
+        refine_options);
+    localizer = std::make_shared<const localize::ChainedLocalizer>(
+        std::vector<std::shared_ptr<const localize::Localizer>>{localizer, refine});
+  }
   const PinholeCamera camera = localize::RoomCameraIntrinsics();
 
   PoseSampler sampler(7);
@@ -94,7 +122,7 @@ int main(int argc, char** argv) {
     localize::Frame frame{*image, camera, f, 0.0};
     const Pose initial = sampler.Perturb(gt, PerturbationRange::Paper());
     const Timer t;
-    auto r = localizer.Localize(frame, initial);
+    auto r = localizer->Localize(frame, initial);
     const double elapsed = t.Millis();
     if (!r.ok()) {
       ++failures;
@@ -123,6 +151,8 @@ int main(int argc, char** argv) {
   std::printf("settings K=%d iterations=%d spread=%.2fm/%.1fdeg shrink=%.2f threads=%d (hardware %d)\n",
               options.num_candidates, options.max_iterations, options.spread_trans_m, options.spread_rot_deg,
               options.spread_shrink, threads, HardwareThreads());
+  if (!refine_path.empty())
+    std::printf("refine stage %s: %d iterations, plain regression\n", refine_path.c_str(), refine_iterations);
   std::printf("frames %zu (after %d warm-up), failures %d\n", ms.size(), warmup, failures);
   std::printf("per frame (median): %.1f iterations, rendering %.2f ms, network %.2f ms\n", Quantile(iterations, 0.5),
               Quantile(render_ms, 0.5), Quantile(predict_ms, 0.5));

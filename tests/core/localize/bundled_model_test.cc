@@ -1,7 +1,9 @@
-// The learned localizer with the bundled model (resources/models/enforcenet.pt) on a garage
-// the model never saw: a demo-size one generated here with another seed, imaged by the paper
-// preset's forward camera at half resolution (the same field of view). Seeded and bounded:
-// 16 frames, initial guesses within +-0.5 m / +-5 deg per axis.
+// The learned localizer with the bundled model (resources/models/enforcenet.pt) and then its
+// bundled refine stage (resources/models/enforcenet-refine.pt, one plain-regression
+// iteration, as the GUI runs them) on a garage the models never saw: a demo-size one
+// generated here with another seed, imaged by the paper preset's forward camera at half
+// resolution (the same field of view). Seeded and bounded: 16 frames, initial guesses
+// within +-0.5 m / +-5 deg per axis.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -26,6 +28,8 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   const std::string model_path = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet.pt";
   auto net = model::PoseNet::Load(model_path);
   ASSERT_TRUE(net.ok()) << net.message();
+  auto refine_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-refine.pt");
+  ASSERT_TRUE(refine_net.ok()) << refine_net.message();
   model::SetComputeThreads(0);
 
   const std::string root = camloc::testing::MakeTempDir("camloc-bundled");
@@ -57,9 +61,15 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   auto renderer = std::make_shared<const render::DepthRenderer>(std::move(*map));
   auto predictor = std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
   const LearnedLocalizer localizer(renderer, predictor, LearnedLocalizerOptions());
+  LearnedLocalizerOptions ro;  // camloc-cli localize --refine-model's stage, 1 iteration
+  ro.num_candidates = 1;
+  ro.max_iterations = 1;
+  ro.use_value = false;
+  const LearnedLocalizer refine(
+      renderer, std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))), ro);
 
   const Trajectory& gt = seq->world_from_camera();
-  std::vector<double> t0, r0, t1, r1;
+  std::vector<double> t0, r0, t1, r1, t2, r2;
   for (int i = 0; i < seq->size(); ++i) {
     auto image = seq->LoadImage(i);
     ASSERT_TRUE(image.ok()) << image.message();
@@ -77,15 +87,24 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
     PoseStep(truth, r->world_from_camera, &t, &rot);
     t1.push_back(t);
     r1.push_back(rot);
+    auto r_refined = refine.Localize(frame, r->world_from_camera);
+    ASSERT_TRUE(r_refined.ok()) << r_refined.message();
+    PoseStep(truth, r_refined->world_from_camera, &t, &rot);
+    t2.push_back(t);
+    r2.push_back(rot);
   }
   using eval::Median;
   const double mt0 = Median(t0), mr0 = Median(r0), mt1 = Median(t1), mr1 = Median(r1);
-  std::printf("bundled model, unseen demo-size garage, %zu frames: median E_trans %.3f m -> %.3f m, E_rot %.2f -> %.2f deg\n",
-              t0.size(), mt0, mt1, mr0, mr1);
+  const double mt2 = Median(t2), mr2 = Median(r2);
+  std::printf("bundled model, unseen demo-size garage, %zu frames: median E_trans %.3f m -> %.3f m, E_rot %.2f -> %.2f deg; "
+              "refined %.3f m, %.2f deg\n",
+              t0.size(), mt0, mt1, mr0, mr1, mt2, mr2);
   RecordProperty("median_trans_before_m", std::to_string(mt0));
   RecordProperty("median_trans_after_m", std::to_string(mt1));
   RecordProperty("median_rot_before_deg", std::to_string(mr0));
   RecordProperty("median_rot_after_deg", std::to_string(mr1));
+  RecordProperty("median_trans_refined_m", std::to_string(mt2));
+  RecordProperty("median_rot_refined_deg", std::to_string(mr2));
   // On the paper garages' test frames (README) the bundled model cuts the rotation error to
   // about a quarter and the translation error by a fifth. On this garage, over perturbation
   // seeds 1-5 (changed here by hand): rotation 0.35-0.50x, translation 0.75-0.91x. So: the
@@ -93,6 +112,11 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   // does not reach the paper's cm-level translation; see the README).
   EXPECT_LT(mr1, 0.60 * mr0);
   EXPECT_LT(mt1, 1.00 * mt0);
+  // The refine stage (trained for translation) after it, over the same seeds 1-5:
+  // translation 0.82-0.955x of the first stage's, rotation 0.95-1.07x. So: translation must
+  // fall below 0.97x, and rotation must not grow by more than 15 %.
+  EXPECT_LT(mt2, 0.97 * mt1);
+  EXPECT_LT(mr2, 1.15 * mr1);
 }
 
 }  // namespace

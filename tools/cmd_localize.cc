@@ -246,11 +246,7 @@ int Run(const LocalizeArgs& a) {
     if (!a.refine_model.empty()) {
       auto refine_net = model::PoseNet::Load(a.refine_model);
       if (!refine_net.ok()) return Fail("--refine-model: " + refine_net.message());
-      localize::LearnedLocalizerOptions ro = o;
-      ro.num_candidates = a.refine_candidates;
-      ro.max_iterations = a.refine_iterations;
-      ro.use_value = refine_net->config().has_value_head();
-      ro.seed = a.seed + 7919;  // its candidates differ from the first stage's
+      const localize::LearnedLocalizerOptions ro = o.RefineStage(a.refine_iterations, a.refine_candidates);
       if (Status rs = ro.Check(); !rs.ok()) return Fail("--refine-iterations/--refine-candidates: " + rs.message());
       auto refine = std::make_shared<const localize::LearnedLocalizer>(
           renderer,

@@ -120,22 +120,6 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   if ((method == "enforcenet") != is_enforcenet)
     return R::Error("the open model is a " + model::ArchitectureName(net_->config().arch) + " model, not " +
                     method.toStdString());
-  // The refine stage: plain regression (one pose an iteration) with the second model.
-  const bool refine = refine_net_ && values.refine_iterations > 0;
-  auto make_refine = [&](int iterations) -> R {
-    localize::LearnedLocalizerOptions ro;
-    ro.seed = static_cast<uint64_t>(values.seed);
-    ro.num_candidates = 1;
-    ro.max_iterations = iterations;
-    ro.use_value = refine_net_->config().has_value_head();
-    if (Status s = ro.Check(); !s.ok()) return s;
-    return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
-        renderer, std::make_shared<const localize::PoseNetPredictor>(refine_net_), ro));
-  };
-  if (refine && single_iteration >= values.max_iterations) {
-    if (stage) *stage = 1;
-    return make_refine(1);
-  }
   localize::LearnedLocalizerOptions o;
   o.seed = static_cast<uint64_t>(values.seed);
   o.num_candidates = values.candidates;
@@ -143,6 +127,16 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   auto fusion = localize::ParseCandidateFusion(values.fusion.toStdString());
   if (!fusion.ok()) return fusion.status();
   o.fusion = *fusion;
+  // The refine stage: plain regression (one pose an iteration) with the second model.
+  const bool refine = refine_net_ && values.refine_iterations > 0;
+  auto make_refine = [this, &renderer, ro_base = o](int iterations) {
+    return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
+        renderer, std::make_shared<const localize::PoseNetPredictor>(refine_net_), ro_base.RefineStage(iterations)));
+  };
+  if (refine && single_iteration >= values.max_iterations) {
+    if (stage) *stage = 1;
+    return make_refine(1);
+  }
   if (single_iteration >= 0) {
     o.spread_trans_m *= std::pow(o.spread_shrink, single_iteration);
     o.spread_rot_deg *= std::pow(o.spread_shrink, single_iteration);
@@ -152,10 +146,8 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   auto predictor = std::make_shared<const localize::PoseNetPredictor>(net_);
   auto first = std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(renderer, predictor, o));
   if (!refine || single_iteration >= 0) return first;
-  auto second = make_refine(values.refine_iterations);
-  if (!second.ok()) return second.status();
   return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ChainedLocalizer>(
-      std::vector<std::shared_ptr<const localize::Localizer>>{first, *second}));
+      std::vector<std::shared_ptr<const localize::Localizer>>{first, make_refine(values.refine_iterations)}));
 }
 
 Result<localize::Frame> LocalizerController::LoadFrame(const SequenceData* seq, int frame) {

@@ -76,6 +76,15 @@ int LearnedLocalizerOptions::EffectiveCandidates(bool predictor_has_value) const
   return use_value && predictor_has_value ? num_candidates : 1;
 }
 
+LearnedLocalizerOptions LearnedLocalizerOptions::RefineStage(int iterations, int candidates) const {
+  LearnedLocalizerOptions r = *this;
+  r.num_candidates = candidates;
+  r.max_iterations = iterations;
+  r.use_value = true;
+  r.seed = seed + 7919;
+  return r;
+}
+
 constexpr EnumName<CandidateFusion> kFusionNames[] = {
     {CandidateFusion::kBest, "best"}, {CandidateFusion::kMean, "mean"}, {CandidateFusion::kValueWeighted, "weighted"}};
 

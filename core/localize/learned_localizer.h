@@ -66,6 +66,11 @@ struct LearnedLocalizerOptions {
   // K candidates actually evaluated per iteration with a predictor that has (or lacks) a
   // value head.
   int EffectiveCandidates(bool predictor_has_value) const;
+  // The options of a refine stage run after a localizer with these options (camloc-cli
+  // localize --refine-model, the GUI's Refine): the same rendering, threads, fusion and stop
+  // thresholds; `iterations` iterations of `candidates` poses (1: plain regression); the
+  // value used when the refine model has one; other candidates than this stage's.
+  LearnedLocalizerOptions RefineStage(int iterations, int candidates = 1) const;
 };
 
 class LearnedLocalizer : public Localizer {

@@ -83,17 +83,13 @@ int main(int argc, char** argv) {
   auto renderer = std::make_shared<const render::DepthRenderer>(room);
   std::shared_ptr<const localize::Localizer> localizer =
       std::make_shared<const localize::LearnedLocalizer>(renderer, predictor, options);
-  localize::LearnedLocalizerOptions refine_options;
   if (!refine_path.empty()) {
     auto refine_net = model::PoseNet::Load(refine_path);
     if (!refine_net.ok()) {
       std::fprintf(stderr, "error: --refine-model: %s\n", refine_net.message().c_str());
       return 1;
     }
-    refine_options.num_candidates = 1;
-    refine_options.max_iterations = refine_iterations;
-    refine_options.use_value = refine_net->config().has_value_head();
-    refine_options.threads = threads;
+    const localize::LearnedLocalizerOptions refine_options = options.RefineStage(refine_iterations);
     if (const Status rs = refine_options.Check(); !rs.ok()) {
       std::fprintf(stderr, "error: --refine-iterations: %s\n", rs.message().c_str());
       return 2;

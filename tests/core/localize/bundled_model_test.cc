@@ -61,12 +61,10 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   auto renderer = std::make_shared<const render::DepthRenderer>(std::move(*map));
   auto predictor = std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
   const LearnedLocalizer localizer(renderer, predictor, LearnedLocalizerOptions());
-  LearnedLocalizerOptions ro;  // camloc-cli localize --refine-model's stage, 1 iteration
-  ro.num_candidates = 1;
-  ro.max_iterations = 1;
-  ro.use_value = false;
+  // camloc-cli localize --refine-model's stage, 1 iteration.
   const LearnedLocalizer refine(
-      renderer, std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))), ro);
+      renderer, std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))),
+      LearnedLocalizerOptions().RefineStage(1));
 
   const Trajectory& gt = seq->world_from_camera();
   std::vector<double> t0, r0, t1, r1, t2, r2;

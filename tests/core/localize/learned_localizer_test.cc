@@ -414,5 +414,29 @@ TEST(LearnedLocalizerOptions, CheckNamesTheBadField) {
   EXPECT_THROW(LearnedLocalizer(nullptr, nullptr), CheckError);
 }
 
+// A refine stage keeps the first stage's rendering, threads and thresholds, takes its own
+// candidates and iterations, and draws other candidates.
+TEST(LearnedLocalizerOptions, RefineStageKeepsRenderingAndThresholds) {
+  LearnedLocalizerOptions o;
+  o.num_candidates = 8;
+  o.max_iterations = 5;
+  o.use_value = false;
+  o.threads = 3;
+  o.stop_trans_m = 0.02;
+  o.render.far_m = 40;
+  o.seed = 11;
+  const LearnedLocalizerOptions r = o.RefineStage(2);
+  EXPECT_EQ(r.num_candidates, 1);
+  EXPECT_EQ(r.max_iterations, 2);
+  EXPECT_TRUE(r.use_value);
+  EXPECT_EQ(r.threads, 3);
+  EXPECT_EQ(r.stop_trans_m, 0.02);
+  EXPECT_EQ(r.render.far_m, 40);
+  EXPECT_NE(r.seed, o.seed);
+  EXPECT_TRUE(r.Check().ok());
+  EXPECT_EQ(o.RefineStage(1, 4).num_candidates, 4);
+  EXPECT_EQ(r.EffectiveCandidates(true), 1);  // plain regression
+}
+
 }  // namespace
 }  // namespace camloc::localize

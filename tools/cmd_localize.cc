@@ -61,6 +61,7 @@ struct LocalizeArgs {
   std::string nmi_channel = "auto";
   std::string refine_model;  // a second network run after the first (plain regression)
   int refine_iterations = 2, refine_candidates = 1;
+  bool refine_translation_only = false;
   bool quiet = false;
 };
 
@@ -246,7 +247,8 @@ int Run(const LocalizeArgs& a) {
     if (!a.refine_model.empty()) {
       auto refine_net = model::PoseNet::Load(a.refine_model);
       if (!refine_net.ok()) return Fail("--refine-model: " + refine_net.message());
-      const localize::LearnedLocalizerOptions ro = o.RefineStage(a.refine_iterations, a.refine_candidates);
+      localize::LearnedLocalizerOptions ro = o.RefineStage(a.refine_iterations, a.refine_candidates);
+      ro.correct_rotation = !a.refine_translation_only;
       if (Status rs = ro.Check(); !rs.ok()) return Fail("--refine-iterations/--refine-candidates: " + rs.message());
       auto refine = std::make_shared<const localize::LearnedLocalizer>(
           renderer,
@@ -440,6 +442,8 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
   app.add_option("--refine-candidates", a->refine_candidates,
                  "Candidates per iteration of the --refine-model stage (scored by its value head)")
       ->capture_default_str();
+  app.add_flag("--refine-translation-only", a->refine_translation_only,
+               "The --refine-model stage corrects translation only and keeps the rotation");
   app.add_flag("--quiet", a->quiet, "No progress line");
   return [a]() { return Run(*a); };
 });

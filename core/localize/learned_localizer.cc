@@ -240,7 +240,8 @@ Result<LocalizationResult> LearnedLocalizer::Localize(const Frame& frame, const 
       CandidateTrace& c = tr.candidates[j];
       c.world_from_camera = poses[j];
       c.delta = pred[j].delta();
-      c.corrected = poses[j] * c.delta;
+      c.corrected = poses[j] * (options_.correct_rotation ? c.delta
+                                                          : Pose(Eigen::Quaterniond::Identity(), c.delta.translation()));
       c.value = pred[j].has_value ? pred[j].value : kNoValue;
       if (value_used && std::isfinite(c.value) && !(tr.candidates[best].value >= c.value)) best = static_cast<int>(j);
     }

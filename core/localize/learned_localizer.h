@@ -53,6 +53,9 @@ struct LearnedLocalizerOptions {
   bool use_value = true;
   // Render the final estimate once more to give it its own value (one extra network pass).
   bool score_final = true;
+  // false: a candidate is corrected by the predicted translation only, its rotation kept
+  // (for a stage trained for translation, whose rotation output is weighted little).
+  bool correct_rotation = true;
   uint64_t seed = 1;
   // Rendering of the depth images the network sees (size: the network's input size).
   // Keep it as the training pairs were rendered (core/dataset/pair_sampler.h). The splat

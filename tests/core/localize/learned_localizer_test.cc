@@ -210,6 +210,35 @@ TEST_F(LearnedLocalizerTest, WithoutValueItIsPlainIterativeRegression) {
   EXPECT_THAT(r->world_from_camera, PoseNear(truth, 0.3, 0.03));
 }
 
+// correct_rotation = false: the oracle's translation is applied, its rotation is not, so
+// the estimate keeps the initial guess's rotation and moves towards the truth's position.
+TEST_F(LearnedLocalizerTest, TranslationOnlyCorrectionKeepsTheRotation) {
+  const Pose truth = Truth(2);
+  PoseSampler sampler(6);
+  const Pose initial = sampler.Perturb(truth, PerturbationRange::Paper());
+  LearnedLocalizerOptions o;
+  o.num_candidates = 1;
+  o.max_iterations = 1;
+  o.correct_rotation = false;
+  const LearnedLocalizer localizer(renderer_, std::make_shared<OraclePredictor>(truth, false, 0.0), o);
+  auto r = localizer.Localize(MakeFrame(truth), initial);
+  ASSERT_TRUE(r.ok()) << r.message();
+  ASSERT_EQ(r->iterations.size(), 1u);
+  const CandidateTrace& c = r->iterations[0].candidates[0];
+  EXPECT_GT(c.delta.rotation().angularDistance(Eigen::Quaterniond::Identity()), 1e-3);  // predicted, not applied
+  EXPECT_LT(r->world_from_camera.rotation().angularDistance(initial.rotation()), 1e-12);
+  EXPECT_THAT(r->world_from_camera,
+              PoseNear(initial * Pose(Eigen::Quaterniond::Identity(), c.delta.translation()), 1e-12, 1e-12));
+  // With the rotation applied, the same prediction lands on the truth (the oracle's noise
+  // is about 2 mm and 0.02 deg here).
+  o.correct_rotation = true;
+  auto full = LearnedLocalizer(renderer_, std::make_shared<OraclePredictor>(truth, false, 0.0), o)
+                  .Localize(MakeFrame(truth), initial);
+  ASSERT_TRUE(full.ok()) << full.message();
+  EXPECT_THAT(full->world_from_camera, PoseNear(truth, 0.05, 0.005));  // deg, m
+  EXPECT_GT(r->world_from_camera.rotation().angularDistance(truth.rotation()), 0.01);
+}
+
 // One iteration with fusion `f`: the estimate and the candidates it came from.
 IterationTrace OneFusedIteration(const std::shared_ptr<const render::DepthRenderer>& renderer, const Frame& frame,
                                  const Pose& truth, const Pose& initial, bool with_value, CandidateFusion f,

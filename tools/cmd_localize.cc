@@ -240,6 +240,7 @@ int Run(const LocalizeArgs& a) {
     }
     o.seed = a.seed;
     o.threads = a.threads;
+    o.score_final = a.refine_model.empty();  // a refine stage evaluates the final pose anyway
     const Status st = o.Check();
     if (!st.ok()) return Fail(st.message());
     auto predictor = std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));

@@ -143,9 +143,11 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     o.max_iterations = 1;
     o.seed += static_cast<uint64_t>(single_iteration) * 7919;
   }
+  const bool chained = refine && single_iteration < 0;
+  o.score_final = !chained;  // a refine stage evaluates the final pose anyway
   auto predictor = std::make_shared<const localize::PoseNetPredictor>(net_);
   auto first = std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(renderer, predictor, o));
-  if (!refine || single_iteration >= 0) return first;
+  if (!chained) return first;
   return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ChainedLocalizer>(
       std::vector<std::shared_ptr<const localize::Localizer>>{first, make_refine(values.refine_iterations)}));
 }

@@ -81,6 +81,7 @@ LearnedLocalizerOptions LearnedLocalizerOptions::RefineStage(int iterations, int
   r.num_candidates = candidates;
   r.max_iterations = iterations;
   r.use_value = true;
+  r.score_final = true;
   r.seed = seed + 7919;
   return r;
 }

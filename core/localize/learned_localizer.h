@@ -72,7 +72,9 @@ struct LearnedLocalizerOptions {
   // The options of a refine stage run after a localizer with these options (camloc-cli
   // localize --refine-model, the GUI's Refine): the same rendering, threads, fusion and stop
   // thresholds; `iterations` iterations of `candidates` poses (1: plain regression); the
-  // value used when the refine model has one; other candidates than this stage's.
+  // value used when the refine model has one, and the final estimate scored (the chain's
+  // value); other candidates than this stage's. The stage before it need not score its
+  // final estimate (score_final = false): the refine stage evaluates that pose first.
   LearnedLocalizerOptions RefineStage(int iterations, int candidates = 1) const;
 };
 

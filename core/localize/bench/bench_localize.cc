@@ -81,8 +81,10 @@ int main(int argc, char** argv) {
       std::make_shared<const model::PoseNet>(std::move(net).value()));
   const PointCloud room = localize::MakeSyntheticRoom();
   auto renderer = std::make_shared<const render::DepthRenderer>(room);
+  localize::LearnedLocalizerOptions first_options = options;
+  first_options.score_final = refine_path.empty();  // a refine stage evaluates the final pose anyway
   std::shared_ptr<const localize::Localizer> localizer =
-      std::make_shared<const localize::LearnedLocalizer>(renderer, predictor, options);
+      std::make_shared<const localize::LearnedLocalizer>(renderer, predictor, first_options);
   if (!refine_path.empty()) {
     auto refine_net = model::PoseNet::Load(refine_path);
     if (!refine_net.ok()) {

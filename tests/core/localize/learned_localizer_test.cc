@@ -210,6 +210,29 @@ TEST_F(LearnedLocalizerTest, WithoutValueItIsPlainIterativeRegression) {
   EXPECT_THAT(r->world_from_camera, PoseNear(truth, 0.3, 0.03));
 }
 
+// score_final: one more network pass for the final estimate's own value; without it (the
+// stage before a refine stage) the value is the chosen candidate's and no pass is made.
+TEST_F(LearnedLocalizerTest, ScoreFinalCostsOneNetworkPass) {
+  const Pose truth = Truth(1);
+  PoseSampler sampler(4);
+  const Pose initial = sampler.Perturb(truth, PerturbationRange::Paper());
+  LearnedLocalizerOptions o;
+  o.num_candidates = 4;
+  o.max_iterations = 2;
+  o.stop_trans_m = 0;  // run every iteration
+  o.stop_rot_deg = 0;
+  for (const bool score : {true, false}) {
+    o.score_final = score;
+    auto oracle = std::make_shared<OraclePredictor>(truth, true);
+    auto r = LearnedLocalizer(renderer_, oracle, o).Localize(MakeFrame(truth), initial);
+    ASSERT_TRUE(r.ok()) << r.message();
+    ASSERT_EQ(r->iterations.size(), 2u);
+    EXPECT_EQ(oracle->calls(), score ? 3 : 2) << score;
+    EXPECT_EQ(r->evaluations, score ? 9 : 8) << score;
+    if (!score) EXPECT_EQ(r->value, r->iterations.back().value);
+  }
+}
+
 // correct_rotation = false: the oracle's translation is applied, its rotation is not, so
 // the estimate keeps the initial guess's rotation and moves towards the truth's position.
 TEST_F(LearnedLocalizerTest, TranslationOnlyCorrectionKeepsTheRotation) {
@@ -454,10 +477,12 @@ TEST(LearnedLocalizerOptions, RefineStageKeepsRenderingAndThresholds) {
   o.stop_trans_m = 0.02;
   o.render.far_m = 40;
   o.seed = 11;
+  o.score_final = false;  // as the stage before a refine stage runs
   const LearnedLocalizerOptions r = o.RefineStage(2);
   EXPECT_EQ(r.num_candidates, 1);
   EXPECT_EQ(r.max_iterations, 2);
   EXPECT_TRUE(r.use_value);
+  EXPECT_TRUE(r.score_final);  // the last stage's value is the chain's
   EXPECT_EQ(r.threads, 3);
   EXPECT_EQ(r.stop_trans_m, 0.02);
   EXPECT_EQ(r.render.far_m, 40);

@@ -5,6 +5,9 @@
 //       [--trans-noise 0.5 --rot-noise 5] [--seed S] --out est.tum [--trace trace.json]
 //       [--threads N] [--frames A:B] [--refine-model MODEL2 [--refine-iterations N]]
 //
+// --refine-model may be repeated (a cascade: each stage from the one before's estimate);
+// --refine-iterations then takes one value for all of them or one per stage.
+//
 // SEQDIR holds images/ (read in name order), calib.yaml and, when there is ground truth,
 // poses.tum (world_from_camera, one line per image). The map defaults to SEQDIR/../map.pcd
 // (the data set layout). Beside --out (STEM.tum) it writes:
@@ -59,8 +62,9 @@ struct LocalizeArgs {
   double spread_trans_m = -1, spread_rot_deg = -1;
   std::string fusion;
   std::string nmi_channel = "auto";
-  std::string refine_model;  // a second network run after the first (plain regression)
-  int refine_iterations = 2, refine_candidates = 1;
+  std::vector<std::string> refine_models;  // networks run after the first, in order (plain regression)
+  std::vector<int> refine_iterations{2};   // one for every refine stage, or one each
+  int refine_candidates = 1;
   bool refine_translation_only = false;
   bool quiet = false;
 };
@@ -240,27 +244,37 @@ int Run(const LocalizeArgs& a) {
     }
     o.seed = a.seed;
     o.threads = a.threads;
-    o.score_final = a.refine_model.empty();  // a refine stage evaluates the final pose anyway
+    o.score_final = a.refine_models.empty();  // a refine stage evaluates the final pose anyway
     const Status st = o.Check();
     if (!st.ok()) return Fail(st.message());
     auto predictor = std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
     localizer = std::make_unique<localize::LearnedLocalizer>(renderer, predictor, o);
-    if (!a.refine_model.empty()) {
-      auto refine_net = model::PoseNet::Load(a.refine_model);
-      if (!refine_net.ok()) return Fail("--refine-model: " + refine_net.message());
-      localize::LearnedLocalizerOptions ro = o.RefineStage(a.refine_iterations, a.refine_candidates);
-      ro.correct_rotation = !a.refine_translation_only;
-      if (Status rs = ro.Check(); !rs.ok()) return Fail("--refine-iterations/--refine-candidates: " + rs.message());
-      auto refine = std::make_shared<const localize::LearnedLocalizer>(
-          renderer,
-          std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))),
-          ro);
-      std::shared_ptr<const localize::Localizer> first(std::move(localizer));
-      localizer = std::make_unique<localize::ChainedLocalizer>(
-          std::vector<std::shared_ptr<const localize::Localizer>>{first, refine});
+    if (!a.refine_models.empty()) {
+      const size_t n = a.refine_models.size();
+      if (a.refine_iterations.size() != 1 && a.refine_iterations.size() != n)
+        return Fail("--refine-iterations: expected one value for every --refine-model or one each (" +
+                    std::to_string(n) + "), got " + std::to_string(a.refine_iterations.size()));
+      std::vector<std::shared_ptr<const localize::Localizer>> stages{std::move(localizer)};
+      for (size_t i = 0; i < n; ++i) {
+        const std::string& path = a.refine_models[i];
+        auto refine_net = model::PoseNet::Load(path);
+        if (!refine_net.ok()) return Fail("--refine-model: " + refine_net.message());
+        const int iterations = a.refine_iterations[a.refine_iterations.size() == 1 ? 0 : i];
+        localize::LearnedLocalizerOptions ro = o.RefineStage(iterations, a.refine_candidates);
+        ro.correct_rotation = !a.refine_translation_only;
+        ro.seed += i;                   // each stage its own candidates
+        ro.score_final = i + 1 == n;    // the next stage evaluates this one's final pose anyway
+        if (Status rs = ro.Check(); !rs.ok())
+          return Fail("--refine-iterations/--refine-candidates (" + path + "): " + rs.message());
+        stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
+            renderer,
+            std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))),
+            ro));
+      }
+      localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
     }
   } else if (a.method == "nmi") {
-    if (!a.refine_model.empty()) return Fail("--refine-model needs a learned --method (enforcenet or poseregression)");
+    if (!a.refine_models.empty()) return Fail("--refine-model needs a learned --method (enforcenet or poseregression)");
     localize::NmiLocalizerOptions o;
     auto ch = localize::ParseNmiChannel(a.nmi_channel);
     if (!ch.ok()) return Fail(ch.message());
@@ -435,11 +449,16 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "all candidates' corrected poses) or weighted (weighted by the values)");
   app.add_option("--iterations", a->iterations, "Learned: max iterations (default 3); nmi: coarse-to-fine levels (default 3)");
   app.add_option("--nmi-channel", a->nmi_channel, "nmi: auto, intensity, depth-edges or both")->capture_default_str();
-  app.add_option("--refine-model", a->refine_model,
+  app.add_option("--refine-model", a->refine_models,
                  "Learned: a second model run from the first one's estimate (e.g. one trained on small "
-                 "rotation errors, --range 0.5,1), as plain regression unless --refine-candidates > 1");
-  app.add_option("--refine-iterations", a->refine_iterations, "Iterations of the --refine-model stage")
-      ->capture_default_str();
+                 "rotation errors, --range 0.5,1), as plain regression unless --refine-candidates > 1; "
+                 "repeat it for more stages, each from the estimate of the one before")
+      ->take_all()
+      ->expected(1);
+  app.add_option("--refine-iterations", a->refine_iterations,
+                 "Iterations of each --refine-model stage: one value for all, or one per stage (default 2)")
+      ->take_all()
+      ->expected(1);
   app.add_option("--refine-candidates", a->refine_candidates,
                  "Candidates per iteration of the --refine-model stage (scored by its value head)")
       ->capture_default_str();

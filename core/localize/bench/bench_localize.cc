@@ -7,6 +7,7 @@
 //
 //   camloc-bench-localize [--frames N] [--model MODEL] [--candidates K] [--iterations I]
 //                         [--threads T] [--refine-model MODEL2 [--refine-iterations N]]
+// (--refine-model may be repeated: one stage each, --refine-iterations for every one.)
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -37,7 +38,8 @@ double Quantile(std::vector<double> v, double q) {  // linear, as numpy.percenti
 
 int main(int argc, char** argv) {
   int frames = 40, threads = 0;
-  std::string model_path, refine_path;
+  std::string model_path;
+  std::vector<std::string> refine_paths;
   int refine_iterations = 1;
   localize::LearnedLocalizerOptions options;
   for (int i = 1; i < argc; ++i) {
@@ -54,7 +56,7 @@ int main(int argc, char** argv) {
     else if (a == "--candidates") options.num_candidates = std::atoi(next());
     else if (a == "--iterations") options.max_iterations = std::atoi(next());
     else if (a == "--threads") threads = std::atoi(next());
-    else if (a == "--refine-model") refine_path = next();
+    else if (a == "--refine-model") refine_paths.push_back(next());
     else if (a == "--refine-iterations") refine_iterations = std::atoi(next());
     else {
       std::fprintf(stderr, "usage: camloc-bench-localize [--frames N] [--model MODEL] [--candidates K] "
@@ -82,27 +84,29 @@ int main(int argc, char** argv) {
   const PointCloud room = localize::MakeSyntheticRoom();
   auto renderer = std::make_shared<const render::DepthRenderer>(room);
   localize::LearnedLocalizerOptions first_options = options;
-  first_options.score_final = refine_path.empty();  // a refine stage evaluates the final pose anyway
-  std::shared_ptr<const localize::Localizer> localizer =
-      std::make_shared<const localize::LearnedLocalizer>(renderer, predictor, first_options);
-  if (!refine_path.empty()) {
-    auto refine_net = model::PoseNet::Load(refine_path);
+  first_options.score_final = refine_paths.empty();  // a refine stage evaluates the final pose anyway
+  std::vector<std::shared_ptr<const localize::Localizer>> stages{
+      std::make_shared<const localize::LearnedLocalizer>(renderer, predictor, first_options)};
+  for (size_t i = 0; i < refine_paths.size(); ++i) {  // as camloc-cli localize builds a cascade
+    auto refine_net = model::PoseNet::Load(refine_paths[i]);
     if (!refine_net.ok()) {
       std::fprintf(stderr, "error: --refine-model: %s\n", refine_net.message().c_str());
       return 1;
     }
-    const localize::LearnedLocalizerOptions refine_options = options.RefineStage(refine_iterations);
+    localize::LearnedLocalizerOptions refine_options = options.RefineStage(refine_iterations);
+    refine_options.seed += i;
+    refine_options.score_final = i + 1 == refine_paths.size();
     if (const Status rs = refine_options.Check(); !rs.ok()) {
       std::fprintf(stderr, "error: --refine-iterations: %s\n", rs.message().c_str());
       return 2;
     }
-    auto refine = std::make_shared<const localize::LearnedLocalizer>(
+    stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
         renderer,
         std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))),
-        refine_options);
-    localizer = std::make_shared<const localize::ChainedLocalizer>(
-        std::vector<std::shared_ptr<const localize::Localizer>>{localizer, refine});
+        refine_options));
   }
+  std::shared_ptr<const localize::Localizer> localizer =
+      stages.size() == 1 ? stages[0] : std::make_shared<const localize::ChainedLocalizer>(std::move(stages));
   const PinholeCamera camera = localize::RoomCameraIntrinsics();
 
   PoseSampler sampler(7);
@@ -149,8 +153,8 @@ int main(int argc, char** argv) {
   std::printf("settings K=%d iterations=%d spread=%.2fm/%.1fdeg shrink=%.2f threads=%d (hardware %d)\n",
               options.num_candidates, options.max_iterations, options.spread_trans_m, options.spread_rot_deg,
               options.spread_shrink, threads, HardwareThreads());
-  if (!refine_path.empty())
-    std::printf("refine stage %s: %d iterations, plain regression\n", refine_path.c_str(), refine_iterations);
+  for (const std::string& path : refine_paths)
+    std::printf("refine stage %s: %d iterations, plain regression\n", path.c_str(), refine_iterations);
   std::printf("frames %zu (after %d warm-up), failures %d\n", ms.size(), warmup, failures);
   std::printf("per frame (median): %.1f iterations, rendering %.2f ms, network %.2f ms\n", Quantile(iterations, 0.5),
               Quantile(render_ms, 0.5), Quantile(predict_ms, 0.5));

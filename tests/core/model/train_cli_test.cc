@@ -117,6 +117,35 @@ TEST_F(TrainCliTest, TrainsWithLossWeightsAndTheLocalizerUsesTheModel) {
     EXPECT_GE(second, 1);
     EXPECT_LE(second, 3);
   }
+  // Two refine stages (a cascade), iterations given per stage: stages 0, 1, 2 in order.
+  const std::string cascade = *root_ + "/est-cascade.tum", ctrace = *root_ + "/cascade.json";
+  ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --method enforcenet --iterations 1 --threads 1 "
+                "--quiet --refine-model " + model + " --refine-model " + model +
+                " --refine-iterations 1 --refine-iterations 2 --out " + cascade + " --trace " + ctrace),
+            0)
+      << err_;
+  auto cframes = localize::ReadTraceJson(ctrace);
+  ASSERT_TRUE(cframes.ok()) << cframes.message();
+  ASSERT_EQ(cframes->size(), 4u);
+  for (const auto& f : *cframes) {
+    EXPECT_EQ(f.result.method, "enforcenet+enforcenet+enforcenet");
+    std::vector<int> per_stage(3, 0);
+    int last_stage = 0;
+    for (const auto& it : f.result.iterations) {
+      ASSERT_GE(it.stage, last_stage);  // stages in order
+      ASSERT_LT(it.stage, 3);
+      last_stage = it.stage;
+      ++per_stage[it.stage];
+    }
+    EXPECT_EQ(per_stage[0], 1);
+    EXPECT_EQ(per_stage[1], 1);
+    EXPECT_GE(per_stage[2], 1);
+    EXPECT_LE(per_stage[2], 2);
+  }
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --refine-model " + model + " --refine-model " +
+                model + " --refine-iterations 1 --refine-iterations 2 --refine-iterations 3 --out " + *root_ + "/x.tum"),
+            0);
+  EXPECT_THAT(err_, HasSubstr("--refine-iterations: expected one value for every --refine-model or one each (2), got 3"));
   EXPECT_NE(Run("localize --data " + seq + " --method nmi --refine-model " + model + " --out " + *root_ + "/x.tum"), 0);
   EXPECT_THAT(err_, HasSubstr("--refine-model needs a learned --method"));
   EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --refine-model " + *root_ + "/missing.pt --out " +

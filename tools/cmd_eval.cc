@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include "core/eval/frame_errors.h"
@@ -36,8 +37,8 @@ struct EvalArgs {
   std::string dataset, results, out, statistic = "mean";
   bool centimetres = false;
   int precision = 3;
-  double failure_m = 0.2, value_threshold = 0.5;
-  bool value_is_confidence = false;
+  double failure_m = 0.2, value_threshold = std::numeric_limits<double>::quiet_NaN();  // NaN: none
+  bool value_is_cost = false;
 };
 
 // NaN and infinities are not JSON numbers: write null.
@@ -184,7 +185,7 @@ int RunTables(const EvalArgs& a) {
   eval::ValueHeadOptions v;
   v.failure_trans_m = a.failure_m;
   v.value_threshold = a.value_threshold;
-  v.higher_value_means_worse = !a.value_is_confidence;
+  v.higher_value_means_worse = a.value_is_cost;
   eval::ResultsOptions r;
   r.t_max_diff_s = a.t_max_diff;
   ConsoleProgress progress;
@@ -237,10 +238,12 @@ CommandRegistrar registrar("eval", 60, [](CLI::App& app) {
   app.add_option("--precision", a->precision, "tables: decimals in Markdown")->capture_default_str();
   app.add_option("--failure-m", a->failure_m, "value head: E_trans above which a frame failed (m)")
       ->capture_default_str();
-  app.add_option("--value-threshold", a->value_threshold, "value head: flag frames beyond this value")
-      ->capture_default_str();
-  app.add_flag("--value-is-confidence", a->value_is_confidence,
-               "value head: larger values mean a better frame (flag below the threshold)");
+  app.add_option("--value-threshold", a->value_threshold,
+                 "value head: flag frames whose value is below this (above it with --value-is-cost); "
+                 "default none: only the rank correlation and the ROC area");
+  app.add_flag("--value-is-cost", a->value_is_cost,
+               "value head: larger values mean a worse frame (camloc-cli localize writes scores where "
+               "larger is better)");
   gt->needs(est);
   est->needs(gt);
   dataset->needs(results);

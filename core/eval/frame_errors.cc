@@ -81,17 +81,18 @@ ValueHeadReport AnalyzeValueHead(const std::vector<double>& values,
     badness[i] = options.higher_value_means_worse ? values[i] : -values[i];
   const double threshold = options.higher_value_means_worse ? options.value_threshold : -options.value_threshold;
 
+  const bool has_threshold = std::isfinite(options.value_threshold);
   for (size_t i = 0; i < values.size(); ++i) {
     const bool failure = trans_errors_m[i] > options.failure_trans_m;
-    const bool flagged = badness[i] > threshold;
+    const bool flagged = has_threshold && badness[i] > threshold;
     r.num_failures += failure;
     r.num_flagged += flagged;
     r.num_detected += failure && flagged;
     r.num_false_alarms += !failure && flagged;
   }
   const size_t num_good = r.num_frames - r.num_failures;
-  r.detection_rate = r.num_failures ? double(r.num_detected) / double(r.num_failures) : kNaN;
-  r.false_alarm_rate = num_good ? double(r.num_false_alarms) / double(num_good) : kNaN;
+  r.detection_rate = r.num_failures && has_threshold ? double(r.num_detected) / double(r.num_failures) : kNaN;
+  r.false_alarm_rate = num_good && has_threshold ? double(r.num_false_alarms) / double(num_good) : kNaN;
   r.precision = r.num_flagged ? double(r.num_detected) / double(r.num_flagged) : kNaN;
 
   // ROC area from the Mann-Whitney U statistic of the failures' badness ranks.

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "core/eval/statistics.h"
@@ -45,10 +46,15 @@ const Statistics& SummaryColumn(const FrameErrorSummary& summary, ErrorColumn co
 // failed frame from a good one.
 struct ValueHeadOptions {
   double failure_trans_m = 0.20;  // a frame with E_trans above this (metres) is a failure
-  double value_threshold = 0.5;   // a frame is flagged when its value is beyond this
-  // True when the value grows with the expected error (flag value > threshold); false when
-  // it is a confidence (flag value < threshold).
-  bool higher_value_means_worse = true;
+  // A frame is flagged when its value is beyond this; NaN (the default): no threshold, so
+  // nothing is flagged and the rates that depend on it are NaN (Spearman and the ROC area
+  // need none).
+  double value_threshold = std::numeric_limits<double>::quiet_NaN();
+  // False (the default) when the value is a confidence, larger for a better frame (flag
+  // value < threshold): the scores camloc's localizers write (Localizer's value: EnforceNet's
+  // V, about -L_pose; the NMI score). True when it grows with the expected error (flag
+  // value > threshold).
+  bool higher_value_means_worse = false;
 };
 
 struct ValueHeadReport {
@@ -58,8 +64,8 @@ struct ValueHeadReport {
   size_t num_detected = 0;          // failures that are flagged (true positives)
   size_t num_false_alarms = 0;      // good frames that are flagged (false positives)
   double spearman = 0;              // rank correlation of value and E_trans; NaN if undefined
-  double detection_rate = 0;        // num_detected / num_failures; NaN without failures
-  double false_alarm_rate = 0;      // num_false_alarms / good frames; NaN without good frames
+  double detection_rate = 0;        // num_detected / num_failures; NaN without failures or threshold
+  double false_alarm_rate = 0;      // num_false_alarms / good frames; NaN without good frames or threshold
   double precision = 0;             // num_detected / num_flagged; NaN when nothing is flagged
   // Threshold-free separability: the probability that a random failure has a worse value
   // than a random good frame (ties count one half), the ROC area. NaN when either class

@@ -51,6 +51,7 @@ TEST(FrameErrorsTest, ValueHeadHandComputed) {
   ValueHeadOptions o;
   o.failure_trans_m = 0.2;
   o.value_threshold = 0.5;
+  o.higher_value_means_worse = true;  // a predicted error
   const ValueHeadReport r = AnalyzeValueHead(values, errors, o);
   EXPECT_EQ(r.num_frames, 5u);
   EXPECT_EQ(r.num_failures, 3u);   // 0.30, 0.50, 0.25
@@ -77,12 +78,36 @@ TEST(FrameErrorsTest, ValueHeadHandComputed) {
 }
 
 TEST(FrameErrorsTest, ValueHeadWithoutFailures) {
-  const ValueHeadReport r = AnalyzeValueHead({0.1, 0.7}, {0.01, 0.02});
+  ValueHeadOptions o;
+  o.value_threshold = 0.5;
+  const ValueHeadReport r = AnalyzeValueHead({0.1, 0.7}, {0.01, 0.02}, o);
   EXPECT_EQ(r.num_failures, 0u);
   EXPECT_TRUE(std::isnan(r.detection_rate));
   EXPECT_TRUE(std::isnan(r.auc));
-  EXPECT_DOUBLE_EQ(r.false_alarm_rate, 0.5);
+  EXPECT_DOUBLE_EQ(r.false_alarm_rate, 0.5);  // a confidence of 0.1 < 0.5 flags a good frame
   EXPECT_THROW(AnalyzeValueHead({0.1}, {}), CheckError);
+}
+
+// The defaults fit what camloc's localizers write: a score where higher is better
+// (EnforceNet's V, about -L_pose), and no threshold unless one is chosen.
+TEST(FrameErrorsTest, ValueHeadDefaultsReadAConfidenceWithoutThreshold) {
+  const std::vector<double> errors{0.05, 0.30, 0.10, 0.50, 0.25};
+  const std::vector<double> v{-0.4, -2.5, -0.9, -3.0, -1.1};  // about -L_pose: lower for the failures
+  const ValueHeadReport r = AnalyzeValueHead(v, errors);
+  EXPECT_EQ(r.num_failures, 3u);
+  EXPECT_EQ(r.num_flagged, 0u);
+  EXPECT_TRUE(std::isnan(r.detection_rate));
+  EXPECT_TRUE(std::isnan(r.false_alarm_rate));
+  EXPECT_TRUE(std::isnan(r.precision));
+  EXPECT_NEAR(r.auc, 1.0, 1e-12);  // every failure has a lower V than every good frame
+  EXPECT_LT(r.spearman, -0.8);     // V falls as the error grows
+  ValueHeadOptions o;
+  o.value_threshold = -1.0;  // flag V < -1
+  const ValueHeadReport t = AnalyzeValueHead(v, errors, o);
+  EXPECT_EQ(t.num_flagged, 3u);
+  EXPECT_EQ(t.num_detected, 3u);
+  EXPECT_DOUBLE_EQ(t.detection_rate, 1.0);
+  EXPECT_DOUBLE_EQ(t.false_alarm_rate, 0.0);
 }
 
 }  // namespace

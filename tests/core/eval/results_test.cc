@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -78,7 +79,16 @@ TEST_F(ResultsTest, EvaluatesTheConventionIntoTables) {
   EXPECT_NEAR(rows[1].z, 0.1, 1e-9);
 
   const std::string out = dir_ + "/tables";
-  auto written = WriteTables(out, *r);
+  // By default no threshold: nothing is flagged, the rates that need one are left empty.
+  const auto default_heads = AnalyzeValueHeads(*r);
+  ASSERT_EQ(default_heads.size(), 1u);  // only the enforcenet results have values
+  EXPECT_EQ(default_heads[0].report.num_flagged, 0u);
+  EXPECT_TRUE(std::isnan(default_heads[0].report.false_alarm_rate));
+  // A cost-like value and a threshold, as chosen on the command line.
+  ValueHeadOptions cost;
+  cost.value_threshold = 0.5;
+  cost.higher_value_means_worse = true;
+  auto written = WriteTables(out, *r, {}, cost);
   ASSERT_TRUE(written.ok()) << written.message();
   EXPECT_EQ(written->size(), 5u);  // md + csv, iterations md + csv, value_head.csv
   std::ifstream csv(out + "/iterations.csv");

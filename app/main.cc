@@ -1,5 +1,5 @@
 // camloc: the inspection GUI.
-//   camloc [PATH] [--sequence NAME] [--model MODEL] [--refine-model MODEL] [--frame N]
+//   camloc [PATH] [--sequence NAME] [--model MODEL] [--refine-model MODEL]... [--frame N]
 //          [--localize] [--screenshot out.png [--pane all|rgb|depth|overlay|map]]
 //   camloc --calibrate --calib-image IMG --calib-scan SCAN --calib CALIB [--calib-extrinsic JSON]
 //          [--kitti-camera N] [--calib-perturb "dx dy dz dr dp dy"] [--calib-sweep AXIS[,AXIS]]
@@ -109,7 +109,9 @@ int main(int argc, char** argv) {
   cli.addPositionalArgument("path", "A dataset root, garage, sequence folder, map or trajectory file.");
   QCommandLineOption seq_opt("sequence", "Sequence of a dataset root to open (e.g. G0/T0_J0_K0).", "name");
   QCommandLineOption model_opt("model", "Model file for the learned localizer.", "model");
-  QCommandLineOption refine_opt("refine-model", "Second model, run after the first from its estimate (refine stage).",
+  QCommandLineOption refine_opt("refine-model",
+                                "Second model, run after the first from its estimate (refine stage); repeat it "
+                                "for more stages, each from the estimate of the one before.",
                                 "model");
   QCommandLineOption frame_opt("frame", "Frame to show first.", "n", "0");
   QCommandLineOption localize_opt("localize", "Localize the shown frame before the screenshot.");
@@ -154,11 +156,19 @@ int main(int argc, char** argv) {
     if (QFileInfo::exists(bundled)) window.open_controller()->OpenModel(bundled);
   }
   if (cli.isSet(refine_opt)) {
-    window.open_controller()->OpenRefineModel(cli.value(refine_opt));
+    const QStringList stages = cli.values(refine_opt);
+    window.open_controller()->OpenRefineModel(stages.front());
+    for (int i = 1; i < stages.size(); ++i) window.open_controller()->AddRefineModel(stages[i]);
   } else if (!cli.isSet(model_opt)) {
-    // The bundled refine stage goes with the bundled model.
-    const QString bundled = QString::fromStdString(camloc::ResourcePath("models/enforcenet-refine.pt"));
-    if (QFileInfo::exists(bundled)) window.open_controller()->OpenRefineModel(bundled);
+    // The bundled refine stages go with the bundled model.
+    bool first = true;
+    for (const char* name : {"models/enforcenet-refine.pt", "models/enforcenet-refine2.pt"}) {
+      const QString bundled = QString::fromStdString(camloc::ResourcePath(name));
+      if (!QFileInfo::exists(bundled)) break;
+      if (first) window.open_controller()->OpenRefineModel(bundled);
+      else window.open_controller()->AddRefineModel(bundled);
+      first = false;
+    }
   }
   if (!args.isEmpty()) window.open_controller()->Open(args.front(), cli.value(seq_opt));
 

@@ -210,6 +210,10 @@ void MainWindow::BuildMenus() {
     const QString f = QFileDialog::getOpenFileName(this, tr("Open refine model"), {}, tr("Models (*.pt)"));
     if (!f.isEmpty()) open_->OpenRefineModel(f);
   });
+  file->addAction(tr("Add refine &stage..."), this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, tr("Add refine stage"), {}, tr("Models (*.pt)"));
+    if (!f.isEmpty()) open_->AddRefineModel(f);
+  });
   recent_menu_ = file->addMenu(tr("Recent"));
   connect(open_, &OpenController::RecentFilesChanged, this, &MainWindow::UpdateRecentMenu);
   UpdateRecentMenu();

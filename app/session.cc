@@ -52,7 +52,12 @@ void Session::SetModelPath(const QString& path) {
 }
 
 void Session::SetRefineModelPath(const QString& path) {
-  refine_model_path_ = path;
+  refine_model_paths_ = QStringList{path};
+  Q_EMIT RefineModelChanged();
+}
+
+void Session::AddRefineModelPath(const QString& path) {
+  refine_model_paths_.append(path);
   Q_EMIT RefineModelChanged();
 }
 

@@ -5,6 +5,7 @@
 
 #include <QObject>
 #include <QString>
+#include <QStringList>
 #include <map>
 #include <memory>
 #include <optional>
@@ -55,7 +56,10 @@ class Session : public QObject {
   void SetFrame(int index);
   void SetDatasetRoot(const QString& root) { dataset_root_ = root; }
   void SetModelPath(const QString& path);
+  // The refine stages' models, in order (each runs from the estimate of the one before):
+  // Set replaces them with one, Add appends a stage.
   void SetRefineModelPath(const QString& path);
+  void AddRefineModelPath(const QString& path);
 
   std::shared_ptr<const PointCloud> map() const { return map_; }
   std::shared_ptr<const render::DepthRenderer> renderer() const { return renderer_; }
@@ -66,7 +70,7 @@ class Session : public QObject {
   const QString& map_path() const { return map_path_; }
   const QString& dataset_root() const { return dataset_root_; }
   const QString& model_path() const { return model_path_; }
-  const QString& refine_model_path() const { return refine_model_path_; }
+  const QStringList& refine_model_paths() const { return refine_model_paths_; }
   // Ground-truth pose of the current frame, if any.
   std::optional<Pose> GroundTruth(int frame) const;
 
@@ -94,7 +98,8 @@ class Session : public QObject {
   std::shared_ptr<const render::DepthRenderer> renderer_;
   std::shared_ptr<const SequenceData> sequence_;
   std::map<std::string, Estimate> estimates_;
-  QString map_path_, dataset_root_, model_path_, refine_model_path_;
+  QString map_path_, dataset_root_, model_path_;
+  QStringList refine_model_paths_;
   int frame_ = 0;
   std::vector<std::pair<std::string, Pose>> frame_poses_;
   void ResetFramePoses();

@@ -48,7 +48,7 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   refine_iterations_->setRange(0, 10);
   refine_iterations_->setValue(1);
   refine_iterations_->setSuffix(tr(" it."));
-  refine_iterations_->setToolTip(tr("Learned methods: iterations of the refine model (File > Open refine model), "
+  refine_iterations_->setToolTip(tr("Learned methods: iterations of each refine stage (File > Open refine model, Add refine stage), "
                                     "plain regression from the first model's estimate; 0: off"));
   refine_model_ = new QLabel(tr("no refine model"), this);
   refine->addWidget(refine_iterations_);

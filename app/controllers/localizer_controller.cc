@@ -1,5 +1,6 @@
 #include "app/controllers/localizer_controller.h"
 
+#include <algorithm>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <cmath>
@@ -79,18 +80,26 @@ void LocalizerController::LoadModel() {
 }
 
 void LocalizerController::LoadRefineModel() {
-  const QString path = session_->refine_model_path();
-  jobs_->Start(tr("load refine model %1").arg(QFileInfo(path).fileName()),
-               [this, path](Progress&) -> JobRunner::Continuation {
-    auto net = model::PoseNet::Load(path.toStdString());
-    if (!net.ok()) throw std::runtime_error(net.message());
-    auto shared = std::make_shared<const model::PoseNet>(std::move(*net));
-    return [this, shared, path] {
-      refine_net_ = shared;
-      panel_->SetRefineModel(QFileInfo(path).fileName());
-      Q_EMIT session_->Log(0, tr("refine model %1: %2, %3 parameters").arg(path,
-                                   QString::fromStdString(model::ArchitectureName(shared->config().arch)))
-                                   .arg(shared->parameter_count()));
+  const QStringList paths = session_->refine_model_paths();
+  const int generation = ++refine_load_generation_;
+  QStringList names;
+  for (const QString& p : paths) names << QFileInfo(p).fileName();
+  jobs_->Start(tr("load refine model %1").arg(names.join(", ")),
+               [this, paths, names, generation](Progress&) -> JobRunner::Continuation {
+    std::vector<std::shared_ptr<const model::PoseNet>> nets;
+    for (const QString& path : paths) {
+      auto net = model::PoseNet::Load(path.toStdString());
+      if (!net.ok()) throw std::runtime_error(net.message());
+      nets.push_back(std::make_shared<const model::PoseNet>(std::move(*net)));
+    }
+    return [this, nets, paths, names, generation] {
+      if (generation != refine_load_generation_) return;  // a later load is on its way
+      refine_nets_ = nets;
+      panel_->SetRefineModel(names.join(QStringLiteral(" \u2192 ")));
+      for (size_t i = 0; i < nets.size(); ++i)
+        Q_EMIT session_->Log(0, tr("refine model %1: %2, %3 parameters").arg(paths[static_cast<int>(i)],
+                                     QString::fromStdString(model::ArchitectureName(nets[i]->config().arch)))
+                                     .arg(nets[i]->parameter_count()));
     };
   });
 }
@@ -127,15 +136,21 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   auto fusion = localize::ParseCandidateFusion(values.fusion.toStdString());
   if (!fusion.ok()) return fusion.status();
   o.fusion = *fusion;
-  // The refine stage: plain regression (one pose an iteration) with the second model.
-  const bool refine = refine_net_ && values.refine_iterations > 0;
-  auto make_refine = [this, &renderer, ro_base = o](int iterations) {
+  // The refine stages: plain regression (one pose an iteration), each with its model, as
+  // camloc-cli localize builds them (a stage's own seed; only the last scores its final pose).
+  const bool refine = !refine_nets_.empty() && values.refine_iterations > 0;
+  const int num_refine = static_cast<int>(refine_nets_.size());
+  auto make_refine = [this, &renderer, ro_base = o, num_refine](int s, int iterations, bool last) {
+    localize::LearnedLocalizerOptions ro = ro_base.RefineStage(iterations);
+    ro.seed += static_cast<uint64_t>(s);
+    ro.score_final = last;
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
-        renderer, std::make_shared<const localize::PoseNetPredictor>(refine_net_), ro_base.RefineStage(iterations)));
+        renderer, std::make_shared<const localize::PoseNetPredictor>(refine_nets_[static_cast<size_t>(s)]), ro));
   };
   if (refine && single_iteration >= values.max_iterations) {
-    if (stage) *stage = 1;
-    return make_refine(1);
+    const int s = std::min((single_iteration - values.max_iterations) / values.refine_iterations, num_refine - 1);
+    if (stage) *stage = s + 1;
+    return make_refine(s, 1, true);
   }
   if (single_iteration >= 0) {
     o.spread_trans_m *= std::pow(o.spread_shrink, single_iteration);
@@ -148,8 +163,9 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   auto predictor = std::make_shared<const localize::PoseNetPredictor>(net_);
   auto first = std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(renderer, predictor, o));
   if (!chained) return first;
-  return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ChainedLocalizer>(
-      std::vector<std::shared_ptr<const localize::Localizer>>{first, make_refine(values.refine_iterations)}));
+  std::vector<std::shared_ptr<const localize::Localizer>> stages{first};
+  for (int s = 0; s < num_refine; ++s) stages.push_back(make_refine(s, values.refine_iterations, s + 1 == num_refine));
+  return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ChainedLocalizer>(std::move(stages)));
 }
 
 Result<localize::Frame> LocalizerController::LoadFrame(const SequenceData* seq, int frame) {
@@ -321,7 +337,10 @@ void LocalizerController::ShowIterations() {
   for (size_t k = 0; k < iterations_.size(); ++k) {
     const auto& it = iterations_[k];
     const QString step = QStringLiteral("%1 cm, %2°").arg(it.step_trans_m * 100, 0, 'f', 1).arg(it.step_rot_deg, 0, 'f', 2);
-    rows.push_back(row_for(it.pose_after, it.value, it.total_ms, it.stage > 0 ? tr("refine: %1").arg(step) : step));
+    const QString label = it.stage == 0   ? step
+                          : it.stage == 1 ? tr("refine: %1").arg(step)
+                                          : tr("refine %1: %2").arg(it.stage).arg(step);
+    rows.push_back(row_for(it.pose_after, it.value, it.total_ms, label));
     session_->SetFramePose("iteration " + std::to_string(k + 1), it.pose_after);
   }
   panel_->SetIterations(rows);

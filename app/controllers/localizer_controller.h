@@ -38,16 +38,18 @@ class LocalizerController : public QObject {
   const std::vector<localize::IterationTrace>& iterations() const { return iterations_; }
   std::optional<Pose> initial() const { return initial_; }
   bool model_loaded() const { return static_cast<bool>(net_); }
-  bool refine_model_loaded() const { return static_cast<bool>(refine_net_); }
+  bool refine_model_loaded() const { return !refine_nets_.empty(); }
+  int refine_stage_count() const { return static_cast<int>(refine_nets_.size()); }
 
  Q_SIGNALS:
   void Updated();
 
  private:
   // A localizer for the panel's method; `iteration` scales the learned localizer's spread
-  // and the NMI step for a single Step; -1 = the full schedule. With a refine model and
-  // refine iterations, the full schedule chains it after the learned method, and a Step
-  // past the method's iterations is a refine step (*stage = 1; 0 otherwise).
+  // and the NMI step for a single Step; -1 = the full schedule. With refine models and
+  // refine iterations, the full schedule chains them after the learned method (each stage
+  // the refine iterations), and a Step past the method's iterations is a step of the refine
+  // stage it falls in, the last one beyond them (*stage = 1, 2, ...; 0 otherwise).
   Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(int single_iteration, int* stage = nullptr) const;
   // One iteration from the current estimate (Step) or a full run from the initial guess.
   void LocalizeCurrentFrame(bool single_step);
@@ -64,7 +66,8 @@ class LocalizerController : public QObject {
   widgets::LocalizerPanel* panel_;
   widgets::ViewOptions* view_options_;
   std::shared_ptr<const model::PoseNet> net_;
-  std::shared_ptr<const model::PoseNet> refine_net_;
+  std::vector<std::shared_ptr<const model::PoseNet>> refine_nets_;  // the refine stages, in order
+  int refine_load_generation_ = 0;  // the latest LoadRefineModel's; older loads are dropped
   std::optional<Pose> initial_;
   std::vector<localize::IterationTrace> iterations_;
   bool busy_ = false;

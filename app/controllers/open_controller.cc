@@ -137,6 +137,14 @@ void OpenController::OpenRefineModel(const QString& path) {
   session_->SetRefineModelPath(path);
 }
 
+void OpenController::AddRefineModel(const QString& path) {
+  if (!QFileInfo::exists(path)) {
+    Q_EMIT session_->Log(2, tr("refine model %1 does not exist").arg(path));
+    return;
+  }
+  session_->AddRefineModelPath(path);
+}
+
 void OpenController::GenerateDemo(const QString& dir) {
   jobs_->Start(tr("generate the demo garage"), [this, dir](Progress& progress) -> JobRunner::Continuation {
     auto options = dataset::GenerateOptions::Preset("demo");

@@ -24,8 +24,10 @@ class OpenController : public QObject {
   void OpenMap(const QString& path);
   void OpenEstimate(const QString& path);
   void OpenModel(const QString& path);
-  // A second model for the learned localizer's refine stage (e.g. one trained for translation).
+  // A second model for the learned localizer's refine stage (e.g. one trained for translation),
+  // in place of the refine stages open; Add appends one more stage after them.
   void OpenRefineModel(const QString& path);
+  void AddRefineModel(const QString& path);
   // Generates the demo data set into `dir` in the background (progress, cancel), then opens it.
   void GenerateDemo(const QString& dir);
   QStringList sequences() const { return sequences_; }

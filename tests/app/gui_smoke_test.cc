@@ -219,6 +219,34 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   EXPECT_NE(errors.back().indexOf("does not exist"), -1) << errors.back().toStdString();
   EXPECT_TRUE(window.localizer_controller()->refine_model_loaded());
   errors.clear();
+  // A second refine stage (File > Add refine stage): Run chains both, one iteration each;
+  // Steps past the first model's go into the first refine stage, then the second.
+  window.open_controller()->AddRefineModel(QString(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet.pt");
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_EQ(window.localizer_controller()->refine_stage_count(), 2);
+  window.localizer_panel()->SetRefineIterations(1);
+  window.localizer_controller()->Run();
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  {
+    const auto& its = window.localizer_controller()->iterations();
+    ASSERT_EQ(its.size(), 3u);  // 1 + 1 + 1
+    EXPECT_EQ(its[0].stage, 0);
+    EXPECT_EQ(its[1].stage, 1);
+    EXPECT_EQ(its[2].stage, 2);
+    EXPECT_EQ(its[2].pose_before.translation(), its[1].pose_after.translation());
+  }
+  window.localizer_controller()->Reset();
+  for (int expected_stage : {0, 1, 2, 2}) {
+    window.localizer_controller()->Step();
+    ASSERT_TRUE(jobs.WaitForIdle(60000));
+    EXPECT_EQ(window.localizer_controller()->iterations().back().stage, expected_stage);
+  }
+  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  // Open refine model replaces the stages with one.
+  window.open_controller()->OpenRefineModel(QString(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-refine.pt");
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  EXPECT_EQ(window.localizer_controller()->refine_stage_count(), 1);
 
   // Picking: the map point picked in 3-D is marked in the image panes where it projects.
   PickController* pick = window.pick_controller();

@@ -1,6 +1,6 @@
 // The learned localizer with the bundled model (resources/models/enforcenet.pt) and then its
-// bundled refine stage (resources/models/enforcenet-refine.pt, one plain-regression
-// iteration, as the GUI runs them) on a garage the models never saw: a demo-size one
+// two bundled refine stages (resources/models/enforcenet-refine.pt, then enforcenet-refine2.pt,
+// one plain-regression iteration each, as the GUI runs them) on a garage the models never saw: a demo-size one
 // generated here with another seed, imaged by the paper preset's forward camera at half
 // resolution (the same field of view). Seeded and bounded: 16 frames, initial guesses
 // within +-0.5 m / +-5 deg per axis.
@@ -30,6 +30,8 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   ASSERT_TRUE(net.ok()) << net.message();
   auto refine_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-refine.pt");
   ASSERT_TRUE(refine_net.ok()) << refine_net.message();
+  auto refine2_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-refine2.pt");
+  ASSERT_TRUE(refine2_net.ok()) << refine2_net.message();
   model::SetComputeThreads(0);
 
   const std::string root = camloc::testing::MakeTempDir("camloc-bundled");
@@ -65,9 +67,15 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   const LearnedLocalizer refine(
       renderer, std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))),
       LearnedLocalizerOptions().RefineStage(1));
+  // The second refine stage (resources/models/enforcenet-refine2.pt) from the first's estimate.
+  LearnedLocalizerOptions refine2_options = LearnedLocalizerOptions().RefineStage(1);
+  refine2_options.seed += 1;  // as camloc-cli localize seeds its second refine stage
+  const LearnedLocalizer refine2(
+      renderer, std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine2_net))),
+      refine2_options);
 
   const Trajectory& gt = seq->world_from_camera();
-  std::vector<double> t0, r0, t1, r1, t2, r2;
+  std::vector<double> t0, r0, t1, r1, t2, r2, t3, r3;
   for (int i = 0; i < seq->size(); ++i) {
     auto image = seq->LoadImage(i);
     ASSERT_TRUE(image.ok()) << image.message();
@@ -90,19 +98,26 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
     PoseStep(truth, r_refined->world_from_camera, &t, &rot);
     t2.push_back(t);
     r2.push_back(rot);
+    auto r_refined2 = refine2.Localize(frame, r_refined->world_from_camera);
+    ASSERT_TRUE(r_refined2.ok()) << r_refined2.message();
+    PoseStep(truth, r_refined2->world_from_camera, &t, &rot);
+    t3.push_back(t);
+    r3.push_back(rot);
   }
   using eval::Median;
   const double mt0 = Median(t0), mr0 = Median(r0), mt1 = Median(t1), mr1 = Median(r1);
-  const double mt2 = Median(t2), mr2 = Median(r2);
+  const double mt2 = Median(t2), mr2 = Median(r2), mt3 = Median(t3), mr3 = Median(r3);
   std::printf("bundled model, unseen demo-size garage, %zu frames: median E_trans %.3f m -> %.3f m, E_rot %.2f -> %.2f deg; "
-              "refined %.3f m, %.2f deg\n",
-              t0.size(), mt0, mt1, mr0, mr1, mt2, mr2);
+              "refined %.3f m, %.2f deg; second refine stage %.3f m, %.2f deg\n",
+              t0.size(), mt0, mt1, mr0, mr1, mt2, mr2, mt3, mr3);
   RecordProperty("median_trans_before_m", std::to_string(mt0));
   RecordProperty("median_trans_after_m", std::to_string(mt1));
   RecordProperty("median_rot_before_deg", std::to_string(mr0));
   RecordProperty("median_rot_after_deg", std::to_string(mr1));
   RecordProperty("median_trans_refined_m", std::to_string(mt2));
   RecordProperty("median_rot_refined_deg", std::to_string(mr2));
+  RecordProperty("median_trans_refined2_m", std::to_string(mt3));
+  RecordProperty("median_rot_refined2_deg", std::to_string(mr3));
   // On the paper garages' test frames (README) the bundled model cuts the rotation error to
   // about a quarter and the translation error by a fifth. On this garage, over perturbation
   // seeds 1-5 (changed here by hand): rotation 0.35-0.50x, translation 0.75-0.91x. So: the
@@ -111,10 +126,18 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   EXPECT_LT(mr1, 0.60 * mr0);
   EXPECT_LT(mt1, 1.00 * mt0);
   // The refine stage (trained for translation) after it, over the same seeds 1-5:
-  // translation 0.82-0.955x of the first stage's, rotation 0.95-1.07x. So: translation must
-  // fall below 0.97x, and rotation must not grow by more than 15 %.
+  // translation 0.81-0.96x of the first stage's (0.82-0.955x on an earlier build machine),
+  // rotation 0.95-1.07x. So: translation must fall below 0.97x, and rotation must not grow
+  // by more than 15 %.
   EXPECT_LT(mt2, 0.97 * mt1);
   EXPECT_LT(mr2, 1.15 * mr1);
+  // The second refine stage (trained on guesses within +-0.25 m / +-1 deg) helps on the paper
+  // garages (README: SPDT-mix and DPDT mean 0.246 -> 0.216 m and 0.253 -> 0.220 m over three
+  // perturbation seeds), not here: over seeds 1-5 translation 0.91-1.11x of the first refine
+  // stage's, rotation 0.95-1.05x. So this guards against it breaking, no more: translation
+  // must stay below 1.15x, rotation below 1.10x.
+  EXPECT_LT(mt3, 1.15 * mt2);
+  EXPECT_LT(mr3, 1.10 * mr2);
 }
 
 }  // namespace

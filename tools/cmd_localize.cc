@@ -260,10 +260,9 @@ int Run(const LocalizeArgs& a) {
         auto refine_net = model::PoseNet::Load(path);
         if (!refine_net.ok()) return Fail("--refine-model: " + refine_net.message());
         const int iterations = a.refine_iterations[a.refine_iterations.size() == 1 ? 0 : i];
-        localize::LearnedLocalizerOptions ro = o.RefineStage(iterations, a.refine_candidates);
+        localize::LearnedLocalizerOptions ro =
+            o.RefineStage(iterations, a.refine_candidates, static_cast<int>(i), /*last=*/i + 1 == n);
         ro.correct_rotation = !a.refine_translation_only;
-        ro.seed += i;                   // each stage its own candidates
-        ro.score_final = i + 1 == n;    // the next stage evaluates this one's final pose anyway
         if (Status rs = ro.Check(); !rs.ok())
           return Fail("--refine-iterations/--refine-candidates (" + path + "): " + rs.message());
         stages.push_back(std::make_shared<const localize::LearnedLocalizer>(

@@ -1,8 +1,8 @@
 #include "app/controllers/localizer_controller.h"
 
-#include <algorithm>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -141,9 +141,7 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   const bool refine = !refine_nets_.empty() && values.refine_iterations > 0;
   const int num_refine = static_cast<int>(refine_nets_.size());
   auto make_refine = [this, &renderer, ro_base = o, num_refine](int s, int iterations, bool last) {
-    localize::LearnedLocalizerOptions ro = ro_base.RefineStage(iterations);
-    ro.seed += static_cast<uint64_t>(s);
-    ro.score_final = last;
+    const localize::LearnedLocalizerOptions ro = ro_base.RefineStage(iterations, 1, s, last);
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
         renderer, std::make_shared<const localize::PoseNetPredictor>(refine_nets_[static_cast<size_t>(s)]), ro));
   };

@@ -76,13 +76,14 @@ int LearnedLocalizerOptions::EffectiveCandidates(bool predictor_has_value) const
   return use_value && predictor_has_value ? num_candidates : 1;
 }
 
-LearnedLocalizerOptions LearnedLocalizerOptions::RefineStage(int iterations, int candidates) const {
+LearnedLocalizerOptions LearnedLocalizerOptions::RefineStage(int iterations, int candidates, int stage,
+                                                             bool last) const {
   LearnedLocalizerOptions r = *this;
   r.num_candidates = candidates;
   r.max_iterations = iterations;
   r.use_value = true;
-  r.score_final = true;
-  r.seed = seed + 7919;
+  r.score_final = last;
+  r.seed = seed + 7919 + static_cast<uint64_t>(stage);
   return r;
 }
 

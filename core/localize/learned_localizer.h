@@ -75,7 +75,9 @@ struct LearnedLocalizerOptions {
   // value used when the refine model has one, and the final estimate scored (the chain's
   // value); other candidates than this stage's. The stage before it need not score its
   // final estimate (score_final = false): the refine stage evaluates that pose first.
-  LearnedLocalizerOptions RefineStage(int iterations, int candidates = 1) const;
+  // In a cascade of refine stages, `stage` (0, 1, ...) gives each its own candidates and
+  // only the `last` scores its final estimate.
+  LearnedLocalizerOptions RefineStage(int iterations, int candidates = 1, int stage = 0, bool last = true) const;
 };
 
 class LearnedLocalizer : public Localizer {

@@ -93,9 +93,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "error: --refine-model: %s\n", refine_net.message().c_str());
       return 1;
     }
-    localize::LearnedLocalizerOptions refine_options = options.RefineStage(refine_iterations);
-    refine_options.seed += i;
-    refine_options.score_final = i + 1 == refine_paths.size();
+    const localize::LearnedLocalizerOptions refine_options =
+        options.RefineStage(refine_iterations, 1, static_cast<int>(i), /*last=*/i + 1 == refine_paths.size());
     if (const Status rs = refine_options.Check(); !rs.ok()) {
       std::fprintf(stderr, "error: --refine-iterations: %s\n", rs.message().c_str());
       return 2;

@@ -68,11 +68,9 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
       renderer, std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))),
       LearnedLocalizerOptions().RefineStage(1));
   // The second refine stage (resources/models/enforcenet-refine2.pt) from the first's estimate.
-  LearnedLocalizerOptions refine2_options = LearnedLocalizerOptions().RefineStage(1);
-  refine2_options.seed += 1;  // as camloc-cli localize seeds its second refine stage
   const LearnedLocalizer refine2(
       renderer, std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine2_net))),
-      refine2_options);
+      LearnedLocalizerOptions().RefineStage(1, 1, /*stage=*/1));
 
   const Trajectory& gt = seq->world_from_camera();
   std::vector<double> t0, r0, t1, r1, t2, r2, t3, r3;

@@ -489,6 +489,13 @@ TEST(LearnedLocalizerOptions, RefineStageKeepsRenderingAndThresholds) {
   EXPECT_NE(r.seed, o.seed);
   EXPECT_TRUE(r.Check().ok());
   EXPECT_EQ(o.RefineStage(1, 4).num_candidates, 4);
+  // A cascade: each stage its own candidates, only the last scores its final pose.
+  const LearnedLocalizerOptions second = o.RefineStage(2, 1, 1), inner = o.RefineStage(2, 1, 0, /*last=*/false);
+  EXPECT_NE(second.seed, r.seed);
+  EXPECT_NE(second.seed, o.seed);
+  EXPECT_EQ(inner.seed, r.seed);
+  EXPECT_FALSE(inner.score_final);
+  EXPECT_TRUE(second.score_final);
   EXPECT_EQ(r.EffectiveCandidates(true), 1);  // plain regression
 }
 

@@ -156,19 +156,16 @@ int main(int argc, char** argv) {
     if (QFileInfo::exists(bundled)) window.open_controller()->OpenModel(bundled);
   }
   if (cli.isSet(refine_opt)) {
-    const QStringList stages = cli.values(refine_opt);
-    window.open_controller()->OpenRefineModel(stages.front());
-    for (int i = 1; i < stages.size(); ++i) window.open_controller()->AddRefineModel(stages[i]);
+    window.open_controller()->OpenRefineModels(cli.values(refine_opt));
   } else if (!cli.isSet(model_opt)) {
-    // The bundled refine stages go with the bundled model.
-    bool first = true;
+    // The bundled refine stages go with the bundled model (those present, in order).
+    QStringList bundled;
     for (const char* name : {"models/enforcenet-refine.pt", "models/enforcenet-refine2.pt"}) {
-      const QString bundled = QString::fromStdString(camloc::ResourcePath(name));
-      if (!QFileInfo::exists(bundled)) break;
-      if (first) window.open_controller()->OpenRefineModel(bundled);
-      else window.open_controller()->AddRefineModel(bundled);
-      first = false;
+      const QString path = QString::fromStdString(camloc::ResourcePath(name));
+      if (!QFileInfo::exists(path)) break;
+      bundled << path;
     }
+    window.open_controller()->OpenRefineModels(bundled);
   }
   if (!args.isEmpty()) window.open_controller()->Open(args.front(), cli.value(seq_opt));
 

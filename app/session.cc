@@ -51,8 +51,8 @@ void Session::SetModelPath(const QString& path) {
   Q_EMIT ModelChanged();
 }
 
-void Session::SetRefineModelPath(const QString& path) {
-  refine_model_paths_ = QStringList{path};
+void Session::SetRefineModelPaths(const QStringList& paths) {
+  refine_model_paths_ = paths;
   Q_EMIT RefineModelChanged();
 }
 

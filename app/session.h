@@ -57,8 +57,8 @@ class Session : public QObject {
   void SetDatasetRoot(const QString& root) { dataset_root_ = root; }
   void SetModelPath(const QString& path);
   // The refine stages' models, in order (each runs from the estimate of the one before):
-  // Set replaces them with one, Add appends a stage.
-  void SetRefineModelPath(const QString& path);
+  // Set replaces them (one RefineModelChanged for the whole list), Add appends a stage.
+  void SetRefineModelPaths(const QStringList& paths);
   void AddRefineModelPath(const QString& path);
 
   std::shared_ptr<const PointCloud> map() const { return map_; }

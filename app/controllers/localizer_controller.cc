@@ -84,17 +84,25 @@ void LocalizerController::LoadRefineModel() {
   const int generation = ++refine_load_generation_;
   QStringList names;
   for (const QString& p : paths) names << QFileInfo(p).fileName();
+  // Stages already loaded from the same file are reused (Add refine stage reads only the new one).
+  std::vector<std::shared_ptr<const model::PoseNet>> loaded(static_cast<size_t>(paths.size()));
+  for (int i = 0; i < paths.size(); ++i) {
+    const int k = refine_paths_.indexOf(paths[i]);
+    if (k >= 0) loaded[static_cast<size_t>(i)] = refine_nets_[static_cast<size_t>(k)];
+  }
   jobs_->Start(tr("load refine model %1").arg(names.join(", ")),
-               [this, paths, names, generation](Progress&) -> JobRunner::Continuation {
-    std::vector<std::shared_ptr<const model::PoseNet>> nets;
-    for (const QString& path : paths) {
-      auto net = model::PoseNet::Load(path.toStdString());
+               [this, paths, names, generation, nets = std::move(loaded)](Progress&) mutable -> JobRunner::Continuation {
+    for (int i = 0; i < paths.size(); ++i) {
+      auto& slot = nets[static_cast<size_t>(i)];
+      if (slot) continue;
+      auto net = model::PoseNet::Load(paths[i].toStdString());
       if (!net.ok()) throw std::runtime_error(net.message());
-      nets.push_back(std::make_shared<const model::PoseNet>(std::move(*net)));
+      slot = std::make_shared<const model::PoseNet>(std::move(*net));
     }
     return [this, nets, paths, names, generation] {
       if (generation != refine_load_generation_) return;  // a later load is on its way
       refine_nets_ = nets;
+      refine_paths_ = paths;
       panel_->SetRefineModel(names.join(QStringLiteral(" \u2192 ")));
       for (size_t i = 0; i < nets.size(); ++i)
         Q_EMIT session_->Log(0, tr("refine model %1: %2, %3 parameters").arg(paths[static_cast<int>(i)],

@@ -40,6 +40,7 @@ class LocalizerController : public QObject {
   bool model_loaded() const { return static_cast<bool>(net_); }
   bool refine_model_loaded() const { return !refine_nets_.empty(); }
   int refine_stage_count() const { return static_cast<int>(refine_nets_.size()); }
+  const model::PoseNet* refine_net(int stage) const { return refine_nets_.at(static_cast<size_t>(stage)).get(); }
 
  Q_SIGNALS:
   void Updated();
@@ -67,6 +68,7 @@ class LocalizerController : public QObject {
   widgets::ViewOptions* view_options_;
   std::shared_ptr<const model::PoseNet> net_;
   std::vector<std::shared_ptr<const model::PoseNet>> refine_nets_;  // the refine stages, in order
+  QStringList refine_paths_;  // the files refine_nets_ were loaded from (reused by a reload)
   int refine_load_generation_ = 0;  // the latest LoadRefineModel's; older loads are dropped
   std::optional<Pose> initial_;
   std::vector<localize::IterationTrace> iterations_;

@@ -129,12 +129,14 @@ void OpenController::OpenModel(const QString& path) {
   AddRecent(path);
 }
 
-void OpenController::OpenRefineModel(const QString& path) {
-  if (!QFileInfo::exists(path)) {
-    Q_EMIT session_->Log(2, tr("refine model %1 does not exist").arg(path));
-    return;
+void OpenController::OpenRefineModels(const QStringList& paths) {
+  for (const QString& path : paths) {
+    if (!QFileInfo::exists(path)) {
+      Q_EMIT session_->Log(2, tr("refine model %1 does not exist").arg(path));
+      return;
+    }
   }
-  session_->SetRefineModelPath(path);
+  if (!paths.isEmpty()) session_->SetRefineModelPaths(paths);
 }
 
 void OpenController::AddRefineModel(const QString& path) {

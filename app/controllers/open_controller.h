@@ -26,7 +26,9 @@ class OpenController : public QObject {
   void OpenModel(const QString& path);
   // A second model for the learned localizer's refine stage (e.g. one trained for translation),
   // in place of the refine stages open; Add appends one more stage after them.
-  void OpenRefineModel(const QString& path);
+  // OpenRefineModels opens a whole cascade at once (none if a file is missing).
+  void OpenRefineModel(const QString& path) { OpenRefineModels({path}); }
+  void OpenRefineModels(const QStringList& paths);
   void AddRefineModel(const QString& path);
   // Generates the demo data set into `dir` in the background (progress, cancel), then opens it.
   void GenerateDemo(const QString& dir);

@@ -221,9 +221,11 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   errors.clear();
   // A second refine stage (File > Add refine stage): Run chains both, one iteration each;
   // Steps past the first model's go into the first refine stage, then the second.
+  const model::PoseNet* first_refine = window.localizer_controller()->refine_net(0);
   window.open_controller()->AddRefineModel(QString(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet.pt");
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_EQ(window.localizer_controller()->refine_stage_count(), 2);
+  EXPECT_EQ(window.localizer_controller()->refine_net(0), first_refine);  // reused, not read again
   window.localizer_panel()->SetRefineIterations(1);
   window.localizer_controller()->Run();
   ASSERT_TRUE(jobs.WaitForIdle(60000));
@@ -243,7 +245,14 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_EQ(window.localizer_controller()->iterations().back().stage, expected_stage);
   }
   ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
-  // Open refine model replaces the stages with one.
+  // A cascade with a missing file opens nothing (the stages stay); Open refine model
+  // replaces the stages with one.
+  window.open_controller()->OpenRefineModels({QString(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-refine.pt",
+                                              "/nonexistent/refine2.pt"});
+  ASSERT_FALSE(errors.empty());
+  errors.clear();
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  EXPECT_EQ(window.localizer_controller()->refine_stage_count(), 2);
   window.open_controller()->OpenRefineModel(QString(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-refine.pt");
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   EXPECT_EQ(window.localizer_controller()->refine_stage_count(), 1);

@@ -27,6 +27,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/base/progress.h"
@@ -64,7 +65,9 @@ struct LocalizeArgs {
   std::string nmi_channel = "auto";
   std::vector<std::string> refine_models;  // networks run after the first, in order (plain regression)
   std::vector<int> refine_iterations{2};   // one for every refine stage, or one each
-  int refine_candidates = 1;
+  std::vector<int> refine_candidates{1};   // one for every refine stage, or one each
+  std::string refine_fusion;               // empty: as --fusion
+  double refine_spread_trans_m = -1, refine_spread_rot_deg = -1;  // < 0: as the first stage
   bool refine_translation_only = false;
   bool quiet = false;
 };
@@ -251,18 +254,30 @@ int Run(const LocalizeArgs& a) {
     localizer = std::make_unique<localize::LearnedLocalizer>(renderer, predictor, o);
     if (!a.refine_models.empty()) {
       const size_t n = a.refine_models.size();
-      if (a.refine_iterations.size() != 1 && a.refine_iterations.size() != n)
-        return Fail("--refine-iterations: expected one value for every --refine-model or one each (" +
-                    std::to_string(n) + "), got " + std::to_string(a.refine_iterations.size()));
+      for (const auto& [name, count] : {std::pair<const char*, size_t>{"--refine-iterations", a.refine_iterations.size()},
+                                        {"--refine-candidates", a.refine_candidates.size()}})
+        if (count != 1 && count != n)
+          return Fail(std::string(name) + ": expected one value for every --refine-model or one each (" +
+                      std::to_string(n) + "), got " + std::to_string(count));
+      const auto per_stage = [](const std::vector<int>& v, size_t i) { return v[v.size() == 1 ? 0 : i]; };
+      std::optional<localize::CandidateFusion> refine_fusion;
+      if (!a.refine_fusion.empty()) {
+        auto f = localize::ParseCandidateFusion(a.refine_fusion);
+        if (!f.ok()) return Fail("--refine-fusion: " + f.message());
+        refine_fusion = *f;
+      }
       std::vector<std::shared_ptr<const localize::Localizer>> stages{std::move(localizer)};
       for (size_t i = 0; i < n; ++i) {
         const std::string& path = a.refine_models[i];
         auto refine_net = model::PoseNet::Load(path);
         if (!refine_net.ok()) return Fail("--refine-model: " + refine_net.message());
-        const int iterations = a.refine_iterations[a.refine_iterations.size() == 1 ? 0 : i];
-        localize::LearnedLocalizerOptions ro =
-            o.RefineStage(iterations, a.refine_candidates, static_cast<int>(i), /*last=*/i + 1 == n);
+        localize::LearnedLocalizerOptions ro = o.RefineStage(per_stage(a.refine_iterations, i),
+                                                             per_stage(a.refine_candidates, i),
+                                                             static_cast<int>(i), /*last=*/i + 1 == n);
         ro.correct_rotation = !a.refine_translation_only;
+        if (refine_fusion) ro.fusion = *refine_fusion;
+        if (a.refine_spread_trans_m >= 0) ro.spread_trans_m = a.refine_spread_trans_m;
+        if (a.refine_spread_rot_deg >= 0) ro.spread_rot_deg = a.refine_spread_rot_deg;
         if (Status rs = ro.Check(); !rs.ok())
           return Fail("--refine-iterations/--refine-candidates (" + path + "): " + rs.message());
         stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
@@ -459,8 +474,17 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
       ->take_all()
       ->expected(1);
   app.add_option("--refine-candidates", a->refine_candidates,
-                 "Candidates per iteration of the --refine-model stage (scored by its value head)")
-      ->capture_default_str();
+                 "Candidates per iteration of each --refine-model stage: one value for all, or one per "
+                 "stage (default 1: plain regression)")
+      ->take_all()
+      ->expected(1);
+  app.add_option("--refine-fusion", a->refine_fusion,
+                 "How a --refine-model stage with several candidates combines them: best, mean or weighted "
+                 "(default: as --fusion)");
+  app.add_option("--refine-spread-trans", a->refine_spread_trans_m,
+                 "Candidate spread of the --refine-model stages, +- m per axis (default: as --spread-trans)");
+  app.add_option("--refine-spread-rot", a->refine_spread_rot_deg,
+                 "Candidate spread of the --refine-model stages, +- deg per angle (default: as --spread-rot)");
   app.add_flag("--refine-translation-only", a->refine_translation_only,
                "The --refine-model stage corrects translation only and keeps the rotation");
   app.add_flag("--quiet", a->quiet, "No progress line");

@@ -4,7 +4,9 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/base/progress.h"
 #include "core/dataset/dataset.h"
@@ -33,6 +35,8 @@ struct TrainArgs {
   uint64_t seed = 1;
   bool intensity = false;
   int splat = 0;
+  double ambiguous = 0;                         // share of ambiguous guesses (PairSamplerOptions)
+  std::vector<double> ambiguous_depth{3, 15};   // their depths, MIN MAX metres
 };
 
 // "paper", "cmrnet" or "T,R": +-T metres on every axis and +-R degrees on every angle.
@@ -98,6 +102,13 @@ int RunTrain(const TrainArgs& a) {
   po.render.intensity = a.intensity;
   po.render.splat_radius_px = a.splat;
   po.colour_from_true_depth = a.colour_from == "true-depth";
+  po.ambiguous_share = a.ambiguous;
+  if (a.ambiguous_depth.size() != 2)
+    return Fail("--ambiguous-depth: expected MIN,MAX in metres, got " + std::to_string(a.ambiguous_depth.size()) +
+                " values");
+  po.ambiguous_depth_min_m = a.ambiguous_depth[0];
+  po.ambiguous_depth_max_m = a.ambiguous_depth[1];
+  if (Status s = po.Check(); !s.ok()) return Fail("--ambiguous/--ambiguous-depth: " + s.message());
   dataset::PairSamplerOptions vo = po;
   vo.seed = a.seed + 1000003;  // validation pairs differ from training pairs
   vo.augmentation.enabled = false;
@@ -140,6 +151,12 @@ int RunTrain(const TrainArgs& a) {
   if (input_w != 160 || input_h != 120)
     description += "; input " + std::to_string(input_w) + "x" + std::to_string(input_h);
   if (po.colour_from_true_depth) description += "; colour input = map depth at the true pose (diagnostic)";
+  if (po.ambiguous_share > 0) {
+    char amb[128];
+    std::snprintf(amb, sizeof amb, "; ambiguous guesses %g (depths %g-%g m)", po.ambiguous_share,
+                  po.ambiguous_depth_min_m, po.ambiguous_depth_max_m);
+    description += amb;
+  }
   if (!a.init_from.empty()) description += "; fine-tuned from " + fs::path(a.init_from).filename().string();
   if (a.loss_rot != 100.0 || a.loss_trans != 1.0 || a.loss_value != 0.1) {
     char w[96];
@@ -241,6 +258,17 @@ CommandRegistrar registrar("train", 40, [](CLI::App& app) {
   app.add_option("--pairs-per-keyframe", a->pairs_per_keyframe, "Pairs per keyframe in an epoch of the sampler")
       ->capture_default_str();
   app.add_option("--range", a->range, "Perturbation range: paper (0.5 m, 5 deg) | cmrnet | T,R (+-T m, +-R deg)")->capture_default_str();
+  app.add_option("--ambiguous", a->ambiguous,
+                 "Share (0-1) of guesses whose sideways and vertical shift is paired with the turn that keeps "
+                 "the scene at one depth in place, so that only parallax tells them from the truth (the "
+                 "direction a localizer's errors are left in)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--ambiguous-depth", a->ambiguous_depth,
+                 "MIN,MAX: the depths (m) that --ambiguous guesses keep in place, drawn uniformly")
+      ->delimiter(',')
+      ->expected(2)
+      ->capture_default_str();
   app.add_option("--export", a->export_checkpoint,
                  "Write the network of this checkpoint (e.g. of an interrupted run) to --out as a model file, "
                  "and do not train");

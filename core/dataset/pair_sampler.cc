@@ -73,8 +73,21 @@ cv::Mat TrueDepthAsColour(const cv::Mat& depth) {
   return bgr;
 }
 
+Pose AmbiguousDelta(const Eigen::Vector3d& shift_m, double depth_m, const Eigen::Vector3d& extra_rpy_rad) {
+  // The point lies at depth d - sz in front of the shifted camera (at least a tenth of d).
+  const double ahead = std::max(depth_m - shift_m.z(), 0.1 * depth_m);
+  const double roll = std::atan2(shift_m.y(), ahead) + extra_rpy_rad[0];
+  const double pitch = -std::atan2(shift_m.x(), ahead) + extra_rpy_rad[1];
+  return Pose::FromRollPitchYaw(roll, pitch, extra_rpy_rad[2], shift_m);
+}
+
 Status PairSamplerOptions::Check() const {
   CAMLOC_RETURN_IF_ERROR(range.Check());
+  if (!(ambiguous_share >= 0 && ambiguous_share <= 1))
+    return Status::Error("pair sampler: ambiguous_share must be in [0, 1]");
+  if (!(ambiguous_depth_min_m > 0 && ambiguous_depth_min_m <= ambiguous_depth_max_m &&
+        std::isfinite(ambiguous_depth_max_m)))
+    return Status::Error("pair sampler: ambiguous depths must satisfy 0 < min <= max (finite)");
   if (width <= 0 || height <= 0)
     return Status::Error("pair sampler: network input size must be positive, got " + std::to_string(width) +
                          "x" + std::to_string(height));
@@ -100,7 +113,19 @@ Pose PairSampler::Guess(int64_t index, int* keyframe) const {
   const int k = static_cast<int>(PairSeed(options_.seed, index, 0) % keyframes_.size());
   if (keyframe) *keyframe = k;
   PoseSampler sampler(PairSeed(options_.seed, index, 1));
-  return keyframes_[k].world_from_camera * sampler.SampleDelta(options_.range);
+  const Pose delta = sampler.SampleDelta(options_.range);
+  if (options_.ambiguous_share > 0) {
+    // Its own generator: pairs that stay ordinary are the same as without the option.
+    PoseSampler a(PairSeed(options_.seed, index, 4));
+    if (a.Uniform(0, 1) < options_.ambiguous_share) {
+      const PerturbationRange& r = options_.range;
+      const double d = a.Uniform(options_.ambiguous_depth_min_m, options_.ambiguous_depth_max_m);
+      Eigen::Vector3d extra;
+      for (int i = 0; i < 3; ++i) extra[i] = 0.2 * DegToRad(a.Uniform(r.rot_min_deg[i], r.rot_max_deg[i]));
+      return keyframes_[k].world_from_camera * AmbiguousDelta(delta.translation(), d, extra);
+    }
+  }
+  return keyframes_[k].world_from_camera * delta;
 }
 
 Result<cv::Mat> PairSampler::SmallImage(int k) const {

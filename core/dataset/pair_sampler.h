@@ -59,6 +59,15 @@ struct PairSamplerOptions {
   // network sees two views of one modality. What it learns then bounds what the network
   // and the map's geometry allow, apart from matching colour to depth.
   bool colour_from_true_depth = false;
+  // Share of the pairs (0-1) whose guess lies along the direction a localizer's errors are
+  // left in: the range's sideways (x) and vertical (y) shift, each paired with the turn about
+  // the other image axis that keeps the scene at one depth d in place (d uniform in
+  // [ambiguous_depth_min_m, ambiguous_depth_max_m]: AmbiguousDelta), plus a fifth of the
+  // range's rotation as independent noise; forward shift as the range draws it. Such a
+  // guess and the truth differ only by parallax (nearer things moving against farther
+  // ones), which is the cue these pairs make a network learn.
+  double ambiguous_share = 0;
+  double ambiguous_depth_min_m = 3, ambiguous_depth_max_m = 15;
   Status Check() const;
   PairSamplerOptions() {
     render.occlusion_filter = true;
@@ -71,6 +80,14 @@ struct PairSamplerOptions {
 // min(255, round(510 / z)) (2 m and nearer white, 10 m 51, 30 m 17), black where there is
 // no return.
 cv::Mat TrueDepthAsColour(const cv::Mat& depth);
+
+// The camera_true_from_camera_guess delta of a guess shifted by (sx, sy, sz) metres in its
+// camera frame (x right, y down, z forward) and turned so that the point at depth d on the
+// true camera's optical axis stays on the guess camera's optical axis: pitch (about y)
+// -atan(sx / (d - sz)), roll (about x) atan(sy / (d - sz)) (d - sz at least d / 10);
+// `extra` (roll, pitch, yaw, radians) is added.
+Pose AmbiguousDelta(const Eigen::Vector3d& shift_m, double depth_m,
+                    const Eigen::Vector3d& extra_rpy_rad = Eigen::Vector3d::Zero());
 
 class PairSampler : public model::PairSource {
  public:

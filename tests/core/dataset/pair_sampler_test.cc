@@ -70,6 +70,75 @@ TEST(PairSamplerTest, LabelComposesBackToTheTruePose) {
   fs::remove_all(s.dir);
 }
 
+// Where a point given in the true camera's frame lies in the guess camera's normalised
+// image (x/z, y/z) for delta = camera_true_from_camera_guess.
+Eigen::Vector2d InGuessImage(const Pose& delta, const Eigen::Vector3d& p_true) {
+  const Eigen::Vector3d p = delta.Inverse() * p_true;
+  return {p.x() / p.z(), p.y() / p.z()};
+}
+
+TEST(PairSamplerTest, AmbiguousDeltaKeepsOneDepthInPlaceAndMovesTheOthers) {
+  for (const Eigen::Vector3d shift : {Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d(0, -0.2, 0),
+                                      Eigen::Vector3d(-0.25, 0.15, 0.1)}) {
+    for (const double d : {3.0, 6.0, 15.0}) {
+      const Pose delta = AmbiguousDelta(shift, d);
+      EXPECT_TRUE(delta.translation().isApprox(shift));
+      // The point at depth d on the optical axis stays on it (exactly for one axis; the two
+      // turns composed leave a second-order term).
+      const double tol = (shift.x() != 0 && shift.y() != 0) ? 2e-3 : 1e-12;
+      EXPECT_LT(InGuessImage(delta, {0, 0, d}).norm(), tol) << shift.transpose() << " d " << d;
+      // Nearer and farther points do move, in opposite directions (parallax).
+      const Eigen::Vector2d near = InGuessImage(delta, {0, 0, d / 2}), far = InGuessImage(delta, {0, 0, 4 * d});
+      EXPECT_GT(near.norm(), 0.2 * shift.head<2>().norm() / d);
+      EXPECT_GT(far.norm(), 0.2 * shift.head<2>().norm() / d);
+      EXPECT_LT(near.dot(far), 0);
+    }
+  }
+  // Without the turn (an ordinary delta of the same shift) the point at depth d moves.
+  EXPECT_GT(InGuessImage(Pose::FromRollPitchYaw(0, 0, 0, {0.3, 0, 0}), {0, 0, 6}).norm(), 0.04);
+  // extra adds to the angles.
+  const Pose e = AmbiguousDelta({0.3, 0, 0}, 6, {0.01, 0.02, 0.03});
+  const Pose b = AmbiguousDelta({0.3, 0, 0}, 6);
+  EXPECT_NEAR(ComputePoseError(e, b).rot_rad, Eigen::Vector3d(0.01, 0.02, 0.03).norm(), 2e-3);
+}
+
+TEST(PairSamplerTest, AmbiguousShareMakesThatShareOfGuessesAndLeavesTheOthers) {
+  Scene s = MakeScene();
+  PairSamplerOptions plain, amb;
+  plain.workers = amb.workers = 0;
+  plain.range = amb.range = PerturbationRange::Symmetric(0.25, 0);  // no rotation noise: exact turns
+  amb.ambiguous_share = 0.5;
+  amb.ambiguous_depth_min_m = 4;
+  amb.ambiguous_depth_max_m = 8;
+  PairSampler a(s.keyframes, s.maps, plain), b(s.keyframes, s.maps, amb);
+  int ambiguous = 0;
+  const int n = 400;
+  for (int64_t i = 0; i < n; ++i) {
+    int ka = -1, kb = -1;
+    const Pose ga = a.Guess(i, &ka), gb = b.Guess(i, &kb);
+    ASSERT_EQ(ka, kb);
+    const Pose truth = s.keyframes[ka].world_from_camera;
+    const Pose da = truth.Inverse() * ga, db = truth.Inverse() * gb;
+    EXPECT_TRUE(da.translation().isApprox(db.translation(), 1e-12));  // the same shift
+    if (ComputePoseError(ga, gb).rot_rad < 1e-12) continue;  // an ordinary guess: unchanged
+    ++ambiguous;
+    // A turned one keeps some depth in [4, 8] m straight ahead in place.
+    const double d_x = db.translation().z() + db.translation().x() / std::tan(-ComputePoseError(gb, truth).rpy_rad[1]);
+    EXPECT_GE(d_x, 4 - 1e-3);
+    EXPECT_LE(d_x, 8 + 0.1);
+    EXPECT_LT(InGuessImage(db, {0, 0, d_x}).x(), 1e-2);
+  }
+  EXPECT_GT(ambiguous, 0.4 * n);
+  EXPECT_LT(ambiguous, 0.6 * n);
+  PairSamplerOptions bad = amb;
+  bad.ambiguous_share = 1.5;
+  EXPECT_FALSE(bad.Check().ok());
+  bad = amb;
+  bad.ambiguous_depth_min_m = 0;
+  EXPECT_FALSE(bad.Check().ok());
+  fs::remove_all(s.dir);
+}
+
 TEST(PairSamplerTest, SameSeedSamePairsWithAnyWorkerCountAndSeek) {
   Scene s = MakeScene();
   PairSamplerOptions a, b;

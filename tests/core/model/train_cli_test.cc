@@ -3,10 +3,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
 
+#include "core/geometry/pose.h"
 #include "core/localize/trace_io.h"
 #include "core/model/pose_net.h"
 #include "tests/testing/testing.h"
@@ -142,6 +144,44 @@ TEST_F(TrainCliTest, TrainsWithLossWeightsAndTheLocalizerUsesTheModel) {
     EXPECT_GE(per_stage[2], 1);
     EXPECT_LE(per_stage[2], 2);
   }
+  // Candidates given per stage, with the refine stages' own spread and fusion: the first
+  // refine stage scores 3 candidates drawn within +-0.05 m / +-0.5 deg of its start (the
+  // first stage keeps its default +-0.25 m / +-2.5 deg), the second runs plain regression.
+  const std::string tta = *root_ + "/est-tta.tum", ttrace = *root_ + "/tta.json";
+  ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --method enforcenet --iterations 1 --threads 1 "
+                "--quiet --refine-model " + model + " --refine-model " + model +
+                " --refine-iterations 1 --refine-candidates 3 --refine-candidates 1 --refine-fusion mean"
+                " --refine-spread-trans 0.05 --refine-spread-rot 0.5 --out " + tta + " --trace " + ttrace),
+            0)
+      << err_;
+  auto tframes = localize::ReadTraceJson(ttrace);
+  ASSERT_TRUE(tframes.ok()) << tframes.message();
+  ASSERT_EQ(tframes->size(), 4u);
+  for (const auto& f : *tframes) {
+    ASSERT_EQ(f.result.iterations.size(), 3u);
+    const auto& first = f.result.iterations[0];
+    const auto& refine1 = f.result.iterations[1];
+    const auto& refine2 = f.result.iterations[2];
+    EXPECT_EQ(first.candidates.size(), 4u);  // the first stage's default K
+    EXPECT_DOUBLE_EQ(first.spread_trans_m, 0.25);
+    ASSERT_EQ(refine1.candidates.size(), 3u);
+    EXPECT_DOUBLE_EQ(refine1.spread_trans_m, 0.05);
+    EXPECT_DOUBLE_EQ(refine1.spread_rot_deg, 0.5);
+    for (const auto& c : refine1.candidates) {
+      const PoseError d = ComputePoseError(c.world_from_camera, refine1.pose_before);
+      EXPECT_LE(d.trans_xyz.cwiseAbs().maxCoeff(), 0.05 + 1e-6);
+      EXPECT_LE(d.rot_deg(), 0.5 * std::sqrt(3.0) + 1e-6);
+    }
+    EXPECT_EQ(refine2.candidates.size(), 1u);
+  }
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --refine-model " + model + " --refine-model " +
+                model + " --refine-candidates 2 --refine-candidates 2 --refine-candidates 2 --out " + *root_ + "/x.tum"),
+            0);
+  EXPECT_THAT(err_, HasSubstr("--refine-candidates: expected one value for every --refine-model or one each (2), got 3"));
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --refine-model " + model +
+                " --refine-fusion median --out " + *root_ + "/x.tum"),
+            0);
+  EXPECT_THAT(err_, HasSubstr("--refine-fusion: "));
   EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --refine-model " + model + " --refine-model " +
                 model + " --refine-iterations 1 --refine-iterations 2 --refine-iterations 3 --out " + *root_ + "/x.tum"),
             0);
@@ -161,13 +201,21 @@ TEST_F(TrainCliTest, CustomRangeAndExportOfAnInterruptedRunsCheckpoint) {
   const std::string model = *root_ + "/r.pt";
   // (--colour-from true-depth: the diagnostic's colour input, said in the description.)
   // (--stop-after: 4 of the 6 steps, the model written as at the end of a run.)
-  ASSERT_EQ(Run(Train(model, "--range 0.25,1 --colour-from true-depth --stop-after 4")), 0) << err_;
+  // (--ambiguous: half the guesses along the parallax-only direction, said in the description.)
+  ASSERT_EQ(Run(Train(model, "--range 0.25,1 --colour-from true-depth --stop-after 4 --ambiguous 0.5 "
+                             "--ambiguous-depth 4,9")),
+            0)
+      << err_;
   EXPECT_THAT(err_, HasSubstr("stopped after step 4 of 6 (--stop-after)"));
   auto trained = model::PoseNet::Load(model);
   ASSERT_TRUE(trained.ok()) << trained.message();
   EXPECT_EQ(trained->config().trained_steps, 4);
   EXPECT_THAT(trained->config().training_data, HasSubstr("perturbation 0.25,1"));
   EXPECT_THAT(trained->config().training_data, HasSubstr("map depth at the true pose (diagnostic)"));
+  EXPECT_THAT(trained->config().training_data, HasSubstr("ambiguous guesses 0.5 (depths 4-9 m)"));
+  EXPECT_NE(Run(Train(*root_ + "/amb.pt", "--ambiguous 0.5 --ambiguous-depth 9,4")), 0);
+  EXPECT_THAT(err_, HasSubstr("--ambiguous/--ambiguous-depth: "));
+  EXPECT_NE(Run(Train(*root_ + "/amb.pt", "--ambiguous 1.5")), 0);
 
   // --export writes the checkpoint's network as a model file that loads and predicts like it.
   const std::string exported = *root_ + "/exported.pt";

@@ -279,7 +279,7 @@ int Run(const LocalizeArgs& a) {
         if (a.refine_spread_trans_m >= 0) ro.spread_trans_m = a.refine_spread_trans_m;
         if (a.refine_spread_rot_deg >= 0) ro.spread_rot_deg = a.refine_spread_rot_deg;
         if (Status rs = ro.Check(); !rs.ok())
-          return Fail("--refine-iterations/--refine-candidates (" + path + "): " + rs.message());
+          return Fail("--refine-iterations/--refine-candidates/--refine-spread-* (" + path + "): " + rs.message());
         stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
             renderer,
             std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))),

@@ -182,6 +182,10 @@ TEST_F(TrainCliTest, TrainsWithLossWeightsAndTheLocalizerUsesTheModel) {
                 " --refine-fusion median --out " + *root_ + "/x.tum"),
             0);
   EXPECT_THAT(err_, HasSubstr("--refine-fusion: "));
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --refine-model " + model +
+                " --refine-candidates 2 --refine-spread-rot 100 --out " + *root_ + "/x.tum"),
+            0);
+  EXPECT_THAT(err_, HasSubstr("spread_rot_deg must be in [0, 90]"));
   EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --refine-model " + model + " --refine-model " +
                 model + " --refine-iterations 1 --refine-iterations 2 --refine-iterations 3 --out " + *root_ + "/x.tum"),
             0);

@@ -24,6 +24,7 @@
 #include "app/main_window.h"
 #include "app/session.h"
 #include "widgets/calibration_panel.h"
+#include "core/base/openmp_wait.h"
 #include "core/base/resources.h"
 #include "tools/version.h"
 
@@ -95,6 +96,7 @@ int RunCalibrationDebugger(QApplication& qapp, const CalibRigPaths& paths, const
 }  // namespace
 
 int main(int argc, char** argv) {
+  camloc::RestartWithShortOpenMpSpin(argv);  // before any thread; returns when the environment sets the spin
   // VTK's OpenGL surface format must be the default before QApplication exists.
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication qapp(argc, argv);

@@ -4,6 +4,7 @@
 #include <exception>
 #include <map>
 
+#include "core/base/openmp_wait.h"
 #include "tools/command.h"
 #include "tools/version.h"
 
@@ -23,6 +24,7 @@ int Fail(const std::string& message) {
 
 int main(int argc, char** argv) {
   using namespace camloc::cli;
+  camloc::RestartWithShortOpenMpSpin(argv);  // returns when the environment sets the spin
   CLI::App app{
       "camloc-cli: monocular camera localization in a sparse LiDAR map (the headless twin of "
       "the camloc GUI).\n\nExit codes: 0 success, 1 failure (bad input or failed work; the "

@@ -1,7 +1,9 @@
 // `camloc-cli version`: the same as --version, plus the library versions, for bug reports.
 #include <Eigen/Core>
 #include <cstdio>
+#include <string>
 
+#include "core/base/openmp_wait.h"
 #include "tools/command.h"
 #include "tools/version.h"
 
@@ -12,6 +14,7 @@ CommandRegistrar registrar("version", 0, [](CLI::App& app) {
   return []() {
     std::printf("camloc %s\nEigen %d.%d.%d\n", kVersion, EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
                 EIGEN_MINOR_VERSION);
+    std::printf("%s\n", OpenMpWaitSettings().c_str());
     return 0;
   };
 });

@@ -1,5 +1,5 @@
 camloc_add_library(NAME base CORE
-  SRCS memory.cc progress.cc resources.cc
+  SRCS memory.cc openmp_wait.cc progress.cc resources.cc
   PUBLIC_DEPS Threads::Threads)
 # resources.cc falls back to the source tree's resources/ when run from a build tree.
 set_source_files_properties(resources.cc PROPERTIES

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/base/openmp_wait.h"
 #include "core/base/parallel.h"
 #include "core/base/timer.h"
 #include "core/geometry/perturb.h"
@@ -37,6 +38,8 @@ double Quantile(std::vector<double> v, double q) {  // linear, as numpy.percenti
 }  // namespace
 
 int main(int argc, char** argv) {
+  // As camloc-cli and the GUI run (GOMP_SPINCOUNT=300000 measures libgomp's default).
+  RestartWithShortOpenMpSpin(argv);
   int frames = 40, threads = 0;
   std::string model_path;
   std::vector<std::string> refine_paths;

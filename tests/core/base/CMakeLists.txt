@@ -1,3 +1,8 @@
 camloc_add_test(NAME base_status_test SRCS status_test.cc DEPS camloc::base)
 camloc_add_test(NAME base_enum_names_test SRCS enum_names_test.cc DEPS camloc::base)
 camloc_add_test(NAME base_memory_test SRCS memory_test.cc DEPS camloc::base)
+if(TARGET camloc-cli)
+  camloc_add_test(NAME base_openmp_wait_test SRCS openmp_wait_test.cc DEPS camloc::base)
+  target_compile_definitions(base_openmp_wait_test PRIVATE CAMLOC_CLI_PATH="$<TARGET_FILE:camloc-cli>")
+  add_dependencies(base_openmp_wait_test camloc-cli)
+endif()

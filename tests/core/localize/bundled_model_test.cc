@@ -129,13 +129,14 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   // by more than 15 %.
   EXPECT_LT(mt2, 0.97 * mt1);
   EXPECT_LT(mr2, 1.15 * mr1);
-  // The second refine stage (trained on guesses within +-0.25 m / +-1 deg) helps on the paper
-  // garages (README: SPDT-mix and DPDT mean 0.246 -> 0.216 m and 0.253 -> 0.220 m over three
-  // perturbation seeds), not here: over seeds 1-5 translation 0.91-1.11x of the first refine
-  // stage's, rotation 0.95-1.05x. So this guards against it breaking, no more: translation
-  // must stay below 1.15x, rotation below 1.10x.
-  EXPECT_LT(mt3, 1.15 * mt2);
-  EXPECT_LT(mr3, 1.10 * mr2);
+  // The second refine stage (trained on guesses within +-0.25 m / +-1 deg, half of them along
+  // the parallax-only direction) helps on the paper garages (README: over three perturbation
+  // seeds, SPDT-mix and DPDT mean 0.246 -> 0.199 m and 0.253 -> 0.202 m, rotation to
+  // 1.00 / 0.94 deg), less here: over seeds 1-5 translation 0.86-1.14x of the first refine
+  // stage's, rotation 0.76-1.01x. So this guards against it breaking: translation must stay
+  // below 1.20x, rotation below 1.08x.
+  EXPECT_LT(mt3, 1.20 * mt2);
+  EXPECT_LT(mr3, 1.08 * mr2);
 }
 
 }  // namespace

@@ -19,3 +19,10 @@ endforeach()
 add_test(NAME core_has_no_gui_includes
   COMMAND ${CMAKE_COMMAND} -DCORE_DIR=${CAMLOC_SOURCE_DIR}/core
           -P ${CAMLOC_SOURCE_DIR}/cmake/CheckNoGuiIncludes.cmake)
+
+# scripts/pool-errors (the README's pooled figures) on rows with known answers.
+find_program(CAMLOC_PYTHON3 python3)
+if(CAMLOC_PYTHON3)
+  add_test(NAME scripts_pool_errors
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/pool_errors_test.sh ${CAMLOC_SOURCE_DIR}/scripts/pool-errors)
+endif()

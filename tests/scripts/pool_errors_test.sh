@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# scripts/pool-errors on two results directories made here with known rows: the pooled
+# statistics, and a sideways error that is exactly -5 m per radian of turn.
+set -euo pipefail
+script=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+header=frame,stamp,E_trans_m,E_rot_deg,E_x_m,E_y_m,E_z_m,E_roll_deg,E_pitch_deg,E_yaw_deg,value,init_E_trans_m,init_E_rot_deg,iterations,evaluations,stop_reason,time_ms
+for run in 1 2; do
+  d=$tmp/res-$run/SPDT/mix/enforcenet/G0
+  mkdir -p "$d"
+  {
+    echo "$header"
+    for i in 1 2 3; do
+      pitch_deg=$(python3 -c "print(($run * 3 + $i) * 0.1)")
+      x=$(python3 -c "import math; print(-5 * math.radians($pitch_deg))")
+      echo "$i,$i.0,0.$run$i,$i.5,$x,0,0,0,$pitch_deg,0,-1,0.5,5,3,12,max_iterations,30"
+    done
+  } > "$d/T1_J0_K0.errors.csv"
+done
+out=$("$script" "$tmp/res-1" "$tmp/res-2")
+echo "$out"
+# E_trans 0.11 0.12 0.13 0.21 0.22 0.23: mean 0.170, median 0.170; E_rot 1.5 2.5 3.5 twice: mean 2.50.
+expect="enforcenet: 6 frames, E_trans mean 0.170 m median 0.170 m, E_rot mean 2.50 deg median 2.50 deg; E_x vs E_pitch: correlation -1.00, slope -5.0 m/rad"
+[[ "$out" == "$expect"* ]] || { echo "expected: $expect"; exit 1; }
+[[ "$out" == *"0.000 m without that line" ]] || { echo "expected no residual"; exit 1; }
+# A bad row names its file and line.
+echo "4,4.0,oops,1,0,0,0,0,0,0,0,0,0,1,1,max_iterations,1" >> "$tmp/res-2/SPDT/mix/enforcenet/G0/T1_J0_K0.errors.csv"
+if err=$("$script" "$tmp/res-2" 2>&1); then echo "a bad row was accepted"; exit 1; fi
+[[ "$err" == *"T1_J0_K0.errors.csv:5:"* ]] || { echo "no file:line in: $err"; exit 1; }
+# A directory without results is an error too.
+if "$script" "$tmp" 2>/dev/null; then echo "an empty directory was accepted"; exit 1; fi
+echo "pool_errors_test: ok"

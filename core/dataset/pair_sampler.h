@@ -1,6 +1,7 @@
 // Training pairs made on the fly (EnforceNet, Chen & Wang, Sec. III): for a keyframe (the
 // colour image taken at its ground-truth pose P_i), a guess P_d = P_i * delta is drawn
-// uniformly per axis within the perturbation range, the sparse map is rendered at P_d at
+// uniformly per axis within the perturbation range (or, for a share of the pairs, along the
+// parallax-only direction: ambiguous_share), the sparse map is rendered at P_d at
 // network resolution, and the label is dP = P_d^-1 * P_i = delta^-1 in the depth camera's
 // frame (translation metres, rotation vector radians). Any number of pairs can be made.
 //

@@ -1,12 +1,14 @@
 // `camloc-cli localize`: localize every frame of a sequence in a map.
 //
 //   camloc-cli localize --data SEQDIR [--map MAP.pcd] [--model MODEL]
-//       --method enforcenet|poseregression|nmi --init gt-noise|previous|file:EST.tum
+//       --method enforcenet|poseregression|nmi|manhattan --init gt-noise|previous|file:EST.tum
 //       [--trans-noise 0.5 --rot-noise 5] [--seed S] --out est.tum [--trace trace.json]
 //       [--threads N] [--frames A:B] [--refine-model MODEL2 [--refine-iterations N]]
 //
 // --refine-model may be repeated (a cascade: each stage from the one before's estimate);
-// --refine-iterations then takes one value for all of them or one per stage.
+// --refine-iterations then takes one value for all of them or one per stage. --manhattan
+// adds a last stage that turns the estimate to the image's lines along the world's axes
+// (core/localize/manhattan.h); --method manhattan runs that stage alone from --init.
 //
 // SEQDIR holds images/ (read in name order), calib.yaml and, when there is ground truth,
 // poses.tum (world_from_camera, one line per image). The map defaults to SEQDIR/../map.pcd
@@ -41,6 +43,7 @@
 #include "core/io/trajectory_io.h"
 #include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
+#include "core/localize/manhattan.h"
 #include "core/localize/nmi_localizer.h"
 #include "core/localize/trace_io.h"
 #include "core/model/pose_net.h"
@@ -70,6 +73,12 @@ struct LocalizeArgs {
   double refine_spread_trans_m = -1, refine_spread_rot_deg = -1;  // < 0: as the first stage
   bool refine_translation_only = false;
   bool quiet = false;
+  bool manhattan = false, translation_only = false;
+  // Manhattan stage options; NaN / -1 / empty = not given (ManhattanOptions' defaults).
+  double manhattan_yaw_deg = std::nan(""), manhattan_min_length_px = std::nan(""),
+         manhattan_max_correction_deg = std::nan("");
+  std::vector<double> manhattan_sigma_deg;
+  int manhattan_width = -1;
 };
 
 // Forwards cancellation only: the per-iteration reports of a frame would garble the
@@ -247,6 +256,7 @@ int Run(const LocalizeArgs& a) {
     }
     o.seed = a.seed;
     o.threads = a.threads;
+    o.correct_rotation = !a.translation_only;
     o.score_final = a.refine_models.empty();  // a refine stage evaluates the final pose anyway
     const Status st = o.Check();
     if (!st.ok()) return Fail(st.message());
@@ -298,8 +308,37 @@ int Run(const LocalizeArgs& a) {
     const Status st = o.Check();
     if (!st.ok()) return Fail(st.message());
     localizer = std::make_unique<localize::NmiLocalizer>(renderer, o);
+  } else if (a.method == "manhattan") {
+    if (!a.refine_models.empty()) return Fail("--refine-model needs a learned --method (enforcenet or poseregression)");
   } else {
-    return Fail("--method: expected enforcenet, poseregression or nmi, got '" + a.method + "'");
+    return Fail("--method: expected enforcenet, poseregression, nmi or manhattan, got '" + a.method + "'");
+  }
+  const bool manhattan_stage = a.method == "manhattan" || a.manhattan;
+  const bool manhattan_options = std::isfinite(a.manhattan_yaw_deg) || !a.manhattan_sigma_deg.empty() ||
+                                 std::isfinite(a.manhattan_min_length_px) || a.manhattan_width != -1 ||
+                                 std::isfinite(a.manhattan_max_correction_deg);
+  if (manhattan_options && !manhattan_stage)
+    return Fail("the --manhattan-* options need --manhattan (or --method manhattan)");
+  if (manhattan_stage) {
+    localize::ManhattanOptions mo;
+    if (std::isfinite(a.manhattan_yaw_deg)) mo.axes_yaw_rad = a.manhattan_yaw_deg * M_PI / 180.0;
+    if (!a.manhattan_sigma_deg.empty()) mo.sigma_deg = a.manhattan_sigma_deg;
+    if (std::isfinite(a.manhattan_min_length_px)) mo.min_length_px = a.manhattan_min_length_px;
+    if (a.manhattan_width != -1) mo.max_width = a.manhattan_width;
+    if (std::isfinite(a.manhattan_max_correction_deg)) mo.max_correction_deg = a.manhattan_max_correction_deg;
+    if (const Status st = mo.Check(); !st.ok()) return Fail("--manhattan-*: " + st.message());
+    auto stage = std::make_shared<const localize::ManhattanLocalizer>(mo);
+    if (!localizer) {
+      localizer = std::make_unique<localize::ManhattanLocalizer>(mo);
+    } else {
+      std::vector<std::shared_ptr<const localize::Localizer>> stages;
+      if (auto* chain = dynamic_cast<localize::ChainedLocalizer*>(localizer.get()))
+        stages = chain->stages();
+      else
+        stages.push_back(std::move(localizer));
+      stages.push_back(stage);
+      localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
+    }
   }
 
   // The frames.
@@ -369,7 +408,10 @@ int Run(const LocalizeArgs& a) {
   bool ok = write(a.out, io::WriteTrajectory(a.out, est, io::TrajectoryFormat::kTum));
   ok &= write(stem + ".init.txt", io::WriteTrajectory(stem + ".init.txt", init, io::TrajectoryFormat::kTum));
   std::ostringstream values;
-  values << "# stamp value (" << (learned ? "value head V, higher is better" : "NMI, higher is better") << ")\n";
+  values << "# stamp value ("
+         << (learned ? "value head V, higher is better"
+                     : a.method == "nmi" ? "NMI, higher is better" : "none: the Manhattan stage has no value")
+         << ")\n";
   for (const auto& f : done) values << Num(f.stamp_s, 17) << " " << Num(f.result.value) << "\n";
   ok &= write(stem + ".values.txt", WriteText(stem + ".values.txt", values.str()));
   if (learned) {
@@ -443,7 +485,7 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
   app.add_option("--data", a->data, "Sequence folder: images/, calib.yaml, poses.tum (ground truth, optional)")->required();
   app.add_option("--map", a->map, "Map point cloud (.pcd, .ply, .bin), world frame; default SEQDIR/../map.pcd");
   app.add_option("--model", a->model, "Model file (learned methods)");
-  app.add_option("--method", a->method, "enforcenet, poseregression or nmi")->capture_default_str();
+  app.add_option("--method", a->method, "enforcenet, poseregression, nmi or manhattan (rotation alone, from --init)")->capture_default_str();
   app.add_option("--init", a->init,
                  "Initial poses: gt-noise (ground truth perturbed, seeded), previous (the previous "
                  "frame's estimate; the first frame from gt-noise) or file:EST.tum")
@@ -487,6 +529,22 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "Candidate spread of the --refine-model stages, +- deg per angle (default: as --spread-rot)");
   app.add_flag("--refine-translation-only", a->refine_translation_only,
                "The --refine-model stage corrects translation only and keeps the rotation");
+  app.add_flag("--translation-only", a->translation_only,
+               "Learned: apply only the translation of the predicted corrections (not of the refine stages)");
+  app.add_flag("--manhattan", a->manhattan,
+               "After the other stages, turn the estimate to the orientations of the image's edges along the "
+               "world's three axes (rotation only; no map, no learning)");
+  app.add_option("--manhattan-yaw", a->manhattan_yaw_deg,
+                 "Manhattan stage: the map's horizontal axes are x and y turned by this angle about z, degrees "
+                 "(default 0)");
+  app.add_option("--manhattan-sigma", a->manhattan_sigma_deg,
+                 "Angular tolerance of each coarse-to-fine level, degrees (default 2 0.5)");
+  app.add_option("--manhattan-max-correction", a->manhattan_max_correction_deg,
+                 "Largest turn trusted, degrees; a larger one keeps the guess (default 1.5)");
+  app.add_option("--manhattan-width", a->manhattan_width,
+                 "Width at which line segments are found, pixels (0 = the image's own; default 0)");
+  app.add_option("--manhattan-min-length", a->manhattan_min_length_px,
+                 "Shortest line segment used, pixels (default 15)");
   app.add_flag("--quiet", a->quiet, "No progress line");
   return [a]() { return Run(*a); };
 });

@@ -35,7 +35,7 @@ Result<LocalizationResult> ChainedLocalizer::Localize(const Frame& frame, const 
       out.iterations.push_back(std::move(it));
     }
     out.world_from_camera = r->world_from_camera;
-    out.value = r->value;
+    if (r->has_value() || i == 0) out.value = r->value;  // a stage without a value keeps the one before
     out.stop_reason = r->stop_reason;
     out.evaluations += r->evaluations;
     out.total_ms += r->total_ms;

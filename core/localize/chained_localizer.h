@@ -4,7 +4,9 @@
 // network trained on small rotation errors that refines translation (camloc-cli localize
 // --refine-model), or a learned localizer followed by the NMI search. The result's
 // iterations are those of every stage in order (IterationTrace::stage says whose), its
-// value is the last stage's, its evaluations and times are summed, and its method is the
+// value is that of the last stage that reports one (a stage without a value, such as the
+// Manhattan rotation stage, keeps the one before: the value of the pose it started from),
+// its evaluations and times are summed, and its method is the
 // stages' names joined by '+'. A stage that fails fails the whole; a cancelled stage stops
 // the chain with what was done (stop_reason kCancelled).
 #pragma once

@@ -16,3 +16,7 @@ if(TARGET camloc_model AND TARGET camloc_dataset)
 endif()
 camloc_add_test(NAME localize_chained_localizer_test SRCS chained_localizer_test.cc
   DEPS camloc::localize camloc::testing)
+if(TARGET camloc_dataset)
+  camloc_add_test(NAME localize_manhattan_test SRCS manhattan_test.cc
+    DEPS camloc::localize camloc::dataset camloc::eval camloc::testing)
+endif()

@@ -10,7 +10,7 @@ camloc_add_test(NAME model_network_test SRCS network_test.cc
   DEPS camloc::model camloc::testing ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
 # End to end through the camloc-cli binary: generate, train, localize.
 if(TARGET camloc-cli)
-  camloc_add_test(NAME model_train_cli_test SRCS train_cli_test.cc DEPS camloc::model camloc::localize camloc::testing)
+  camloc_add_test(NAME model_train_cli_test SRCS train_cli_test.cc DEPS camloc::model camloc::localize camloc::io camloc::testing)
   target_compile_definitions(model_train_cli_test PRIVATE CAMLOC_CLI_PATH="$<TARGET_FILE:camloc-cli>")
   add_dependencies(model_train_cli_test camloc-cli)
 endif()

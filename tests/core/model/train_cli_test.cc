@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/geometry/pose.h"
+#include "core/io/trajectory_io.h"
 #include "core/localize/trace_io.h"
 #include "core/model/pose_net.h"
 #include "tests/testing/testing.h"
@@ -199,6 +200,52 @@ TEST_F(TrainCliTest, TrainsWithLossWeightsAndTheLocalizerUsesTheModel) {
 
   EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --fusion median --out " + *root_ + "/x.tum"), 0);
   EXPECT_THAT(err_, HasSubstr("best, mean or weighted"));
+}
+
+// The Manhattan rotation stage: alone from --init (rotation only, no value), after the
+// learned stages (the chain's last stage, the learned value kept), and its option errors.
+TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
+  const std::string seq = *root_ + "/data/G0/T1_J0_K0", out = *root_ + "/manhattan.tum", trace = *root_ + "/m.json";
+  ASSERT_EQ(Run("localize --data " + seq + " --method manhattan --init gt-noise --trans-noise 0.1 --rot-noise 1 "
+                "--frames 0:3 --quiet --out " + out + " --trace " + trace),
+            0)
+      << err_;
+  auto est = io::ReadTrajectory(out);
+  auto init = io::ReadTrajectory(*root_ + "/manhattan.init.txt");
+  ASSERT_TRUE(est.ok()) << est.message();
+  ASSERT_TRUE(init.ok()) << init.message();
+  ASSERT_EQ(est->size(), 3u);
+  ASSERT_EQ(init->size(), 3u);
+  for (size_t i = 0; i < est->size(); ++i)
+    EXPECT_LT((est->poses[i].translation() - init->poses[i].translation()).norm(), 1e-9) << i;
+  EXPECT_THAT(testing::ReadTextFile(*root_ + "/manhattan.values.txt"), HasSubstr("none: the Manhattan stage has no value"));
+  auto frames = localize::ReadTraceJson(trace);
+  ASSERT_TRUE(frames.ok()) << frames.message();
+  ASSERT_EQ(frames->size(), 3u);
+  for (const auto& f : *frames) EXPECT_EQ(f.result.iterations.size(), 2u);  // two levels
+
+  const std::string model = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet.pt";
+  const std::string refine = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-refine.pt";
+  ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --refine-model " + refine + " --manhattan "
+                "--frames 0:2 --threads 1 --quiet --out " + *root_ + "/chain.tum --trace " + trace),
+            0)
+      << err_;
+  frames = localize::ReadTraceJson(trace);
+  ASSERT_TRUE(frames.ok()) << frames.message();
+  ASSERT_EQ(frames->size(), 2u);
+  for (const auto& f : *frames) {
+    EXPECT_EQ(f.result.method, "enforcenet+enforcenet+manhattan");
+    ASSERT_GE(f.result.iterations.size(), 3u);
+    EXPECT_EQ(f.result.iterations.back().stage, 2);
+    EXPECT_TRUE(std::isfinite(f.result.value));  // the refine stage's value head
+  }
+
+  EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-max-correction -1 --out " + out), 0);
+  EXPECT_THAT(err_, HasSubstr("max_correction_deg must be > 0"));
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan-width 320 --out " + out), 0);
+  EXPECT_THAT(err_, HasSubstr("need --manhattan"));
+  EXPECT_NE(Run("localize --data " + seq + " --method manhattan --refine-model " + refine + " --out " + out), 0);
+  EXPECT_THAT(err_, HasSubstr("--refine-model needs a learned --method"));
 }
 
 TEST_F(TrainCliTest, CustomRangeAndExportOfAnInterruptedRunsCheckpoint) {

@@ -1,0 +1,179 @@
+#include "core/localize/manhattan.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "core/base/timer.h"
+#include "core/localize/nelder_mead.h"
+
+namespace camloc::localize {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+Eigen::Matrix3d AxesInWorld(double yaw) {
+  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();  // columns: the axes
+}
+
+Eigen::Matrix3d SmallRotation(const Eigen::Vector3d& w) {
+  const double angle = w.norm();
+  if (angle < 1e-15) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+}
+
+}  // namespace
+
+Status ManhattanOptions::Check() const {
+  if (!std::isfinite(axes_yaw_rad)) return Status::Error("Manhattan axes_yaw_rad must be finite");
+  if (max_width < 0) return Status::Error("Manhattan max_width must be >= 0 (0 = the camera's size)");
+  if (!(min_length_px >= 0) || !std::isfinite(min_length_px))
+    return Status::Error("Manhattan min_length_px must be finite and >= 0");
+  if (min_segments < 1) return Status::Error("Manhattan min_segments must be >= 1");
+  if (sigma_deg.empty()) return Status::Error("Manhattan sigma_deg needs at least one level");
+  for (double s : sigma_deg)
+    if (!(s > 0) || !std::isfinite(s)) return Status::Error("Manhattan sigma_deg entries must be > 0");
+  if (!(step_deg > 0) || !std::isfinite(step_deg)) return Status::Error("Manhattan step_deg must be > 0");
+  if (max_evaluations_per_level < 1) return Status::Error("Manhattan max_evaluations_per_level must be >= 1");
+  if (!(max_correction_deg > 0)) return Status::Error("Manhattan max_correction_deg must be > 0");
+  return Status::Ok();
+}
+
+std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, const PinholeCamera& camera,
+                                                       const ManhattanOptions& options) {
+  cv::Mat grey;
+  if (image.channels() == 3)
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  else
+    grey = image;
+  double scale = 1.0;  // camera pixels per working pixel
+  if (options.max_width > 0 && grey.cols > options.max_width) {
+    const int factor = (grey.cols + options.max_width - 1) / options.max_width;
+    cv::Mat small;
+    cv::resize(grey, small, cv::Size(grey.cols / factor, grey.rows / factor), 0, 0, cv::INTER_AREA);
+    grey = small;
+    scale = factor;
+  }
+  std::vector<cv::Vec4f> found;
+  cv::createLineSegmentDetector(cv::LSD_REFINE_STD, scale > 1 ? 1.0 : 0.8)->detect(grey, found);
+  std::vector<ManhattanSegment> segments;
+  for (cv::Vec4f l : found) {
+    // Working pixel centres to camera pixel centres.
+    for (int i = 0; i < 4; ++i) l[i] = static_cast<float>((l[i] + 0.5) * scale - 0.5);
+    const double length = std::hypot(l[2] - l[0], l[3] - l[1]);
+    if (!(length >= options.min_length_px)) continue;
+    const Eigen::Vector2d a((l[0] - camera.cx) / camera.fx, (l[1] - camera.cy) / camera.fy);
+    const Eigen::Vector2d b((l[2] - camera.cx) / camera.fx, (l[3] - camera.cy) / camera.fy);
+    ManhattanSegment s;
+    s.midpoint = Eigen::Vector3d(0.5 * (a.x() + b.x()), 0.5 * (a.y() + b.y()), 1.0);
+    s.direction = (b - a).normalized();
+    s.length_px = length;
+    segments.push_back(s);
+  }
+  return segments;
+}
+
+double ManhattanScore(const std::vector<ManhattanSegment>& segments, const Eigen::Matrix3d& camera_from_world,
+                      double axes_yaw_rad, double sigma_deg) {
+  const Eigen::Matrix3d d = camera_from_world * AxesInWorld(axes_yaw_rad);  // columns: directions in camera
+  const double s = sigma_deg * kDegToRad;
+  const double inv = 1.0 / (2 * s * s);
+  double sum = 0, total = 0;
+  for (const ManhattanSegment& g : segments) {
+    double best = 0;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d l = g.midpoint.cross(d.col(k));
+      const double nn = l.x() * l.x() + l.y() * l.y();
+      if (nn < 1e-24) continue;  // the midpoint is at the vanishing point
+      const double sine = (g.direction.x() * l.x() + g.direction.y() * l.y()) / std::sqrt(nn);
+      best = std::max(best, std::exp(-sine * sine * inv));
+    }
+    sum += g.length_px * best;
+    total += g.length_px;
+  }
+  return total > 0 ? sum / total : 0.0;
+}
+
+ManhattanLocalizer::ManhattanLocalizer(const ManhattanOptions& options) : options_(options) {}
+
+Result<LocalizationResult> ManhattanLocalizer::Localize(const Frame& frame, const Pose& initial,
+                                                        Progress* progress) const {
+  if (Status st = CheckFrame(frame); !st.ok()) return Result<LocalizationResult>::Error(st.message());
+  if (!initial.IsFinite()) return Result<LocalizationResult>::Error("the initial pose is not finite");
+  Timer total;
+  LocalizationResult result;
+  result.method = name();
+  result.initial = initial;
+  result.world_from_camera = initial;
+
+  Timer segment_timer;
+  const std::vector<ManhattanSegment> segments = ExtractManhattanSegments(frame.image, frame.camera, options_);
+  const double segment_ms = segment_timer.Millis();
+  const Eigen::Matrix3d r0 = initial.RotationMatrix();  // world_from_camera
+  const auto rotation_at = [&](const Eigen::Vector3d& w) { return Eigen::Matrix3d(r0 * SmallRotation(w)); };
+  const auto score_at = [&](const Eigen::Vector3d& w, double sigma) {
+    return ManhattanScore(segments, rotation_at(w).transpose(), options_.axes_yaw_rad, sigma);
+  };
+
+  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+  const int levels = static_cast<int>(options_.sigma_deg.size());
+  const bool enough = static_cast<int>(segments.size()) >= options_.min_segments;
+  double step = options_.step_deg * kDegToRad;
+  for (int level = 0; level < levels; ++level) {
+    Timer level_timer;
+    const double sigma = options_.sigma_deg[level];
+    IterationTrace tr;
+    tr.pose_before = Pose(rotation_at(best), initial.translation());
+    CandidateTrace start;
+    start.world_from_camera = tr.pose_before;
+    start.value = score_at(best, sigma);
+    start.corrected = start.world_from_camera;
+    tr.candidates.push_back(start);
+    int evaluations = 1;
+    if (enough) {
+      NelderMeadOptions nm;
+      nm.max_evaluations = options_.max_evaluations_per_level;
+      nm.f_tolerance = 1e-6;
+      nm.x_tolerance = step * 0.02;
+      const double limit = options_.max_correction_deg * kDegToRad;
+      const Objective f = [&](const Eigen::VectorXd& x) {
+        const Eigen::Vector3d w = x.head<3>();
+        if (w.norm() > limit) return 1.0;  // outside the trusted region: worse than any score
+        return -score_at(w, sigma);
+      };
+      const NelderMeadResult r = MinimizeNelderMead(f, best, Eigen::Vector3d::Constant(step), nm);
+      evaluations += r.evaluations;
+      if (-r.f > start.value) best = r.x.head<3>();
+    }
+    CandidateTrace after;
+    after.world_from_camera = Pose(rotation_at(best), initial.translation());
+    after.value = score_at(best, sigma);
+    after.corrected = after.world_from_camera;
+    tr.candidates.push_back(after);
+    tr.chosen = 1;
+    tr.pose_after = after.world_from_camera;
+    tr.value = after.value;
+    PoseStep(tr.pose_before, tr.pose_after, &tr.step_trans_m, &tr.step_rot_deg);
+    tr.spread_rot_deg = step / kDegToRad;
+    tr.predict_ms = level_timer.Millis() + (level == 0 ? segment_ms : 0);
+    tr.total_ms = tr.predict_ms;
+    result.evaluations += evaluations;
+    result.iterations.push_back(tr);
+    step /= 3;
+    if (progress) {
+      progress->Report(level + 1, levels, "manhattan");
+      if (progress->Cancelled()) {
+        result.stop_reason = StopReason::kCancelled;
+        break;
+      }
+    }
+  }
+  result.world_from_camera = result.iterations.back().pose_after;
+  result.value = kNoValue;
+  if (result.stop_reason != StopReason::kCancelled) result.stop_reason = StopReason::kConverged;
+  result.total_ms = total.Millis();
+  return result;
+}
+
+}  // namespace camloc::localize

@@ -1,0 +1,84 @@
+// Rotation from the structure of a Manhattan world (no learning, no map rendering).
+//
+// Parking garages are built along three orthogonal directions: vertical pillars and walls,
+// beams, lane lines and wall-floor edges along two horizontal axes. An image edge that lies
+// on a 3D line of direction a (an axis, in the world frame) points at that direction's
+// vanishing point K * R_cw * a, so the camera's rotation can be read off the orientations
+// of the image edges (the "Manhattan world" compass of Coughlan & Yuille, ICCV 1999). The
+// estimate keeps its camera centre; only its rotation moves, within a few degrees of the
+// guess (the symmetry of the axes makes a rotation by 90 degrees look the same).
+//
+// The image's straight edges are line segments (LSD, von Gioi et al., IPOL 2012). Score of
+// a rotation: for every segment (midpoint m, direction u, both in normalised image
+// coordinates) and every axis k, the image line through m towards vanishing point
+// d_k = R_cw * a_k has unit normal n_k (from m × d_k); the segment counts
+// exp(-(u·n_k)² / 2σ²) for its best axis (u·n_k is the sine of the angle between the
+// segment and that line), weighted by its length. The score is the weighted mean, in
+// [0, 1]. Maximised by Nelder–Mead over a rotation vector in the camera frame, coarse
+// (wide σ) to fine.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/localize/localizer.h"
+
+namespace camloc::localize {
+
+struct ManhattanOptions {
+  // The world's axes: z, and x and y turned by this angle about z (radians). 0 for
+  // camloc's synthetic garages; EstimateManhattanYaw finds it from a map.
+  double axes_yaw_rad = 0;
+  // Segments are found at this width (pixels; the image is shrunk by an integer factor so
+  // as not to exceed it, and LSD's own 0.8 scaling is then left out). 0 = the camera's own
+  // size.
+  int max_width = 0;
+  // Segments shorter than this (pixels of the camera image) are left out: their direction
+  // is too uncertain.
+  double min_length_px = 15;
+  int min_segments = 10;  // fewer: the guess is returned unchanged (nothing to measure)
+  // Angular tolerance of the score, degrees, one entry per coarse-to-fine level.
+  std::vector<double> sigma_deg{2.0, 0.5};
+  double step_deg = 1.0;              // first level's simplex step; later levels a third
+  int max_evaluations_per_level = 120;
+  // A correction larger than this (degrees) is not trusted: the guess is kept.
+  double max_correction_deg = 1.5;
+
+  Status Check() const;
+};
+
+// One straight edge: its midpoint (x, y, 1) and unit direction in normalised image
+// coordinates, and its length in pixels (its weight).
+struct ManhattanSegment {
+  Eigen::Vector3d midpoint;
+  Eigen::Vector2d direction;
+  double length_px = 0;
+};
+
+// The line segments of an image (8-bit grey or BGR, the camera's size) at least
+// options.min_length_px long. Distortion is ignored (points are normalised with K alone).
+std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, const PinholeCamera& camera,
+                                                       const ManhattanOptions& options);
+
+// Score in [0, 1] (higher is better) of a camera rotation R_cw (camera_from_world); 0
+// without segments.
+double ManhattanScore(const std::vector<ManhattanSegment>& segments, const Eigen::Matrix3d& camera_from_world,
+                      double axes_yaw_rad, double sigma_deg);
+
+class ManhattanLocalizer : public Localizer {
+ public:
+  explicit ManhattanLocalizer(const ManhattanOptions& options = {});  // precondition: Check()
+
+  // One trace iteration per level (candidates: the level's start and its best, with their
+  // ManhattanScore at the level's σ). The result has no value (kNoValue): the score is not
+  // comparable across images, and in a chain the value of the stage before stays.
+  Result<LocalizationResult> Localize(const Frame& frame, const Pose& initial,
+                                      Progress* progress = nullptr) const override;
+  std::string name() const override { return "manhattan"; }
+  const ManhattanOptions& options() const { return options_; }
+
+ private:
+  ManhattanOptions options_;
+};
+
+}  // namespace camloc::localize

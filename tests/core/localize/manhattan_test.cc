@@ -1,0 +1,283 @@
+// The Manhattan rotation stage: line segments of a drawn scene of axis-aligned lines, its
+// score, the stage from rotated guesses (it turns them back and leaves the camera centre
+// alone), its guards (few segments, too large a correction), the turned-axes option, its
+// place in a chain (no value of its own), and on a generated garage's camera images.
+#include "core/localize/manhattan.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <filesystem>
+#include <opencv2/imgproc.hpp>
+
+#include "core/dataset/dataset.h"
+#include "core/dataset/generate.h"
+#include "core/eval/statistics.h"
+#include "core/geometry/perturb.h"
+#include "core/localize/chained_localizer.h"
+#include "tests/testing/testing.h"
+
+namespace camloc::localize {
+namespace {
+
+namespace fs = std::filesystem;
+
+PinholeCamera TestCamera() { return PinholeCamera(300, 300, 319.5, 239.5, 640, 480); }
+
+// A camera at (0, 0, 1.5) looking along world +y (turned by `yaw` about z), level.
+Pose LevelCamera(double yaw) {
+  Eigen::Matrix3d r;  // columns: camera x (right), y (down), z (forward) in the world
+  r.col(0) = Eigen::Vector3d(1, 0, 0);
+  r.col(1) = Eigen::Vector3d(0, 0, -1);
+  r.col(2) = Eigen::Vector3d(0, 1, 0);
+  return Pose(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * r, Eigen::Vector3d(0, 0, 1.5));
+}
+
+// Draws 3-D segments (world) seen from world_from_camera: a corridor of pillars with
+// vertical edges, beams across and lane lines along it, all along the axes turned by
+// axes_yaw about z. Grey 8-bit, anti-aliased strips on a mid-grey background.
+cv::Mat DrawScene(const PinholeCamera& cam, const Pose& world_from_camera, double axes_yaw = 0) {
+  cv::Mat img(cam.height, cam.width, CV_8UC1, cv::Scalar(90));
+  const Eigen::Matrix3d axes = Eigen::AngleAxisd(axes_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Pose camera_from_world = world_from_camera.Inverse();
+  // A strip 8 cm wide from a to b, so that its two edges are 3-D lines of the axis.
+  auto line = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const Eigen::Vector3d along = (b - a).normalized();
+    const Eigen::Vector3d side = 0.04 * (std::abs(along.x()) > 0.5 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX());
+    std::vector<cv::Point> poly;
+    const Eigen::Vector3d corners[4] = {a - side, b - side, b + side, a + side};
+    for (const Eigen::Vector3d& c : corners) {
+      const Eigen::Vector3d p = camera_from_world * (axes * c);
+      if (p.z() < 0.5) return;
+      const Eigen::Vector2d uv = cam.Project(p);
+      poly.emplace_back(static_cast<int>(std::lround(uv.x() * 16)), static_cast<int>(std::lround(uv.y() * 16)));
+    }
+    cv::fillConvexPoly(img, poly, cv::Scalar(230), cv::LINE_AA, 4);  // 4 fractional bits
+  };
+  for (int k = 0; k < 6; ++k) {
+    const double y = 4 + 3 * k;
+    for (double x : {-3.0, 3.0}) {
+      line({x - 0.3, y, 0}, {x - 0.3, y, 3});  // pillar edges
+      line({x + 0.3, y, 0}, {x + 0.3, y, 3});
+    }
+    line({-4, y, 3}, {4, y, 3});  // beam across
+  }
+  for (double x : {-1.5, 0.0, 1.5}) line({x, 2, 0}, {x, 22, 0});  // lane lines along
+  for (double x : {-2.5, 2.5}) line({x, 2, 3}, {x, 22, 3});        // beams along
+  return img;
+}
+
+double RotationErrorDeg(const Pose& a, const Pose& b) {
+  double t, r;
+  PoseStep(a, b, &t, &r);
+  return r;
+}
+
+Pose Turned(const Pose& p, const Eigen::Vector3d& axis, double deg) {
+  return p * Pose(Eigen::Quaterniond(Eigen::AngleAxisd(deg * M_PI / 180, axis.normalized())), Eigen::Vector3d::Zero());
+}
+
+TEST(Manhattan, FindsTheDrawnSegmentsInNormalisedCoordinates) {
+  const PinholeCamera cam = TestCamera();
+  const Pose truth = LevelCamera(0);
+  const auto segments = ExtractManhattanSegments(DrawScene(cam, truth), cam, ManhattanOptions());
+  ASSERT_GE(segments.size(), 20u);
+  for (const auto& s : segments) {
+    EXPECT_DOUBLE_EQ(s.midpoint.z(), 1.0);
+    EXPECT_NEAR(s.direction.norm(), 1.0, 1e-9);
+    EXPECT_GE(s.length_px, ManhattanOptions().min_length_px);
+  }
+  // Longer minimum: fewer segments.
+  ManhattanOptions longer;
+  longer.min_length_px = 60;
+  EXPECT_LT(ExtractManhattanSegments(DrawScene(cam, truth), cam, longer).size(), segments.size());
+}
+
+TEST(Manhattan, ScoreIsHighestAtTheTrueRotation) {
+  const PinholeCamera cam = TestCamera();
+  const Pose truth = LevelCamera(0.3);
+  const auto segments = ExtractManhattanSegments(DrawScene(cam, truth), cam, ManhattanOptions());
+  const double at_truth = ManhattanScore(segments, truth.RotationMatrix().transpose(), 0, 0.5);
+  EXPECT_GT(at_truth, 0.8);
+  EXPECT_LE(at_truth, 1.0);
+  for (const Eigen::Vector3d& axis : {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()}) {
+    const double off = ManhattanScore(segments, Turned(truth, axis, 1.0).RotationMatrix().transpose(), 0, 0.5);
+    EXPECT_LT(off, at_truth - 0.05) << "axis " << axis.transpose();
+  }
+  EXPECT_EQ(ManhattanScore({}, truth.RotationMatrix().transpose(), 0, 0.5), 0.0);
+}
+
+TEST(Manhattan, TurnsRotatedGuessesBackAndKeepsTheCameraCentre) {
+  const PinholeCamera cam = TestCamera();
+  const ManhattanLocalizer stage;
+  for (double yaw : {0.0, 0.4, -0.9}) {
+    const Pose truth = LevelCamera(yaw);
+    const Frame frame{DrawScene(cam, truth), cam, 0, 0};
+    for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1),
+                                        Eigen::Vector3d(1, -1, 0.5)}) {
+      Pose initial = Turned(truth, axis, 1.0);
+      initial.set_translation(truth.translation() + Eigen::Vector3d(0.1, -0.2, 0.05));
+      auto r = stage.Localize(frame, initial);
+      ASSERT_TRUE(r.ok()) << r.message();
+      EXPECT_LT(RotationErrorDeg(truth, r->world_from_camera), 0.15) << "yaw " << yaw << " axis " << axis.transpose();
+      EXPECT_EQ(r->world_from_camera.translation(), initial.translation());
+      // Trace: one iteration per level, chained, the last one the result, scores rising.
+      ASSERT_EQ(r->iterations.size(), stage.options().sigma_deg.size());
+      EXPECT_TRUE(r->iterations.front().pose_before.translation() == initial.translation());
+      EXPECT_LT(RotationErrorDeg(r->iterations.front().pose_before, initial), 1e-9);
+      for (size_t i = 1; i < r->iterations.size(); ++i)
+        EXPECT_LT(RotationErrorDeg(r->iterations[i].pose_before, r->iterations[i - 1].pose_after), 1e-9);
+      for (const auto& it : r->iterations) {
+        ASSERT_EQ(it.candidates.size(), 2u);
+        EXPECT_GE(it.candidates[1].value, it.candidates[0].value);
+        EXPECT_EQ(it.value, it.candidates[1].value);
+      }
+      EXPECT_LT(RotationErrorDeg(r->iterations.back().pose_after, r->world_from_camera), 1e-12);
+      EXPECT_FALSE(r->has_value());
+      EXPECT_EQ(r->stop_reason, StopReason::kConverged);
+      EXPECT_GT(r->evaluations, 10);
+    }
+  }
+}
+
+TEST(Manhattan, AxesTurnedAboutTheVerticalNeedTheirYaw) {
+  const PinholeCamera cam = TestCamera();
+  const double axes_yaw = 20 * M_PI / 180;
+  const Pose truth = LevelCamera(axes_yaw + 0.1);
+  const Frame frame{DrawScene(cam, truth, axes_yaw), cam, 0, 0};
+  const Pose initial = Turned(truth, Eigen::Vector3d(0, 1, 0), 1.0);
+  ManhattanOptions o;
+  o.axes_yaw_rad = axes_yaw;
+  auto right = ManhattanLocalizer(o).Localize(frame, initial);
+  ASSERT_TRUE(right.ok()) << right.message();
+  EXPECT_LT(RotationErrorDeg(truth, right->world_from_camera), 0.15);
+  // Told the axes are x and y: the lines fit no turn within the trusted 1.5 deg.
+  auto wrong = ManhattanLocalizer().Localize(frame, initial);
+  ASSERT_TRUE(wrong.ok()) << wrong.message();
+  EXPECT_GT(RotationErrorDeg(truth, wrong->world_from_camera), 0.5);
+}
+
+TEST(Manhattan, KeepsTheGuessWithoutLinesOrBeyondTheTrustedTurn) {
+  const PinholeCamera cam = TestCamera();
+  const Pose truth = LevelCamera(0);
+  const Pose initial = Turned(truth, Eigen::Vector3d(0, 1, 0), 1.0);
+  // A blank image: nothing to measure.
+  const Frame blank{cv::Mat(cam.height, cam.width, CV_8UC3, cv::Scalar(80, 80, 80)), cam, 0, 0};
+  auto r = ManhattanLocalizer().Localize(blank, initial);
+  ASSERT_TRUE(r.ok()) << r.message();
+  EXPECT_LT(RotationErrorDeg(initial, r->world_from_camera), 1e-12);
+  // A guess 3 deg off with the default 1.5 deg limit: never more than the limit away.
+  const Frame frame{DrawScene(cam, truth), cam, 0, 0};
+  const Pose far = Turned(truth, Eigen::Vector3d(0, 1, 0), 3.0);
+  auto limited = ManhattanLocalizer().Localize(frame, far);
+  ASSERT_TRUE(limited.ok()) << limited.message();
+  EXPECT_LE(RotationErrorDeg(far, limited->world_from_camera), 1.5 + 1e-9);
+  ManhattanOptions wide;
+  wide.max_correction_deg = 5;
+  auto found = ManhattanLocalizer(wide).Localize(frame, far);
+  ASSERT_TRUE(found.ok()) << found.message();
+  EXPECT_LT(RotationErrorDeg(truth, found->world_from_camera), 0.15);
+}
+
+TEST(Manhattan, BadFramesAndOptionsAreErrors) {
+  const PinholeCamera cam = TestCamera();
+  const Frame wrong_size{cv::Mat(100, 100, CV_8UC1, cv::Scalar(0)), cam, 0, 0};
+  auto r = ManhattanLocalizer().Localize(wrong_size, LevelCamera(0));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("100"), std::string::npos) << r.message();
+  Pose nan_pose = LevelCamera(0);
+  nan_pose.set_translation(Eigen::Vector3d(std::nan(""), 0, 0));
+  EXPECT_FALSE(ManhattanLocalizer().Localize(Frame{DrawScene(cam, LevelCamera(0)), cam, 0, 0}, nan_pose).ok());
+
+  EXPECT_TRUE(ManhattanOptions().Check().ok());
+  auto bad = [](auto edit) {
+    ManhattanOptions o;
+    edit(o);
+    return o.Check();
+  };
+  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.sigma_deg.clear(); }).ok());
+  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.sigma_deg = {2, 0}; }).ok());
+  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.max_correction_deg = 0; }).ok());
+  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.min_length_px = -1; }).ok());
+  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.max_width = -2; }).ok());
+  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.axes_yaw_rad = std::nan(""); }).ok());
+  EXPECT_NE(bad([](ManhattanOptions& o) { o.step_deg = 0; }).message().find("step_deg"), std::string::npos);
+}
+
+// A stage that reports a fixed value and moves nothing.
+class ValueStage : public Localizer {
+ public:
+  Result<LocalizationResult> Localize(const Frame&, const Pose& initial, Progress*) const override {
+    LocalizationResult r;
+    r.method = name();
+    r.initial = r.world_from_camera = initial;
+    IterationTrace it;
+    it.pose_before = it.pose_after = initial;
+    r.iterations.push_back(it);
+    r.value = -0.25;
+    return r;
+  }
+  std::string name() const override { return "value"; }
+};
+
+TEST(Manhattan, InAChainTheValueOfTheStageBeforeStays) {
+  const PinholeCamera cam = TestCamera();
+  const Pose truth = LevelCamera(0.2);
+  const Frame frame{DrawScene(cam, truth), cam, 0, 0};
+  const ChainedLocalizer chain({std::make_shared<ValueStage>(), std::make_shared<ManhattanLocalizer>()});
+  auto r = chain.Localize(frame, Turned(truth, Eigen::Vector3d(1, 0, 0), 1.0));
+  ASSERT_TRUE(r.ok()) << r.message();
+  EXPECT_EQ(r->value, -0.25);
+  EXPECT_EQ(r->method, "value+manhattan");
+  EXPECT_LT(RotationErrorDeg(truth, r->world_from_camera), 0.15);
+  ASSERT_EQ(r->iterations.size(), 3u);
+  EXPECT_EQ(r->iterations.back().stage, 1);
+}
+
+// The camera images of a generated demo-size garage (ray traced: lighting, noise, parked
+// cars), guesses turned by up to +-1 deg per axis: the stage takes most of that away.
+TEST(Manhattan, ReducesRotationErrorOnAGeneratedGarage) {
+  const std::string root = camloc::testing::MakeTempDir("camloc-manhattan");
+  struct Cleanup {
+    std::string dir;
+    ~Cleanup() { fs::remove_all(dir); }
+  } cleanup{root};
+  dataset::GenerateOptions g;
+  g.out_dir = root;
+  g.seed = 12;
+  g.times = 1;
+  g.trajectories = 1;
+  g.mountings = 1;
+  g.frames = 16;
+  g.width = 320;
+  g.height = 240;
+  g.fx = g.fy = 250;
+  g.garage = sim::GarageOptions::Demo();
+  auto report = dataset::GenerateDataset(g);
+  ASSERT_TRUE(report.ok()) << report.message();
+  auto data = dataset::Dataset::Open(root);
+  ASSERT_TRUE(data.ok()) << data.message();
+  auto seq = data->OpenSequence("G0/T0_J0_K0");
+  ASSERT_TRUE(seq.ok()) << seq.message();
+
+  const ManhattanLocalizer stage;
+  std::vector<double> before, after;
+  for (int i = 0; i < seq->size(); ++i) {
+    auto image = seq->LoadImage(i);
+    ASSERT_TRUE(image.ok()) << image.message();
+    const Pose truth = seq->world_from_camera().poses[i];
+    PoseSampler sampler(3000 + static_cast<uint64_t>(i));
+    const Pose initial = sampler.Perturb(truth, PerturbationRange::Symmetric(0, 1.0));
+    auto r = stage.Localize(Frame{*image, seq->calibration().camera, i, 0}, initial);
+    ASSERT_TRUE(r.ok()) << r.message();
+    before.push_back(RotationErrorDeg(truth, initial));
+    after.push_back(RotationErrorDeg(truth, r->world_from_camera));
+  }
+  const double b = eval::Median(before), a = eval::Median(after);
+  std::printf("Manhattan stage, demo garage, %zu frames: median E_rot %.2f -> %.2f deg\n", before.size(), b, a);
+  EXPECT_LT(a, 0.5 * b);
+}
+
+}  // namespace
+}  // namespace camloc::localize

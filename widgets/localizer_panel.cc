@@ -1,5 +1,6 @@
 #include "widgets/localizer_panel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
@@ -54,6 +55,12 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   refine->addWidget(refine_iterations_);
   refine->addWidget(refine_model_, 1);
   form->addRow(tr("Refine"), refine);
+  manhattan_ = new QCheckBox(tr("turn to the lines along the map's axes"), this);
+  manhattan_->setChecked(true);
+  manhattan_->setToolTip(tr("Learned methods: a last stage that corrects the rotation alone from the image's straight "
+                            "lines along the garage's three axes (vertical, and the two horizontal ones); the "
+                            "position is kept. No map rendering, no learning"));
+  form->addRow(tr("Manhattan"), manhattan_);
   nmi_channel_ = new QComboBox(this);
   nmi_channel_->addItems({"auto", "intensity", "depth-edges", "both"});
   nmi_channel_->setToolTip(tr("nmi: what the grey image is compared with: the map's intensity, its "
@@ -148,6 +155,7 @@ LocalizerPanelValues LocalizerPanel::values() const {
   v.fusion = fusion_->currentText();
   v.max_iterations = max_iterations_->value();
   v.refine_iterations = refine_iterations_->value();
+  v.manhattan = manhattan_->isChecked();
   v.nmi_channel = nmi_channel_->currentText();
   v.init_mode = init_->currentIndex();
   v.trans_noise_m = trans_noise_->value();
@@ -172,6 +180,8 @@ void LocalizerPanel::SetMaxIterations(int n) { max_iterations_->setValue(n); }
 
 void LocalizerPanel::SetRefineIterations(int n) { refine_iterations_->setValue(n); }
 
+void LocalizerPanel::SetManhattan(bool on) { manhattan_->setChecked(on); }
+
 void LocalizerPanel::SetRefineModel(const QString& name) {
   has_refine_model_ = !name.isEmpty();
   refine_model_->setText(has_refine_model_ ? name : tr("no refine model"));
@@ -187,6 +197,7 @@ void LocalizerPanel::UpdateEnabled() {
   const bool nmi = method_->currentText() == "nmi";
   for (QWidget* w : std::initializer_list<QWidget*>{candidates_, fusion_, max_iterations_}) w->setEnabled(!nmi);
   refine_iterations_->setEnabled(!nmi && has_refine_model_);
+  manhattan_->setEnabled(!nmi);
   nmi_channel_->setEnabled(nmi);
 }
 

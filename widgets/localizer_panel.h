@@ -6,6 +6,7 @@
 #include <array>
 #include <vector>
 
+class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QSpinBox;
@@ -21,6 +22,7 @@ struct LocalizerPanelValues {
   QString fusion = "best";  // learned: "best" (by value), "mean" or "weighted"
   int max_iterations = 3;   // learned: Run stops after this many iterations
   int refine_iterations = 1;  // learned, with a refine model open: its iterations after those (0: off)
+  bool manhattan = true;    // learned: the Manhattan rotation stage last (core/localize/manhattan.h)
   QString nmi_channel = "auto";  // nmi: "auto", "intensity", "depth-edges" or "both"
   int init_mode = 0;        // 0 ground truth + noise, 1 previous estimate, 2 by hand
   double trans_noise_m = 0.5;
@@ -47,6 +49,7 @@ class LocalizerPanel : public QWidget {
   void SetCandidates(int k, const QString& fusion);
   void SetMaxIterations(int n);
   void SetRefineIterations(int n);
+  void SetManhattan(bool on);
   // The refine model's file name, or empty when none is open (its options are disabled then).
   void SetRefineModel(const QString& name);
   void SetNmiChannel(const QString& channel);
@@ -76,6 +79,7 @@ class LocalizerPanel : public QWidget {
   QSpinBox* max_iterations_;
   QSpinBox* refine_iterations_;
   QLabel* refine_model_;
+  QCheckBox* manhattan_;
   bool has_refine_model_ = false;
   QComboBox* nmi_channel_;
   QDoubleSpinBox* trans_noise_;

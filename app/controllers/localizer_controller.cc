@@ -13,6 +13,7 @@
 #include "core/io/trajectory_io.h"
 #include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
+#include "core/localize/manhattan.h"
 #include "core/localize/nmi_localizer.h"
 #include "core/localize/pose_predictor.h"
 #include "core/model/pose_net.h"
@@ -153,6 +154,17 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
         renderer, std::make_shared<const localize::PoseNetPredictor>(refine_nets_[static_cast<size_t>(s)]), ro));
   };
+  // The Manhattan stage comes after every learned iteration; a step runs one of its levels.
+  const int learned_iterations = values.max_iterations + (refine ? num_refine * values.refine_iterations : 0);
+  if (values.manhattan && single_iteration >= learned_iterations) {
+    const localize::ManhattanOptions defaults;
+    localize::ManhattanOptions mo = defaults;
+    const int level = std::min(single_iteration - learned_iterations, static_cast<int>(defaults.sigma_deg.size()) - 1);
+    mo.sigma_deg = {defaults.sigma_deg[static_cast<size_t>(level)]};
+    mo.step_deg = defaults.step_deg / std::pow(3.0, level);  // as the stage's own levels shrink
+    if (stage) *stage = (refine ? num_refine : 0) + 1;
+    return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ManhattanLocalizer>(mo));
+  }
   if (refine && single_iteration >= values.max_iterations) {
     const int s = std::min((single_iteration - values.max_iterations) / values.refine_iterations, num_refine - 1);
     if (stage) *stage = s + 1;
@@ -168,9 +180,12 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   o.score_final = !chained;  // a refine stage evaluates the final pose anyway
   auto predictor = std::make_shared<const localize::PoseNetPredictor>(net_);
   auto first = std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(renderer, predictor, o));
-  if (!chained) return first;
+  const bool manhattan_last = values.manhattan && single_iteration < 0;
+  if (!chained && !manhattan_last) return first;
   std::vector<std::shared_ptr<const localize::Localizer>> stages{first};
-  for (int s = 0; s < num_refine; ++s) stages.push_back(make_refine(s, values.refine_iterations, s + 1 == num_refine));
+  if (chained)
+    for (int s = 0; s < num_refine; ++s) stages.push_back(make_refine(s, values.refine_iterations, s + 1 == num_refine));
+  if (manhattan_last) stages.push_back(std::make_shared<localize::ManhattanLocalizer>());
   return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ChainedLocalizer>(std::move(stages)));
 }
 
@@ -340,12 +355,17 @@ void LocalizerController::ShowIterations() {
     rows.push_back(row_for(*initial_, std::numeric_limits<double>::quiet_NaN(), 0, QString()));
     session_->SetFramePose("initial guess", *initial_);
   }
+  // Stages after the refine stages in use are the Manhattan stage's.
+  const auto values = panel_->values();
+  const int refine_stages =
+      values.method != "nmi" && values.refine_iterations > 0 ? static_cast<int>(refine_nets_.size()) : 0;
   for (size_t k = 0; k < iterations_.size(); ++k) {
     const auto& it = iterations_[k];
     const QString step = QStringLiteral("%1 cm, %2°").arg(it.step_trans_m * 100, 0, 'f', 1).arg(it.step_rot_deg, 0, 'f', 2);
-    const QString label = it.stage == 0   ? step
-                          : it.stage == 1 ? tr("refine: %1").arg(step)
-                                          : tr("refine %1: %2").arg(it.stage).arg(step);
+    const QString label = it.stage == 0             ? step
+                          : it.stage > refine_stages ? tr("manhattan: %1").arg(step)
+                          : it.stage == 1           ? tr("refine: %1").arg(step)
+                                                    : tr("refine %1: %2").arg(it.stage).arg(step);
     rows.push_back(row_for(it.pose_after, it.value, it.total_ms, label));
     session_->SetFramePose("iteration " + std::to_string(k + 1), it.pose_after);
   }

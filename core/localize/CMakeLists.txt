@@ -31,13 +31,14 @@ if(CAMLOC_BUILD_BENCHMARKS AND TARGET camloc_model)
     SRCS bench/bench_localize.cc
     DEPS camloc::localize camloc::model)
   if(CAMLOC_BUILD_TESTS)
-    # A few frames with the bundled model and two refine stages (the bundled refine model,
-    # then the first model again): both stages are listed and the summary line comes last.
+    # A few frames with the bundled model, two refine stages (the bundled refine model, then
+    # the first model again) and the Manhattan stage: every stage is listed and the summary
+    # line comes last.
     add_test(NAME bench_localize_refine COMMAND camloc-bench-localize --frames 2 --threads 1
              --model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet.pt
              --refine-model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet-refine.pt
-             --refine-model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet.pt --refine-iterations 2)
+             --refine-model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet.pt --refine-iterations 2 --manhattan)
     set_tests_properties(bench_localize_refine PROPERTIES LABELS bench TIMEOUT 120
-      PASS_REGULAR_EXPRESSION "refine stage [^\n]*enforcenet-refine.pt: 2 iterations, plain regression\nrefine stage [^\n]*enforcenet.pt: 2 iterations, plain regression\n.*summary median_ms=[0-9.]+ p95_ms=[0-9.]+\n$")
+      PASS_REGULAR_EXPRESSION "refine stage [^\n]*enforcenet-refine.pt: 2 iterations, plain regression\nrefine stage [^\n]*enforcenet.pt: 2 iterations, plain regression\nmanhattan stage: [^\n]*\n.*summary median_ms=[0-9.]+ p95_ms=[0-9.]+\n$")
   endif()
 endif()

@@ -176,6 +176,9 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     for (const auto& c : it.candidates) mean += c.corrected.translation() / 8.0;
     EXPECT_LT((it.pose_after.translation() - mean).norm(), 1e-9);
   }
+  // The Manhattan stage is on by default; off until its own checks below.
+  EXPECT_TRUE(window.localizer_panel()->values().manhattan);
+  window.localizer_panel()->SetManhattan(false);
   // Run stops after the panel's iteration count (3 by default).
   window.localizer_panel()->SetMaxIterations(1);
   EXPECT_EQ(window.localizer_panel()->values().max_iterations, 1);
@@ -245,6 +248,29 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_EQ(window.localizer_controller()->iterations().back().stage, expected_stage);
   }
   ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  // The Manhattan stage runs last: its two levels after the learned iterations, turning
+  // the estimate and keeping its position; Steps past the learned ones run its levels.
+  window.localizer_panel()->SetManhattan(true);
+  window.localizer_controller()->Run();
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  {
+    const auto& its = window.localizer_controller()->iterations();
+    ASSERT_EQ(its.size(), 5u);  // 1 + 1 + 1 + two levels
+    EXPECT_EQ(its[3].stage, 3);
+    EXPECT_EQ(its[4].stage, 3);
+    EXPECT_EQ(its[3].pose_before.translation(), its[2].pose_after.translation());
+    EXPECT_EQ(its[4].pose_after.translation(), its[2].pose_after.translation());
+    EXPECT_EQ(window.localizer_panel()->iteration_rows(), 6);
+  }
+  window.localizer_controller()->Reset();
+  for (int expected_stage : {0, 1, 2, 3, 3}) {
+    window.localizer_controller()->Step();
+    ASSERT_TRUE(jobs.WaitForIdle(60000));
+    EXPECT_EQ(window.localizer_controller()->iterations().back().stage, expected_stage);
+  }
+  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  window.localizer_panel()->SetManhattan(false);
   // A cascade with a missing file opens nothing (the stages stay); Open refine model
   // replaces the stages with one.
   window.open_controller()->OpenRefineModels({QString(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-refine.pt",

@@ -7,7 +7,9 @@
 //
 //   camloc-bench-localize [--frames N] [--model MODEL] [--candidates K] [--iterations I]
 //                         [--threads T] [--refine-model MODEL2 [--refine-iterations N]]
-// (--refine-model may be repeated: one stage each, --refine-iterations for every one.)
+//                         [--manhattan]
+// (--refine-model may be repeated: one stage each, --refine-iterations for every one;
+// --manhattan adds the Manhattan rotation stage last, as camloc-cli localize --manhattan.)
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +24,7 @@
 #include "core/geometry/perturb.h"
 #include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
+#include "core/localize/manhattan.h"
 #include "core/localize/synthetic_room.h"
 #include "core/model/pose_net.h"
 
@@ -44,6 +47,7 @@ int main(int argc, char** argv) {
   std::string model_path;
   std::vector<std::string> refine_paths;
   int refine_iterations = 1;
+  bool manhattan = false;
   localize::LearnedLocalizerOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -61,9 +65,11 @@ int main(int argc, char** argv) {
     else if (a == "--threads") threads = std::atoi(next());
     else if (a == "--refine-model") refine_paths.push_back(next());
     else if (a == "--refine-iterations") refine_iterations = std::atoi(next());
+    else if (a == "--manhattan") manhattan = true;
     else {
       std::fprintf(stderr, "usage: camloc-bench-localize [--frames N] [--model MODEL] [--candidates K] "
-                           "[--iterations I] [--threads T] [--refine-model MODEL2 [--refine-iterations N]]\n");
+                           "[--iterations I] [--threads T] [--refine-model MODEL2 [--refine-iterations N]] "
+                           "[--manhattan]\n");
       return 2;
     }
   }
@@ -107,6 +113,7 @@ int main(int argc, char** argv) {
         std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))),
         refine_options));
   }
+  if (manhattan) stages.push_back(std::make_shared<const localize::ManhattanLocalizer>());
   std::shared_ptr<const localize::Localizer> localizer =
       stages.size() == 1 ? stages[0] : std::make_shared<const localize::ChainedLocalizer>(std::move(stages));
   const PinholeCamera camera = localize::RoomCameraIntrinsics();
@@ -157,6 +164,7 @@ int main(int argc, char** argv) {
               options.spread_shrink, threads, HardwareThreads());
   for (const std::string& path : refine_paths)
     std::printf("refine stage %s: %d iterations, plain regression\n", path.c_str(), refine_iterations);
+  if (manhattan) std::printf("manhattan stage: rotation from the image's line segments\n");
   std::printf("frames %zu (after %d warm-up), failures %d\n", ms.size(), warmup, failures);
   std::printf("per frame (median): %.1f iterations, rendering %.2f ms, network %.2f ms\n", Quantile(iterations, 0.5),
               Quantile(render_ms, 0.5), Quantile(predict_ms, 0.5));

@@ -9,6 +9,8 @@
 // --refine-iterations then takes one value for all of them or one per stage. --manhattan
 // adds a last stage that turns the estimate to the image's lines along the world's axes
 // (core/localize/manhattan.h); --method manhattan runs that stage alone from --init.
+// --translation-model adds, after everything, a translation-only iteration of a network
+// trained on guesses with little rotation error (what the Manhattan stage leaves).
 //
 // SEQDIR holds images/ (read in name order), calib.yaml and, when there is ground truth,
 // poses.tum (world_from_camera, one line per image). The map defaults to SEQDIR/../map.pcd
@@ -78,6 +80,7 @@ struct LocalizeArgs {
   double manhattan_yaw_deg = std::nan(""), manhattan_min_length_px = std::nan(""),
          manhattan_max_correction_deg = std::nan("");
   std::vector<double> manhattan_sigma_deg;
+  std::vector<std::string> translation_models;
   int manhattan_width = -1;
 };
 
@@ -257,7 +260,8 @@ int Run(const LocalizeArgs& a) {
     o.seed = a.seed;
     o.threads = a.threads;
     o.correct_rotation = !a.translation_only;
-    o.score_final = a.refine_models.empty();  // a refine stage evaluates the final pose anyway
+    // A later stage evaluates the final pose anyway.
+    o.score_final = a.refine_models.empty() && a.translation_models.empty();
     const Status st = o.Check();
     if (!st.ok()) return Fail(st.message());
     auto predictor = std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
@@ -283,7 +287,8 @@ int Run(const LocalizeArgs& a) {
         if (!refine_net.ok()) return Fail("--refine-model: " + refine_net.message());
         localize::LearnedLocalizerOptions ro = o.RefineStage(per_stage(a.refine_iterations, i),
                                                              per_stage(a.refine_candidates, i),
-                                                             static_cast<int>(i), /*last=*/i + 1 == n);
+                                                             static_cast<int>(i),
+                                                             /*last=*/i + 1 == n && a.translation_models.empty());
         ro.correct_rotation = !a.refine_translation_only;
         if (refine_fusion) ro.fusion = *refine_fusion;
         if (a.refine_spread_trans_m >= 0) ro.spread_trans_m = a.refine_spread_trans_m;
@@ -339,6 +344,29 @@ int Run(const LocalizeArgs& a) {
       stages.push_back(stage);
       localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
     }
+  }
+  if (!a.translation_models.empty()) {
+    if (!learned) return Fail("--translation-model needs a learned --method (enforcenet or poseregression)");
+    std::vector<std::shared_ptr<const localize::Localizer>> stages;
+    if (auto* chain = dynamic_cast<localize::ChainedLocalizer*>(localizer.get()))
+      stages = chain->stages();
+    else
+      stages.push_back(std::move(localizer));
+    const size_t n = a.translation_models.size();
+    for (size_t i = 0; i < n; ++i) {
+      const std::string& path = a.translation_models[i];
+      auto net = model::PoseNet::Load(path);
+      if (!net.ok()) return Fail("--translation-model: " + net.message());
+      localize::LearnedLocalizerOptions to;
+      to.seed = a.seed;
+      to.threads = a.threads;
+      to = to.RefineStage(1, 1, static_cast<int>(a.refine_models.size() + i), /*last=*/i + 1 == n);
+      to.correct_rotation = false;  // the rotation of the stages before (the Manhattan stage's) stays
+      stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
+          renderer, std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net))),
+          to));
+    }
+    localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
   }
 
   // The frames.
@@ -545,6 +573,9 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "Width at which line segments are found, pixels (0 = the image's own; default 0)");
   app.add_option("--manhattan-min-length", a->manhattan_min_length_px,
                  "Shortest line segment used, pixels (default 15)");
+  app.add_option("--translation-model", a->translation_models,
+                 "A last stage (after --manhattan): one plain-regression iteration of this model whose "
+                 "translation alone is applied; repeatable");
   app.add_flag("--quiet", a->quiet, "No progress line");
   return [a]() { return Run(*a); };
 });

@@ -203,7 +203,8 @@ TEST_F(TrainCliTest, TrainsWithLossWeightsAndTheLocalizerUsesTheModel) {
 }
 
 // The Manhattan rotation stage: alone from --init (rotation only, no value), after the
-// learned stages (the chain's last stage, the learned value kept), and its option errors.
+// learned stages (the chain's last stage, the learned value kept), followed by a
+// translation-only stage, and the options' errors.
 TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
   const std::string seq = *root_ + "/data/G0/T1_J0_K0", out = *root_ + "/manhattan.tum", trace = *root_ + "/m.json";
   ASSERT_EQ(Run("localize --data " + seq + " --method manhattan --init gt-noise --trans-noise 0.1 --rot-noise 1 "
@@ -239,6 +240,30 @@ TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
     EXPECT_EQ(f.result.iterations.back().stage, 2);
     EXPECT_TRUE(std::isfinite(f.result.value));  // the refine stage's value head
   }
+
+  // A translation-only stage after the Manhattan stage: it moves the estimate, never turns it.
+  ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --refine-model " + refine + " --manhattan "
+                "--translation-model " + refine + " --frames 0:2 --threads 1 --quiet --out " + *root_ +
+                "/chain2.tum --trace " + trace),
+            0)
+      << err_;
+  frames = localize::ReadTraceJson(trace);
+  ASSERT_TRUE(frames.ok()) << frames.message();
+  ASSERT_EQ(frames->size(), 2u);
+  for (const auto& f : *frames) {
+    EXPECT_EQ(f.result.method, "enforcenet+enforcenet+manhattan+enforcenet");
+    const auto& last = f.result.iterations.back();
+    EXPECT_EQ(last.stage, 3);
+    EXPECT_LT(last.pose_before.rotation().angularDistance(last.pose_after.rotation()), 1e-9);
+    EXPECT_GT((last.pose_before.translation() - last.pose_after.translation()).norm(), 0.0);
+    EXPECT_TRUE(std::isfinite(f.result.value));
+  }
+  EXPECT_NE(Run("localize --data " + seq + " --method manhattan --translation-model " + refine + " --out " + out), 0);
+  EXPECT_THAT(err_, HasSubstr("--translation-model needs a learned --method"));
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --translation-model " + *root_ +
+                "/missing.pt --out " + out),
+            0);
+  EXPECT_THAT(err_, HasSubstr("--translation-model: "));
 
   EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-max-correction -1 --out " + out), 0);
   EXPECT_THAT(err_, HasSubstr("max_correction_deg must be > 0"));

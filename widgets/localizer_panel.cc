@@ -55,12 +55,17 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   refine->addWidget(refine_iterations_);
   refine->addWidget(refine_model_, 1);
   form->addRow(tr("Refine"), refine);
-  manhattan_ = new QCheckBox(tr("turn to the lines along the map's axes"), this);
+  manhattan_ = new QCheckBox(tr("turn to the map's axes"), this);
   manhattan_->setChecked(true);
   manhattan_->setToolTip(tr("Learned methods: a last stage that corrects the rotation alone from the image's straight "
                             "lines along the garage's three axes (vertical, and the two horizontal ones); the "
                             "position is kept. No map rendering, no learning"));
-  form->addRow(tr("Manhattan"), manhattan_);
+  translation_model_ = new QLabel(this);
+  translation_model_->setToolTip(tr("After the Manhattan stage: one iteration of this network, its translation alone"));
+  auto* manhattan_row = new QHBoxLayout();
+  manhattan_row->addWidget(manhattan_);
+  manhattan_row->addWidget(translation_model_, 1);
+  form->addRow(tr("Manhattan"), manhattan_row);
   nmi_channel_ = new QComboBox(this);
   nmi_channel_->addItems({"auto", "intensity", "depth-edges", "both"});
   nmi_channel_->setToolTip(tr("nmi: what the grey image is compared with: the map's intensity, its "
@@ -181,6 +186,10 @@ void LocalizerPanel::SetMaxIterations(int n) { max_iterations_->setValue(n); }
 void LocalizerPanel::SetRefineIterations(int n) { refine_iterations_->setValue(n); }
 
 void LocalizerPanel::SetManhattan(bool on) { manhattan_->setChecked(on); }
+
+void LocalizerPanel::SetTranslationModel(const QString& name) {
+  translation_model_->setText(name.isEmpty() ? QString() : tr("then %1").arg(name));
+}
 
 void LocalizerPanel::SetRefineModel(const QString& name) {
   has_refine_model_ = !name.isEmpty();

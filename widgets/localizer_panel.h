@@ -50,6 +50,8 @@ class LocalizerPanel : public QWidget {
   void SetMaxIterations(int n);
   void SetRefineIterations(int n);
   void SetManhattan(bool on);
+  // The translation stage's file name (run after the Manhattan stage), empty when none.
+  void SetTranslationModel(const QString& name);
   // The refine model's file name, or empty when none is open (its options are disabled then).
   void SetRefineModel(const QString& name);
   void SetNmiChannel(const QString& channel);
@@ -80,6 +82,7 @@ class LocalizerPanel : public QWidget {
   QSpinBox* refine_iterations_;
   QLabel* refine_model_;
   QCheckBox* manhattan_;
+  QLabel* translation_model_;
   bool has_refine_model_ = false;
   QComboBox* nmi_channel_;
   QDoubleSpinBox* trans_noise_;

@@ -113,6 +113,24 @@ void LocalizerController::LoadRefineModel() {
   });
 }
 
+void LocalizerController::OpenTranslationModel(const QString& path) {
+  if (!QFileInfo::exists(path)) {
+    Q_EMIT session_->Log(2, tr("translation model %1 does not exist").arg(path));
+    return;
+  }
+  jobs_->Start(tr("load translation model %1").arg(QFileInfo(path).fileName()),
+               [this, path](Progress&) -> JobRunner::Continuation {
+    auto net = model::PoseNet::Load(path.toStdString());
+    if (!net.ok()) throw std::runtime_error(net.message());
+    auto shared = std::make_shared<const model::PoseNet>(std::move(*net));
+    return [this, shared, path] {
+      translation_net_ = shared;
+      panel_->SetTranslationModel(QFileInfo(path).fileName());
+      Q_EMIT session_->Log(0, tr("translation model %1: %2 parameters").arg(path).arg(shared->parameter_count()));
+    };
+  });
+}
+
 Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLocalizer(int single_iteration,
                                                                                      int* stage) const {
   using R = Result<std::shared_ptr<const localize::Localizer>>;
@@ -149,6 +167,13 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   // camloc-cli localize builds them (a stage's own seed; only the last scores its final pose).
   const bool refine = !refine_nets_.empty() && values.refine_iterations > 0;
   const int num_refine = static_cast<int>(refine_nets_.size());
+  const bool translation = values.manhattan && translation_net_;
+  auto make_translation = [this, &renderer, ro_base = o, num_refine] {
+    localize::LearnedLocalizerOptions to = ro_base.RefineStage(1, 1, num_refine, /*last=*/true);
+    to.correct_rotation = false;  // the Manhattan stage's rotation stays
+    return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
+        renderer, std::make_shared<const localize::PoseNetPredictor>(translation_net_), to));
+  };
   auto make_refine = [this, &renderer, ro_base = o, num_refine](int s, int iterations, bool last) {
     const localize::LearnedLocalizerOptions ro = ro_base.RefineStage(iterations, 1, s, last);
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
@@ -156,6 +181,11 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   };
   // The Manhattan stage comes after every learned iteration; a step runs one of its levels.
   const int learned_iterations = values.max_iterations + (refine ? num_refine * values.refine_iterations : 0);
+  const int manhattan_levels = static_cast<int>(localize::ManhattanOptions().sigma_deg.size());
+  if (translation && single_iteration >= learned_iterations + manhattan_levels) {
+    if (stage) *stage = (refine ? num_refine : 0) + 2;
+    return make_translation();
+  }
   if (values.manhattan && single_iteration >= learned_iterations) {
     const localize::ManhattanOptions defaults;
     localize::ManhattanOptions mo = defaults;
@@ -177,15 +207,17 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     o.seed += static_cast<uint64_t>(single_iteration) * 7919;
   }
   const bool chained = refine && single_iteration < 0;
-  o.score_final = !chained;  // a refine stage evaluates the final pose anyway
+  o.score_final = !chained && !(values.manhattan && translation && single_iteration < 0);  // a later stage evaluates it
   auto predictor = std::make_shared<const localize::PoseNetPredictor>(net_);
   auto first = std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(renderer, predictor, o));
   const bool manhattan_last = values.manhattan && single_iteration < 0;
   if (!chained && !manhattan_last) return first;
   std::vector<std::shared_ptr<const localize::Localizer>> stages{first};
   if (chained)
-    for (int s = 0; s < num_refine; ++s) stages.push_back(make_refine(s, values.refine_iterations, s + 1 == num_refine));
+    for (int s = 0; s < num_refine; ++s)
+      stages.push_back(make_refine(s, values.refine_iterations, s + 1 == num_refine && !(manhattan_last && translation)));
   if (manhattan_last) stages.push_back(std::make_shared<localize::ManhattanLocalizer>());
+  if (manhattan_last && translation) stages.push_back(make_translation());
   return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ChainedLocalizer>(std::move(stages)));
 }
 
@@ -363,6 +395,7 @@ void LocalizerController::ShowIterations() {
     const auto& it = iterations_[k];
     const QString step = QStringLiteral("%1 cm, %2°").arg(it.step_trans_m * 100, 0, 'f', 1).arg(it.step_rot_deg, 0, 'f', 2);
     const QString label = it.stage == 0             ? step
+                          : it.stage > refine_stages + 1 ? tr("translation: %1").arg(step)
                           : it.stage > refine_stages ? tr("manhattan: %1").arg(step)
                           : it.stage == 1           ? tr("refine: %1").arg(step)
                                                     : tr("refine %1: %2").arg(it.stage).arg(step);

@@ -41,6 +41,11 @@ class LocalizerController : public QObject {
   bool refine_model_loaded() const { return !refine_nets_.empty(); }
   int refine_stage_count() const { return static_cast<int>(refine_nets_.size()); }
   const model::PoseNet* refine_net(int stage) const { return refine_nets_.at(static_cast<size_t>(stage)).get(); }
+  // The translation-only stage run after the Manhattan stage (a network trained on guesses
+  // with little rotation error), read off the GUI thread; a bad file is logged and the
+  // stage already open kept.
+  void OpenTranslationModel(const QString& path);
+  bool translation_model_loaded() const { return static_cast<bool>(translation_net_); }
 
  Q_SIGNALS:
   void Updated();
@@ -50,7 +55,9 @@ class LocalizerController : public QObject {
   // and the NMI step for a single Step; -1 = the full schedule. With refine models and
   // refine iterations, the full schedule chains them after the learned method (each stage
   // the refine iterations), and a Step past the method's iterations is a step of the refine
-  // stage it falls in, the last one beyond them (*stage = 1, 2, ...; 0 otherwise).
+  // stage it falls in, the last one beyond them (*stage = 1, 2, ...; 0 otherwise). With the
+  // Manhattan box checked its two levels come next (one a Step), then the translation stage
+  // when a translation model is open.
   Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(int single_iteration, int* stage = nullptr) const;
   // One iteration from the current estimate (Step) or a full run from the initial guess.
   void LocalizeCurrentFrame(bool single_step);
@@ -70,6 +77,7 @@ class LocalizerController : public QObject {
   std::vector<std::shared_ptr<const model::PoseNet>> refine_nets_;  // the refine stages, in order
   QStringList refine_paths_;  // the files refine_nets_ were loaded from (reused by a reload)
   int refine_load_generation_ = 0;  // the latest LoadRefineModel's; older loads are dropped
+  std::shared_ptr<const model::PoseNet> translation_net_;
   std::optional<Pose> initial_;
   std::vector<localize::IterationTrace> iterations_;
   bool busy_ = false;

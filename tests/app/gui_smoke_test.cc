@@ -270,6 +270,37 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_EQ(window.localizer_controller()->iterations().back().stage, expected_stage);
   }
   ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  // A translation model: one more stage after the Manhattan stage, which moves the estimate
+  // and keeps the Manhattan stage's rotation; a Step past the Manhattan levels runs it.
+  ASSERT_FALSE(window.localizer_controller()->translation_model_loaded());
+  window.localizer_controller()->OpenTranslationModel(QString(CAMLOC_SOURCE_DIR) +
+                                                      "/resources/models/enforcenet-translate.pt");
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_TRUE(window.localizer_controller()->translation_model_loaded());
+  window.localizer_controller()->Run();
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  {
+    const auto& its = window.localizer_controller()->iterations();
+    ASSERT_EQ(its.size(), 6u);
+    EXPECT_EQ(its[5].stage, 4);
+    EXPECT_EQ(its[5].candidates.size(), 1u);
+    EXPECT_LT(its[5].pose_after.rotation().angularDistance(its[4].pose_after.rotation()), 1e-9);
+    EXPECT_GT((its[5].pose_after.translation() - its[4].pose_after.translation()).norm(), 0.0);
+  }
+  window.localizer_controller()->Reset();
+  for (int expected_stage : {0, 1, 2, 3, 3, 4}) {
+    window.localizer_controller()->Step();
+    ASSERT_TRUE(jobs.WaitForIdle(60000));
+    EXPECT_EQ(window.localizer_controller()->iterations().back().stage, expected_stage);
+  }
+  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  // A bad file is logged; the stage open stays.
+  window.localizer_controller()->OpenTranslationModel("/nonexistent/translate.pt");
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_FALSE(errors.empty());
+  EXPECT_TRUE(window.localizer_controller()->translation_model_loaded());
+  errors.clear();
   window.localizer_panel()->SetManhattan(false);
   // A cascade with a missing file opens nothing (the stages stay); Open refine model
   // replaces the stages with one.

@@ -1,6 +1,8 @@
 // The learned localizer with the bundled model (resources/models/enforcenet.pt) and then its
 // two bundled refine stages (resources/models/enforcenet-refine.pt, then enforcenet-refine2.pt,
-// one plain-regression iteration each, as the GUI runs them) on a garage the models never saw: a demo-size one
+// one plain-regression iteration each), the Manhattan stage and the bundled translation stage
+// (enforcenet-translate.pt, its translation alone), as the GUI runs them, on a garage the
+// models never saw: a demo-size one
 // generated here with another seed, imaged by the paper preset's forward camera at half
 // resolution (the same field of view). Seeded and bounded: 16 frames, initial guesses
 // within +-0.5 m / +-5 deg per axis.
@@ -15,6 +17,7 @@
 #include "core/eval/statistics.h"
 #include "core/geometry/perturb.h"
 #include "core/localize/learned_localizer.h"
+#include "core/localize/manhattan.h"
 #include "core/localize/pose_predictor.h"
 #include "core/model/pose_net.h"
 #include "tests/testing/testing.h"
@@ -32,6 +35,8 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   ASSERT_TRUE(refine_net.ok()) << refine_net.message();
   auto refine2_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-refine2.pt");
   ASSERT_TRUE(refine2_net.ok()) << refine2_net.message();
+  auto translate_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-translate.pt");
+  ASSERT_TRUE(translate_net.ok()) << translate_net.message();
   model::SetComputeThreads(0);
 
   const std::string root = camloc::testing::MakeTempDir("camloc-bundled");
@@ -71,9 +76,16 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   const LearnedLocalizer refine2(
       renderer, std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine2_net))),
       LearnedLocalizerOptions().RefineStage(1, 1, /*stage=*/1));
+  // Then the Manhattan stage and the translation stage (its translation alone), as the GUI.
+  const ManhattanLocalizer manhattan;
+  LearnedLocalizerOptions translate_options = LearnedLocalizerOptions().RefineStage(1, 1, /*stage=*/2);
+  translate_options.correct_rotation = false;
+  const LearnedLocalizer translate(
+      renderer, std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*translate_net))),
+      translate_options);
 
   const Trajectory& gt = seq->world_from_camera();
-  std::vector<double> t0, r0, t1, r1, t2, r2, t3, r3;
+  std::vector<double> t0, r0, t1, r1, t2, r2, t3, r3, t4, r4, t5, r5;
   for (int i = 0; i < seq->size(); ++i) {
     auto image = seq->LoadImage(i);
     ASSERT_TRUE(image.ok()) << image.message();
@@ -101,13 +113,25 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
     PoseStep(truth, r_refined2->world_from_camera, &t, &rot);
     t3.push_back(t);
     r3.push_back(rot);
+    auto r_manhattan = manhattan.Localize(frame, r_refined2->world_from_camera);
+    ASSERT_TRUE(r_manhattan.ok()) << r_manhattan.message();
+    PoseStep(truth, r_manhattan->world_from_camera, &t, &rot);
+    t4.push_back(t);
+    r4.push_back(rot);
+    auto r_translated = translate.Localize(frame, r_manhattan->world_from_camera);
+    ASSERT_TRUE(r_translated.ok()) << r_translated.message();
+    PoseStep(truth, r_translated->world_from_camera, &t, &rot);
+    t5.push_back(t);
+    r5.push_back(rot);
   }
   using eval::Median;
   const double mt0 = Median(t0), mr0 = Median(r0), mt1 = Median(t1), mr1 = Median(r1);
   const double mt2 = Median(t2), mr2 = Median(r2), mt3 = Median(t3), mr3 = Median(r3);
+  const double mt4 = Median(t4), mr4 = Median(r4), mt5 = Median(t5), mr5 = Median(r5);
   std::printf("bundled model, unseen demo-size garage, %zu frames: median E_trans %.3f m -> %.3f m, E_rot %.2f -> %.2f deg; "
-              "refined %.3f m, %.2f deg; second refine stage %.3f m, %.2f deg\n",
-              t0.size(), mt0, mt1, mr0, mr1, mt2, mr2, mt3, mr3);
+              "refined %.3f m, %.2f deg; second refine stage %.3f m, %.2f deg; Manhattan stage %.3f m, %.2f deg; "
+              "translation stage %.3f m, %.2f deg\n",
+              t0.size(), mt0, mt1, mr0, mr1, mt2, mr2, mt3, mr3, mt4, mr4, mt5, mr5);
   RecordProperty("median_trans_before_m", std::to_string(mt0));
   RecordProperty("median_trans_after_m", std::to_string(mt1));
   RecordProperty("median_rot_before_deg", std::to_string(mr0));
@@ -137,6 +161,15 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   // below 1.20x, rotation below 1.08x.
   EXPECT_LT(mt3, 1.20 * mt2);
   EXPECT_LT(mr3, 1.08 * mr2);
+  // The Manhattan stage turns and does not move: over seeds 5, 1, 2, 3 rotation 0.49-0.63x of
+  // the second refine stage's (it may turn 1.5 deg at most, and this garage's guesses are
+  // still 1.6-2.3 deg off). So: below 0.75x, translation exactly the same.
+  EXPECT_LT(mr4, 0.75 * mr3);
+  EXPECT_DOUBLE_EQ(mt4, mt3);
+  // The translation stage moves and does not turn: over the same seeds translation
+  // 0.87-0.96x of its input. So: translation must fall, rotation exactly the same.
+  EXPECT_LT(mt5, 1.00 * mt4);
+  EXPECT_DOUBLE_EQ(mr5, mr4);
 }
 
 }  // namespace

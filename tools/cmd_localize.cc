@@ -318,6 +318,16 @@ int Run(const LocalizeArgs& a) {
   } else {
     return Fail("--method: expected enforcenet, poseregression, nmi or manhattan, got '" + a.method + "'");
   }
+  // Later stages go after those built so far (one chain; --method manhattan alone: none yet).
+  const auto append_stage = [&localizer](std::shared_ptr<const localize::Localizer> stage) {
+    std::vector<std::shared_ptr<const localize::Localizer>> stages;
+    if (auto* chain = dynamic_cast<localize::ChainedLocalizer*>(localizer.get()))
+      stages = chain->stages();
+    else if (localizer)
+      stages.push_back(std::move(localizer));
+    stages.push_back(std::move(stage));
+    localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
+  };
   const bool manhattan_stage = a.method == "manhattan" || a.manhattan;
   const bool manhattan_options = std::isfinite(a.manhattan_yaw_deg) || !a.manhattan_sigma_deg.empty() ||
                                  std::isfinite(a.manhattan_min_length_px) || a.manhattan_width != -1 ||
@@ -332,26 +342,10 @@ int Run(const LocalizeArgs& a) {
     if (a.manhattan_width != -1) mo.max_width = a.manhattan_width;
     if (std::isfinite(a.manhattan_max_correction_deg)) mo.max_correction_deg = a.manhattan_max_correction_deg;
     if (const Status st = mo.Check(); !st.ok()) return Fail("--manhattan-*: " + st.message());
-    auto stage = std::make_shared<const localize::ManhattanLocalizer>(mo);
-    if (!localizer) {
-      localizer = std::make_unique<localize::ManhattanLocalizer>(mo);
-    } else {
-      std::vector<std::shared_ptr<const localize::Localizer>> stages;
-      if (auto* chain = dynamic_cast<localize::ChainedLocalizer*>(localizer.get()))
-        stages = chain->stages();
-      else
-        stages.push_back(std::move(localizer));
-      stages.push_back(stage);
-      localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
-    }
+    append_stage(std::make_shared<const localize::ManhattanLocalizer>(mo));
   }
   if (!a.translation_models.empty()) {
     if (!learned) return Fail("--translation-model needs a learned --method (enforcenet or poseregression)");
-    std::vector<std::shared_ptr<const localize::Localizer>> stages;
-    if (auto* chain = dynamic_cast<localize::ChainedLocalizer*>(localizer.get()))
-      stages = chain->stages();
-    else
-      stages.push_back(std::move(localizer));
     const size_t n = a.translation_models.size();
     for (size_t i = 0; i < n; ++i) {
       const std::string& path = a.translation_models[i];
@@ -362,11 +356,10 @@ int Run(const LocalizeArgs& a) {
       to.threads = a.threads;
       to = to.RefineStage(1, 1, static_cast<int>(a.refine_models.size() + i), /*last=*/i + 1 == n);
       to.correct_rotation = false;  // the rotation of the stages before (the Manhattan stage's) stays
-      stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
+      append_stage(std::make_shared<const localize::LearnedLocalizer>(
           renderer, std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net))),
           to));
     }
-    localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
   }
 
   // The frames.
@@ -568,7 +561,7 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
   app.add_option("--manhattan-sigma", a->manhattan_sigma_deg,
                  "Angular tolerance of each coarse-to-fine level, degrees (default 2 0.5)");
   app.add_option("--manhattan-max-correction", a->manhattan_max_correction_deg,
-                 "Largest turn trusted, degrees; a larger one keeps the guess (default 1.5)");
+                 "Largest turn searched, degrees (default 1.5)");
   app.add_option("--manhattan-width", a->manhattan_width,
                  "Width at which line segments are found, pixels (0 = the image's own; default 0)");
   app.add_option("--manhattan-min-length", a->manhattan_min_length_px,

@@ -41,7 +41,8 @@ struct ManhattanOptions {
   std::vector<double> sigma_deg{2.0, 0.5};
   double step_deg = 1.0;              // first level's simplex step; later levels a third
   int max_evaluations_per_level = 120;
-  // A correction larger than this (degrees) is not trusted: the guess is kept.
+  // No turn larger than this (degrees, from the guess) is searched: the axes repeat every
+  // 90 degrees, and an image with few lines can be fitted by a wrong turn.
   double max_correction_deg = 1.5;
 
   Status Check() const;

@@ -258,6 +258,20 @@ TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
     EXPECT_GT((last.pose_before.translation() - last.pose_after.translation()).norm(), 0.0);
     EXPECT_TRUE(std::isfinite(f.result.value));
   }
+  // --translation-only on the first stage: the estimates keep the guesses' rotation.
+  ASSERT_EQ(Run("localize --data " + seq + " --model " + refine + " --method poseregression --candidates 1 "
+                "--iterations 1 --translation-only --frames 0:2 --threads 1 --quiet --out " + *root_ + "/tonly.tum"),
+            0)
+      << err_;
+  auto tonly = io::ReadTrajectory(*root_ + "/tonly.tum");
+  auto tonly_init = io::ReadTrajectory(*root_ + "/tonly.init.txt");
+  ASSERT_TRUE(tonly.ok()) << tonly.message();
+  ASSERT_TRUE(tonly_init.ok()) << tonly_init.message();
+  ASSERT_EQ(tonly->size(), 2u);
+  for (size_t i = 0; i < tonly->size(); ++i) {
+    EXPECT_LT(tonly->poses[i].rotation().angularDistance(tonly_init->poses[i].rotation()), 1e-9) << i;
+    EXPECT_GT((tonly->poses[i].translation() - tonly_init->poses[i].translation()).norm(), 0.0) << i;
+  }
   EXPECT_NE(Run("localize --data " + seq + " --method manhattan --translation-model " + refine + " --out " + out), 0);
   EXPECT_THAT(err_, HasSubstr("--translation-model needs a learned --method"));
   EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --translation-model " + *root_ +

@@ -9,23 +9,20 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 
 #include "core/dataset/dataset.h"
-#include "core/dataset/generate.h"
 #include "core/eval/statistics.h"
 #include "core/geometry/perturb.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/manhattan.h"
 #include "core/localize/pose_predictor.h"
 #include "core/model/pose_net.h"
+#include "tests/core/localize/demo_garage.h"
 #include "tests/testing/testing.h"
 
 namespace camloc::localize {
 namespace {
-
-namespace fs = std::filesystem;
 
 TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   const std::string model_path = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet.pt";
@@ -39,28 +36,11 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   ASSERT_TRUE(translate_net.ok()) << translate_net.message();
   model::SetComputeThreads(0);
 
-  const std::string root = camloc::testing::MakeTempDir("camloc-bundled");
-  struct Cleanup {
-    std::string dir;
-    ~Cleanup() { fs::remove_all(dir); }
-  } cleanup{root};
-  dataset::GenerateOptions g;
-  g.out_dir = root;
-  g.seed = 11;  // not the bundled model's data set (seed 1)
-  g.times = 1;
-  g.trajectories = 1;
-  g.mountings = 1;
-  g.frames = 16;
-  g.width = 320;
-  g.height = 240;
-  g.fx = g.fy = 250;
-  g.garage = sim::GarageOptions::Demo();
-  auto report = dataset::GenerateDataset(g);
-  ASSERT_TRUE(report.ok()) << report.message();
-
-  auto data = dataset::Dataset::Open(root);
+  const camloc::testing::DemoGarage garage(11);  // not the bundled model's data set (seed 1)
+  ASSERT_TRUE(garage.status().ok()) << garage.status().message();
+  auto data = dataset::Dataset::Open(garage.root());
   ASSERT_TRUE(data.ok()) << data.message();
-  auto seq = data->OpenSequence("G0/T0_J0_K0");
+  auto seq = data->OpenSequence(camloc::testing::DemoGarage::kSequence);
   ASSERT_TRUE(seq.ok()) << seq.message();
   auto map = data->LoadMap(0);
   ASSERT_TRUE(map.ok()) << map.message();

@@ -8,20 +8,17 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <filesystem>
 #include <opencv2/imgproc.hpp>
 
 #include "core/dataset/dataset.h"
-#include "core/dataset/generate.h"
 #include "core/eval/statistics.h"
 #include "core/geometry/perturb.h"
 #include "core/localize/chained_localizer.h"
+#include "tests/core/localize/demo_garage.h"
 #include "tests/testing/testing.h"
 
 namespace camloc::localize {
 namespace {
-
-namespace fs = std::filesystem;
 
 PinholeCamera TestCamera() { return PinholeCamera(300, 300, 319.5, 239.5, 640, 480); }
 
@@ -238,27 +235,11 @@ TEST(Manhattan, InAChainTheValueOfTheStageBeforeStays) {
 // The camera images of a generated demo-size garage (ray traced: lighting, noise, parked
 // cars), guesses turned by up to +-1 deg per axis: the stage takes most of that away.
 TEST(Manhattan, ReducesRotationErrorOnAGeneratedGarage) {
-  const std::string root = camloc::testing::MakeTempDir("camloc-manhattan");
-  struct Cleanup {
-    std::string dir;
-    ~Cleanup() { fs::remove_all(dir); }
-  } cleanup{root};
-  dataset::GenerateOptions g;
-  g.out_dir = root;
-  g.seed = 12;
-  g.times = 1;
-  g.trajectories = 1;
-  g.mountings = 1;
-  g.frames = 16;
-  g.width = 320;
-  g.height = 240;
-  g.fx = g.fy = 250;
-  g.garage = sim::GarageOptions::Demo();
-  auto report = dataset::GenerateDataset(g);
-  ASSERT_TRUE(report.ok()) << report.message();
-  auto data = dataset::Dataset::Open(root);
+  const camloc::testing::DemoGarage garage(12);
+  ASSERT_TRUE(garage.status().ok()) << garage.status().message();
+  auto data = dataset::Dataset::Open(garage.root());
   ASSERT_TRUE(data.ok()) << data.message();
-  auto seq = data->OpenSequence("G0/T0_J0_K0");
+  auto seq = data->OpenSequence(camloc::testing::DemoGarage::kSequence);
   ASSERT_TRUE(seq.ok()) << seq.message();
 
   const ManhattanLocalizer stage;

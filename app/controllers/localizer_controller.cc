@@ -187,13 +187,10 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     return make_translation();
   }
   if (values.manhattan && single_iteration >= learned_iterations) {
-    const localize::ManhattanOptions defaults;
-    localize::ManhattanOptions mo = defaults;
-    const int level = std::min(single_iteration - learned_iterations, static_cast<int>(defaults.sigma_deg.size()) - 1);
-    mo.sigma_deg = {defaults.sigma_deg[static_cast<size_t>(level)]};
-    mo.step_deg = defaults.step_deg / std::pow(3.0, level);  // as the stage's own levels shrink
+    const int level = std::min(single_iteration - learned_iterations, manhattan_levels - 1);
     if (stage) *stage = (refine ? num_refine : 0) + 1;
-    return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ManhattanLocalizer>(mo));
+    return std::shared_ptr<const localize::Localizer>(
+        std::make_shared<localize::ManhattanLocalizer>(localize::ManhattanOptions().Level(level)));
   }
   if (refine && single_iteration >= values.max_iterations) {
     const int s = std::min((single_iteration - values.max_iterations) / values.refine_iterations, num_refine - 1);
@@ -207,7 +204,7 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     o.seed += static_cast<uint64_t>(single_iteration) * 7919;
   }
   const bool chained = refine && single_iteration < 0;
-  o.score_final = !chained && !(values.manhattan && translation && single_iteration < 0);  // a later stage evaluates it
+  o.score_final = !chained && !(translation && single_iteration < 0);  // a later stage evaluates it
   auto predictor = std::make_shared<const localize::PoseNetPredictor>(net_);
   auto first = std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(renderer, predictor, o));
   const bool manhattan_last = values.manhattan && single_iteration < 0;

@@ -40,6 +40,13 @@ Status ManhattanOptions::Check() const {
   return Status::Ok();
 }
 
+ManhattanOptions ManhattanOptions::Level(int level) const {
+  ManhattanOptions o = *this;
+  o.sigma_deg = {sigma_deg.at(static_cast<size_t>(level))};
+  o.step_deg = step_deg / std::pow(3.0, level);
+  return o;
+}
+
 std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, const PinholeCamera& camera,
                                                        const ManhattanOptions& options) {
   cv::Mat grey;
@@ -119,10 +126,11 @@ Result<LocalizationResult> ManhattanLocalizer::Localize(const Frame& frame, cons
   Eigen::Vector3d best = Eigen::Vector3d::Zero();
   const int levels = static_cast<int>(options_.sigma_deg.size());
   const bool enough = static_cast<int>(segments.size()) >= options_.min_segments;
-  double step = options_.step_deg * kDegToRad;
   for (int level = 0; level < levels; ++level) {
     Timer level_timer;
-    const double sigma = options_.sigma_deg[level];
+    const ManhattanOptions level_options = options_.Level(level);
+    const double sigma = level_options.sigma_deg[0];
+    const double step = level_options.step_deg * kDegToRad;
     IterationTrace tr;
     tr.pose_before = Pose(rotation_at(best), initial.translation());
     CandidateTrace start;
@@ -160,7 +168,6 @@ Result<LocalizationResult> ManhattanLocalizer::Localize(const Frame& frame, cons
     tr.total_ms = tr.predict_ms;
     result.evaluations += evaluations;
     result.iterations.push_back(tr);
-    step /= 3;
     if (progress) {
       progress->Report(level + 1, levels, "manhattan");
       if (progress->Cancelled()) {

@@ -46,6 +46,9 @@ struct ManhattanOptions {
   double max_correction_deg = 1.5;
 
   Status Check() const;
+  // The options of level `level` alone (0-based, < sigma_deg.size()): its σ and its simplex
+  // step (step_deg / 3^level), so that a viewer can run the levels one at a time.
+  ManhattanOptions Level(int level) const;
 };
 
 // One straight edge: its midpoint (x, y, 1) and unit direction in normalised image

@@ -138,6 +138,30 @@ TEST(Manhattan, TurnsRotatedGuessesBackAndKeepsTheCameraCentre) {
   }
 }
 
+TEST(Manhattan, LevelsOneAtATimeEndWhereTheWholeStageDoes) {
+  const PinholeCamera cam = TestCamera();
+  const Pose truth = LevelCamera(0.25);
+  const Frame frame{DrawScene(cam, truth), cam, 0, 0};
+  const Pose initial = Turned(truth, Eigen::Vector3d(0.3, 1, -0.2), 1.2);
+  const ManhattanOptions o;
+  auto whole = ManhattanLocalizer(o).Localize(frame, initial);
+  ASSERT_TRUE(whole.ok()) << whole.message();
+  Pose p = initial;
+  for (int level = 0; level < static_cast<int>(o.sigma_deg.size()); ++level) {
+    const ManhattanOptions l = o.Level(level);
+    ASSERT_EQ(l.sigma_deg.size(), 1u);
+    EXPECT_EQ(l.sigma_deg[0], o.sigma_deg[static_cast<size_t>(level)]);
+    EXPECT_DOUBLE_EQ(l.step_deg, o.step_deg / std::pow(3.0, level));
+    auto r = ManhattanLocalizer(l).Localize(frame, p);
+    ASSERT_TRUE(r.ok()) << r.message();
+    p = r->world_from_camera;
+  }
+  // Not bit for bit: each level's simplex is set up around its own start, not the first
+  // level's, so the two searches take other paths to the same optimum.
+  EXPECT_LT(RotationErrorDeg(p, whole->world_from_camera), 0.01);
+  EXPECT_LT(RotationErrorDeg(truth, p), 0.15);
+}
+
 TEST(Manhattan, AxesTurnedAboutTheVerticalNeedTheirYaw) {
   const PinholeCamera cam = TestCamera();
   const double axes_yaw = 20 * M_PI / 180;

@@ -238,6 +238,7 @@ int Run(const LocalizeArgs& a) {
 
   std::unique_ptr<localize::Localizer> localizer;
   const bool learned = a.method == "enforcenet" || a.method == "poseregression";
+  localize::LearnedLocalizerOptions learned_options;  // the first stage's; later stages derive theirs
   if (learned) {
     if (a.model.empty()) return Fail("--method " + a.method + " needs --model MODEL (a model file written by camloc-cli train)");
     model::SetComputeThreads(a.threads);
@@ -246,7 +247,7 @@ int Run(const LocalizeArgs& a) {
     if (a.method == "enforcenet" && !net->config().has_value_head())
       return Fail(a.model + ": a " + model::ArchitectureName(net->config().arch) +
                   " model has no value head; use --method poseregression");
-    localize::LearnedLocalizerOptions o;
+    localize::LearnedLocalizerOptions& o = learned_options;
     o.use_value = a.method == "enforcenet";
     if (a.candidates > 0) o.num_candidates = a.candidates;
     if (a.iterations > 0) o.max_iterations = a.iterations;
@@ -351,14 +352,9 @@ int Run(const LocalizeArgs& a) {
       const std::string& path = a.translation_models[i];
       auto net = model::PoseNet::Load(path);
       if (!net.ok()) return Fail("--translation-model: " + net.message());
-      localize::LearnedLocalizerOptions to;
-      to.seed = a.seed;
-      to.threads = a.threads;
-      to = to.RefineStage(1, 1, static_cast<int>(a.refine_models.size() + i), /*last=*/i + 1 == n);
-      to.correct_rotation = false;  // the rotation of the stages before (the Manhattan stage's) stays
       append_stage(std::make_shared<const localize::LearnedLocalizer>(
           renderer, std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net))),
-          to));
+          learned_options.TranslationStage(static_cast<int>(a.refine_models.size() + i), /*last=*/i + 1 == n)));
     }
   }
 

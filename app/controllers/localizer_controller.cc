@@ -169,10 +169,9 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   const int num_refine = static_cast<int>(refine_nets_.size());
   const bool translation = values.manhattan && translation_net_;
   auto make_translation = [this, &renderer, ro_base = o, num_refine] {
-    localize::LearnedLocalizerOptions to = ro_base.RefineStage(1, 1, num_refine, /*last=*/true);
-    to.correct_rotation = false;  // the Manhattan stage's rotation stays
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
-        renderer, std::make_shared<const localize::PoseNetPredictor>(translation_net_), to));
+        renderer, std::make_shared<const localize::PoseNetPredictor>(translation_net_),
+        ro_base.TranslationStage(num_refine)));
   };
   auto make_refine = [this, &renderer, ro_base = o, num_refine](int s, int iterations, bool last) {
     const localize::LearnedLocalizerOptions ro = ro_base.RefineStage(iterations, 1, s, last);

@@ -87,6 +87,12 @@ LearnedLocalizerOptions LearnedLocalizerOptions::RefineStage(int iterations, int
   return r;
 }
 
+LearnedLocalizerOptions LearnedLocalizerOptions::TranslationStage(int stage, bool last) const {
+  LearnedLocalizerOptions r = RefineStage(1, 1, stage, last);
+  r.correct_rotation = false;
+  return r;
+}
+
 constexpr EnumName<CandidateFusion> kFusionNames[] = {
     {CandidateFusion::kBest, "best"}, {CandidateFusion::kMean, "mean"}, {CandidateFusion::kValueWeighted, "weighted"}};
 

@@ -78,6 +78,10 @@ struct LearnedLocalizerOptions {
   // In a cascade of refine stages, `stage` (0, 1, ...) gives each its own candidates and
   // only the `last` scores its final estimate.
   LearnedLocalizerOptions RefineStage(int iterations, int candidates = 1, int stage = 0, bool last = true) const;
+  // A translation stage (camloc-cli localize --translation-model, the GUI's stage after the
+  // Manhattan stage): RefineStage(1, 1, stage, last) that applies only the predicted
+  // translation (correct_rotation = false), so the rotation of the stage before stays.
+  LearnedLocalizerOptions TranslationStage(int stage, bool last = true) const;
 };
 
 class LearnedLocalizer : public Localizer {

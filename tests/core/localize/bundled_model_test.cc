@@ -58,11 +58,9 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
       LearnedLocalizerOptions().RefineStage(1, 1, /*stage=*/1));
   // Then the Manhattan stage and the translation stage (its translation alone), as the GUI.
   const ManhattanLocalizer manhattan;
-  LearnedLocalizerOptions translate_options = LearnedLocalizerOptions().RefineStage(1, 1, /*stage=*/2);
-  translate_options.correct_rotation = false;
   const LearnedLocalizer translate(
       renderer, std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*translate_net))),
-      translate_options);
+      LearnedLocalizerOptions().TranslationStage(/*stage=*/2));
 
   const Trajectory& gt = seq->world_from_camera();
   std::vector<double> t0, r0, t1, r1, t2, r2, t3, r3, t4, r4, t5, r5;

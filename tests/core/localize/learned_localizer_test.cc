@@ -499,5 +499,23 @@ TEST(LearnedLocalizerOptions, RefineStageKeepsRenderingAndThresholds) {
   EXPECT_EQ(r.EffectiveCandidates(true), 1);  // plain regression
 }
 
+TEST(LearnedLocalizerOptions, TranslationStageIsAOneIterationRefineStageWithoutRotation) {
+  LearnedLocalizerOptions o;
+  o.num_candidates = 8;
+  o.threads = 3;
+  o.seed = 11;
+  ASSERT_TRUE(o.correct_rotation);
+  for (bool last : {true, false}) {
+    const LearnedLocalizerOptions t = o.TranslationStage(2, last), r = o.RefineStage(1, 1, 2, last);
+    EXPECT_FALSE(t.correct_rotation);
+    EXPECT_EQ(t.num_candidates, 1);
+    EXPECT_EQ(t.max_iterations, 1);
+    EXPECT_EQ(t.seed, r.seed);
+    EXPECT_EQ(t.score_final, last);
+    EXPECT_EQ(t.threads, 3);
+    EXPECT_TRUE(t.Check().ok());
+  }
+}
+
 }  // namespace
 }  // namespace camloc::localize

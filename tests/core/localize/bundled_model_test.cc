@@ -63,53 +63,38 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
       LearnedLocalizerOptions().TranslationStage(/*stage=*/2));
 
   const Trajectory& gt = seq->world_from_camera();
-  std::vector<double> t0, r0, t1, r1, t2, r2, t3, r3, t4, r4, t5, r5;
+  // Each stage from the estimate of the one before; errors [0] of the guess, [k] after stage k.
+  const Localizer* stages[] = {&localizer, &refine, &refine2, &manhattan, &translate};
+  constexpr int kStages = 5;
+  std::vector<double> trans[kStages + 1], rot[kStages + 1];
   for (int i = 0; i < seq->size(); ++i) {
     auto image = seq->LoadImage(i);
     ASSERT_TRUE(image.ok()) << image.message();
     const Pose truth = gt.poses[i];
     PoseSampler sampler(FrameSeed(5, i));
-    const Pose initial = sampler.Perturb(truth, PerturbationRange::Paper());
-    Frame frame{*image, seq->calibration().camera, i, gt.stamps[i]};
-    auto r = localizer.Localize(frame, initial);
-    ASSERT_TRUE(r.ok()) << r.message();
-    ASSERT_TRUE(r->world_from_camera.IsFinite());
-    double t, rot;
-    PoseStep(truth, initial, &t, &rot);
-    t0.push_back(t);
-    r0.push_back(rot);
-    PoseStep(truth, r->world_from_camera, &t, &rot);
-    t1.push_back(t);
-    r1.push_back(rot);
-    auto r_refined = refine.Localize(frame, r->world_from_camera);
-    ASSERT_TRUE(r_refined.ok()) << r_refined.message();
-    PoseStep(truth, r_refined->world_from_camera, &t, &rot);
-    t2.push_back(t);
-    r2.push_back(rot);
-    auto r_refined2 = refine2.Localize(frame, r_refined->world_from_camera);
-    ASSERT_TRUE(r_refined2.ok()) << r_refined2.message();
-    PoseStep(truth, r_refined2->world_from_camera, &t, &rot);
-    t3.push_back(t);
-    r3.push_back(rot);
-    auto r_manhattan = manhattan.Localize(frame, r_refined2->world_from_camera);
-    ASSERT_TRUE(r_manhattan.ok()) << r_manhattan.message();
-    PoseStep(truth, r_manhattan->world_from_camera, &t, &rot);
-    t4.push_back(t);
-    r4.push_back(rot);
-    auto r_translated = translate.Localize(frame, r_manhattan->world_from_camera);
-    ASSERT_TRUE(r_translated.ok()) << r_translated.message();
-    PoseStep(truth, r_translated->world_from_camera, &t, &rot);
-    t5.push_back(t);
-    r5.push_back(rot);
+    Pose pose = sampler.Perturb(truth, PerturbationRange::Paper());
+    const Frame frame{*image, seq->calibration().camera, i, gt.stamps[i]};
+    for (int k = 0; k <= kStages; ++k) {
+      if (k > 0) {
+        auto r = stages[k - 1]->Localize(frame, pose);
+        ASSERT_TRUE(r.ok()) << "stage " << k << ": " << r.message();
+        ASSERT_TRUE(r->world_from_camera.IsFinite());
+        pose = r->world_from_camera;
+      }
+      double t, deg;
+      PoseStep(truth, pose, &t, &deg);
+      trans[k].push_back(t);
+      rot[k].push_back(deg);
+    }
   }
   using eval::Median;
-  const double mt0 = Median(t0), mr0 = Median(r0), mt1 = Median(t1), mr1 = Median(r1);
-  const double mt2 = Median(t2), mr2 = Median(r2), mt3 = Median(t3), mr3 = Median(r3);
-  const double mt4 = Median(t4), mr4 = Median(r4), mt5 = Median(t5), mr5 = Median(r5);
+  const double mt0 = Median(trans[0]), mr0 = Median(rot[0]), mt1 = Median(trans[1]), mr1 = Median(rot[1]);
+  const double mt2 = Median(trans[2]), mr2 = Median(rot[2]), mt3 = Median(trans[3]), mr3 = Median(rot[3]);
+  const double mt4 = Median(trans[4]), mr4 = Median(rot[4]), mt5 = Median(trans[5]), mr5 = Median(rot[5]);
   std::printf("bundled model, unseen demo-size garage, %zu frames: median E_trans %.3f m -> %.3f m, E_rot %.2f -> %.2f deg; "
               "refined %.3f m, %.2f deg; second refine stage %.3f m, %.2f deg; Manhattan stage %.3f m, %.2f deg; "
               "translation stage %.3f m, %.2f deg\n",
-              t0.size(), mt0, mt1, mr0, mr1, mt2, mr2, mt3, mr3, mt4, mr4, mt5, mr5);
+              trans[0].size(), mt0, mt1, mr0, mr1, mt2, mr2, mt3, mr3, mt4, mr4, mt5, mr5);
   RecordProperty("median_trans_before_m", std::to_string(mt0));
   RecordProperty("median_trans_after_m", std::to_string(mt1));
   RecordProperty("median_rot_before_deg", std::to_string(mr0));

@@ -139,6 +139,7 @@ Result<LocalizationResult> ManhattanLocalizer::Localize(const Frame& frame, cons
     start.corrected = start.world_from_camera;
     tr.candidates.push_back(start);
     int evaluations = 1;
+    double best_value = start.value;
     if (enough) {
       NelderMeadOptions nm;
       nm.max_evaluations = options_.max_evaluations_per_level;
@@ -152,11 +153,14 @@ Result<LocalizationResult> ManhattanLocalizer::Localize(const Frame& frame, cons
       };
       const NelderMeadResult r = MinimizeNelderMead(f, best, Eigen::Vector3d::Constant(step), nm);
       evaluations += r.evaluations;
-      if (-r.f > start.value) best = r.x.head<3>();
+      if (-r.f > start.value) {
+        best = r.x.head<3>();
+        best_value = -r.f;
+      }
     }
     CandidateTrace after;
     after.world_from_camera = Pose(rotation_at(best), initial.translation());
-    after.value = score_at(best, sigma);
+    after.value = best_value;  // scored by the search already
     after.corrected = after.world_from_camera;
     tr.candidates.push_back(after);
     tr.chosen = 1;

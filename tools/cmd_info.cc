@@ -17,6 +17,7 @@
 #include "core/base/progress.h"
 #include "core/base/status.h"
 #include "core/geometry/pose.h"
+#include "core/map/manhattan_axes.h"
 #include "core/io/calibration_io.h"
 #include "core/io/image_io.h"
 #include "core/io/point_cloud_io.h"
@@ -89,6 +90,19 @@ Result<ordered_json> DescribePointCloud(const std::string& path) {
     Eigen::Vector3f lo, hi;
     cloud->Bounds(&lo, &hi);
     j["bounds_m"] = BoundsJson(lo.cast<double>(), hi.cast<double>());
+    // The directions it is built along (what the Manhattan rotation stage of localize uses).
+    const auto axes = map::EstimateManhattanAxes(*cloud);
+    if (axes.ok()) {
+      ordered_json a;
+      a["yaw_deg"] = axes->yaw_rad * 180.0 / M_PI;
+      if (std::isfinite(axes->tilt_deg)) a["tilt_deg"] = axes->tilt_deg;
+      a["wall_patches"] = axes->wall_patches;
+      a["floor_patches"] = axes->floor_patches;
+      a["walls_on_axes"] = axes->inlier_share;
+      j["manhattan_axes"] = a;
+    } else {
+      j["manhattan_axes"] = "none (" + axes.message() + ")";
+    }
   }
   return j;
 }

@@ -27,7 +27,8 @@ namespace camloc::localize {
 
 struct ManhattanOptions {
   // The world's axes: z, and x and y turned by this angle about z (radians). 0 for
-  // camloc's synthetic garages; EstimateManhattanYaw finds it from a map.
+  // camloc's synthetic garages; map::EstimateManhattanAxes (core/map/manhattan_axes.h)
+  // finds it from a map.
   double axes_yaw_rad = 0;
   // Segments are found at this width (pixels; the image is shrunk by an integer factor so
   // as not to exceed it, and LSD's own 0.8 scaling is then left out). 0 = the camera's own

@@ -47,6 +47,9 @@ TEST(CmdInfo, VelodynePcds) {
     EXPECT_EQ(j["dropped_non_finite"], 0);
     EXPECT_LT(j["intensity_range"][0].get<double>(), j["intensity_range"][1].get<double>());
     EXPECT_LT(j["bounds_m"]["min"][0].get<double>(), j["bounds_m"]["max"][0].get<double>());
+    // One scan of a sensor tilted against the ground: no Manhattan axes, and why.
+    ASSERT_TRUE(j["manhattan_axes"].is_string()) << name;
+    EXPECT_THAT(j["manhattan_axes"].get<std::string>(), HasSubstr("z axis is not up")) << name;
   }
 }
 
@@ -63,6 +66,14 @@ TEST(CmdInfo, PlyAndKittiBins) {
     EXPECT_EQ(j["format"], "kitti-bin");
     EXPECT_EQ(j["points_in_file"], std::filesystem::file_size(path) / 16);
   }
+  // A street of buildings (KITTI 000002): the turn of its walls about the LiDAR's z axis.
+  const auto& axes = j["manhattan_axes"];
+  ASSERT_TRUE(axes.is_object()) << axes.dump();
+  EXPECT_GE(axes["yaw_deg"].get<double>(), -45.0);
+  EXPECT_LT(axes["yaw_deg"].get<double>(), 45.0);
+  EXPECT_LT(axes["tilt_deg"].get<double>(), 1.0);
+  EXPECT_GE(axes["wall_patches"].get<int>(), 30);
+  EXPECT_GE(axes["walls_on_axes"].get<double>(), 0.3);
 }
 
 TEST(CmdInfo, TransformIsNotATrajectory) {

@@ -46,6 +46,7 @@
 #include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/manhattan.h"
+#include "core/map/manhattan_axes.h"
 #include "core/localize/nmi_localizer.h"
 #include "core/localize/trace_io.h"
 #include "core/model/pose_net.h"
@@ -77,7 +78,8 @@ struct LocalizeArgs {
   bool quiet = false;
   bool manhattan = false, translation_only = false;
   // Manhattan stage options; NaN / -1 / empty = not given (ManhattanOptions' defaults).
-  double manhattan_yaw_deg = std::nan(""), manhattan_min_length_px = std::nan(""),
+  std::string manhattan_yaw = "auto";
+  double manhattan_min_length_px = std::nan(""),
          manhattan_max_correction_deg = std::nan("");
   std::vector<double> manhattan_sigma_deg;
   std::vector<std::string> translation_models;
@@ -233,7 +235,10 @@ int Run(const LocalizeArgs& a) {
   auto cloud = io::ReadPointCloud(map_path);
   if (!cloud.ok()) return Fail(cloud.message());
   if (cloud->empty()) return Fail(map_path + ": the map holds no points");
-  auto renderer = std::make_shared<const render::DepthRenderer>(std::move(*cloud));
+  // Kept until the stages are built (the Manhattan stage reads its axes off it); the
+  // renderer keeps its own index.
+  auto map_cloud = std::make_shared<const PointCloud>(std::move(*cloud));
+  auto renderer = std::make_shared<const render::DepthRenderer>(map_cloud);
   if (!renderer->index_status().ok()) return Fail(map_path + ": " + renderer->index_status().message());
 
   std::unique_ptr<localize::Localizer> localizer;
@@ -330,14 +335,30 @@ int Run(const LocalizeArgs& a) {
     localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
   };
   const bool manhattan_stage = a.method == "manhattan" || a.manhattan;
-  const bool manhattan_options = std::isfinite(a.manhattan_yaw_deg) || !a.manhattan_sigma_deg.empty() ||
+  const bool manhattan_options = a.manhattan_yaw != "auto" || !a.manhattan_sigma_deg.empty() ||
                                  std::isfinite(a.manhattan_min_length_px) || a.manhattan_width != -1 ||
                                  std::isfinite(a.manhattan_max_correction_deg);
   if (manhattan_options && !manhattan_stage)
     return Fail("the --manhattan-* options need --manhattan (or --method manhattan)");
   if (manhattan_stage) {
     localize::ManhattanOptions mo;
-    if (std::isfinite(a.manhattan_yaw_deg)) mo.axes_yaw_rad = a.manhattan_yaw_deg * M_PI / 180.0;
+    if (a.manhattan_yaw == "auto") {
+      // The directions the map is built along, from its planes.
+      const auto axes = map::EstimateManhattanAxes(*map_cloud);
+      if (!axes.ok())
+        return Fail(map_path + ": the Manhattan stage found no axes in the map: " + axes.message() +
+                    "; --manhattan-yaw DEG sets their turn about z by hand");
+      mo.axes_yaw_rad = axes->yaw_rad;
+      if (!a.quiet)
+        std::fprintf(stderr, "Manhattan axes: x and y turned %.3f deg about z (from %d wall patches, %.0f %% on the axes)\n",
+                     axes->yaw_rad * 180.0 / M_PI, axes->wall_patches, 100 * axes->inlier_share);
+    } else {
+      char* end = nullptr;
+      const double deg = std::strtod(a.manhattan_yaw.c_str(), &end);
+      if (a.manhattan_yaw.empty() || *end != '\0' || !std::isfinite(deg))
+        return Fail("--manhattan-yaw: expected degrees or auto, got '" + a.manhattan_yaw + "'");
+      mo.axes_yaw_rad = deg * M_PI / 180.0;
+    }
     if (!a.manhattan_sigma_deg.empty()) mo.sigma_deg = a.manhattan_sigma_deg;
     if (std::isfinite(a.manhattan_min_length_px)) mo.min_length_px = a.manhattan_min_length_px;
     if (a.manhattan_width != -1) mo.max_width = a.manhattan_width;
@@ -357,6 +378,7 @@ int Run(const LocalizeArgs& a) {
           learned_options.TranslationStage(static_cast<int>(a.refine_models.size() + i), /*last=*/i + 1 == n)));
     }
   }
+  map_cloud.reset();
 
   // The frames.
   g_cancel.Reset();
@@ -551,9 +573,10 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
   app.add_flag("--manhattan", a->manhattan,
                "After the other stages, turn the estimate to the orientations of the image's edges along the "
                "world's three axes (rotation only; no map, no learning)");
-  app.add_option("--manhattan-yaw", a->manhattan_yaw_deg,
-                 "Manhattan stage: the map's horizontal axes are x and y turned by this angle about z, degrees "
-                 "(default 0)");
+  app.add_option("--manhattan-yaw", a->manhattan_yaw,
+                 "Manhattan stage: the map's horizontal axes are x and y turned by this angle about z, degrees, "
+                 "or auto: found from the map's walls (camloc-cli info MAP shows them)")
+      ->capture_default_str();
   app.add_option("--manhattan-sigma", a->manhattan_sigma_deg,
                  "Angular tolerance of each coarse-to-fine level, degrees (default 2 0.5)");
   app.add_option("--manhattan-max-correction", a->manhattan_max_correction_deg,

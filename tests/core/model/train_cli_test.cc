@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/geometry/pose.h"
+#include "core/io/point_cloud_io.h"
 #include "core/io/trajectory_io.h"
 #include "core/localize/trace_io.h"
 #include "core/model/pose_net.h"
@@ -19,6 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 class TrainCliTest : public ::testing::Test {
  protected:
@@ -285,6 +287,35 @@ TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
   EXPECT_THAT(err_, HasSubstr("need --manhattan"));
   EXPECT_NE(Run("localize --data " + seq + " --method manhattan --refine-model " + refine + " --out " + out), 0);
   EXPECT_THAT(err_, HasSubstr("--refine-model needs a learned --method"));
+}
+
+// The Manhattan stage's axes come from the map unless --manhattan-yaw gives them; a map
+// without walls along two directions is refused with the reason and the way round it.
+TEST_F(TrainCliTest, ManhattanAxesComeFromTheMap) {
+  const std::string seq = *root_ + "/data/G0/T1_J0_K0", out = *root_ + "/axes.tum";
+  const std::string common = "localize --data " + seq + " --method manhattan --init gt-noise --trans-noise 0 "
+                             "--rot-noise 1 --frames 0:2 --out ";
+  ASSERT_EQ(Run(common + out), 0) << err_;
+  const size_t at = err_.find("Manhattan axes: x and y turned ");
+  ASSERT_NE(at, std::string::npos) << err_;
+  const double yaw_deg = std::stod(err_.substr(at + std::string("Manhattan axes: x and y turned ").size()));
+  EXPECT_LT(std::abs(yaw_deg), 0.3);  // the generated garages are built along x and y
+  // Given by hand, they are not looked for.
+  ASSERT_EQ(Run(common + out + " --manhattan-yaw 30"), 0) << err_;
+  EXPECT_THAT(err_, Not(HasSubstr("Manhattan axes:")));
+
+  EXPECT_NE(Run(common + out + " --manhattan-yaw east"), 0);
+  EXPECT_THAT(err_, HasSubstr("--manhattan-yaw: expected degrees or auto, got 'east'"));
+  // A map that is one flat floor has no walls to read the axes from.
+  PointCloud floor;
+  for (int i = 0; i < 200; ++i)
+    for (int j = 0; j < 200; ++j) floor.xyz.emplace_back(0.1f * i, 0.1f * j, 0.0f);
+  const std::string floor_map = *root_ + "/floor.pcd";
+  ASSERT_TRUE(io::WritePcd(floor_map, floor, io::PcdEncoding::kBinary).ok());
+  EXPECT_NE(Run(common + out + " --map " + floor_map), 0);
+  EXPECT_THAT(err_, HasSubstr("floor.pcd: the Manhattan stage found no axes in the map: only 0 planar wall patches"));
+  EXPECT_THAT(err_, HasSubstr("--manhattan-yaw DEG"));
+  EXPECT_EQ(Run(common + out + " --map " + floor_map + " --manhattan-yaw 0 --quiet"), 0) << err_;
 }
 
 TEST_F(TrainCliTest, CustomRangeAndExportOfAnInterruptedRunsCheckpoint) {

@@ -10,10 +10,13 @@ Session::Session(QObject* parent) : QObject(parent) {}
 Session::~Session() = default;
 
 void Session::SetMap(std::shared_ptr<const PointCloud> map_world,
-                     std::shared_ptr<const render::DepthRenderer> renderer, const QString& path) {
+                     std::shared_ptr<const render::DepthRenderer> renderer, const QString& path,
+                     std::optional<double> manhattan_yaw_rad, const QString& manhattan_error) {
   map_ = std::move(map_world);
   renderer_ = std::move(renderer);
   map_path_ = path;
+  manhattan_yaw_rad_ = manhattan_yaw_rad;
+  manhattan_error_ = manhattan_error;
   Q_EMIT MapChanged();
 }
 

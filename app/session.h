@@ -48,8 +48,12 @@ class Session : public QObject {
 
   // Setters are called on the GUI thread with data loaded by a job.
   // The renderer is built by the loading job (building its index takes time).
+  // `manhattan_yaw_rad`: the turn about z of the directions the map is built along
+  // (core/map/manhattan_axes.h), found by the loading job; none when it has none, with the
+  // reason in `manhattan_error`.
   void SetMap(std::shared_ptr<const PointCloud> map_world,
-              std::shared_ptr<const render::DepthRenderer> renderer, const QString& path);
+              std::shared_ptr<const render::DepthRenderer> renderer, const QString& path,
+              std::optional<double> manhattan_yaw_rad, const QString& manhattan_error);
   void SetSequence(std::shared_ptr<const SequenceData> sequence);
   void SetEstimate(const Estimate& estimate);
   void RemoveEstimate(const std::string& name);
@@ -68,6 +72,9 @@ class Session : public QObject {
   int frame() const { return frame_; }
   int frame_count() const { return sequence_ ? static_cast<int>(sequence_->size()) : 0; }
   const QString& map_path() const { return map_path_; }
+  // The map's Manhattan axes (turn about z, radians): what the Manhattan rotation stage needs.
+  const std::optional<double>& manhattan_yaw_rad() const { return manhattan_yaw_rad_; }
+  const QString& manhattan_error() const { return manhattan_error_; }
   const QString& dataset_root() const { return dataset_root_; }
   const QString& model_path() const { return model_path_; }
   const QStringList& refine_model_paths() const { return refine_model_paths_; }
@@ -99,6 +106,8 @@ class Session : public QObject {
   std::shared_ptr<const SequenceData> sequence_;
   std::map<std::string, Estimate> estimates_;
   QString map_path_, dataset_root_, model_path_;
+  std::optional<double> manhattan_yaw_rad_;
+  QString manhattan_error_;
   QStringList refine_model_paths_;
   int frame_ = 0;
   std::vector<std::pair<std::string, Pose>> frame_poses_;

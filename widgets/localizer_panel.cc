@@ -240,6 +240,11 @@ void LocalizerPanel::SelectIteration(int row) {
 
 int LocalizerPanel::iteration_rows() const { return table_->rowCount(); }
 
+QString LocalizerPanel::iteration_step_text(int row) const {
+  const QTableWidgetItem* item = table_->item(row, 2);
+  return item ? item->text() : QString();
+}
+
 void LocalizerPanel::SetBusy(bool busy) {
   for (QPushButton* b : {step_, run_, reset_, run_seq_}) b->setEnabled(!busy);
   cancel_->setEnabled(busy);

@@ -61,6 +61,7 @@ class LocalizerPanel : public QWidget {
   void SetBusy(bool busy);
   void SetStatus(const QString& text);
   int iteration_rows() const;
+  QString iteration_step_text(int row) const;  // the "step" column of a row (0 = the guess)
 
  Q_SIGNALS:
   void StepRequested();

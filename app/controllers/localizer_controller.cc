@@ -55,11 +55,13 @@ LocalizerController::LocalizerController(Session* session, JobRunner* jobs, widg
   connect(session_, &Session::FrameChanged, this, [this] {
     initial_.reset();
     iterations_.clear();
+    iteration_stage_names_.clear();
     ShowIterations();
   });
   connect(session_, &Session::SequenceChanged, this, [this] {
     initial_.reset();
     iterations_.clear();
+    iteration_stage_names_.clear();
     ShowIterations();
   });
 }
@@ -132,9 +134,11 @@ void LocalizerController::OpenTranslationModel(const QString& path) {
 }
 
 Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLocalizer(int single_iteration,
-                                                                                     int* stage) const {
+                                                                                     int* stage,
+                                                                                     std::vector<QString>* stage_names) const {
   using R = Result<std::shared_ptr<const localize::Localizer>>;
   if (stage) *stage = 0;
+  if (stage_names) *stage_names = {QString()};
   auto renderer = session_->renderer();
   if (!renderer) return R::Error("no map is open");
   const auto values = panel_->values();
@@ -167,7 +171,13 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   // camloc-cli localize builds them (a stage's own seed; only the last scores its final pose).
   const bool refine = !refine_nets_.empty() && values.refine_iterations > 0;
   const int num_refine = static_cast<int>(refine_nets_.size());
-  const bool translation = values.manhattan && translation_net_;
+  // The Manhattan stage needs the map's axes (found when it was loaded; a map without them
+  // skips the stage, as its load said).
+  const std::optional<double> axes_yaw = session_->manhattan_yaw_rad();
+  const bool manhattan = values.manhattan && axes_yaw.has_value();
+  localize::ManhattanOptions manhattan_options;
+  manhattan_options.axes_yaw_rad = axes_yaw.value_or(0.0);
+  const bool translation = manhattan && translation_net_;
   auto make_translation = [this, &renderer, ro_base = o, num_refine] {
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
         renderer, std::make_shared<const localize::PoseNetPredictor>(translation_net_),
@@ -178,18 +188,24 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
         renderer, std::make_shared<const localize::PoseNetPredictor>(refine_nets_[static_cast<size_t>(s)]), ro));
   };
+  if (stage_names) {
+    if (refine)
+      for (int s = 0; s < num_refine; ++s) stage_names->push_back(s == 0 ? tr("refine") : tr("refine %1").arg(s + 1));
+    if (manhattan) stage_names->push_back(tr("manhattan"));
+    if (translation) stage_names->push_back(tr("translation"));
+  }
   // The Manhattan stage comes after every learned iteration; a step runs one of its levels.
   const int learned_iterations = values.max_iterations + (refine ? num_refine * values.refine_iterations : 0);
-  const int manhattan_levels = static_cast<int>(localize::ManhattanOptions().sigma_deg.size());
+  const int manhattan_levels = static_cast<int>(manhattan_options.sigma_deg.size());
   if (translation && single_iteration >= learned_iterations + manhattan_levels) {
     if (stage) *stage = (refine ? num_refine : 0) + 2;
     return make_translation();
   }
-  if (values.manhattan && single_iteration >= learned_iterations) {
+  if (manhattan && single_iteration >= learned_iterations) {
     const int level = std::min(single_iteration - learned_iterations, manhattan_levels - 1);
     if (stage) *stage = (refine ? num_refine : 0) + 1;
     return std::shared_ptr<const localize::Localizer>(
-        std::make_shared<localize::ManhattanLocalizer>(localize::ManhattanOptions().Level(level)));
+        std::make_shared<localize::ManhattanLocalizer>(manhattan_options.Level(level)));
   }
   if (refine && single_iteration >= values.max_iterations) {
     const int s = std::min((single_iteration - values.max_iterations) / values.refine_iterations, num_refine - 1);
@@ -206,13 +222,13 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   o.score_final = !chained && !(translation && single_iteration < 0);  // a later stage evaluates it
   auto predictor = std::make_shared<const localize::PoseNetPredictor>(net_);
   auto first = std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(renderer, predictor, o));
-  const bool manhattan_last = values.manhattan && single_iteration < 0;
+  const bool manhattan_last = manhattan && single_iteration < 0;
   if (!chained && !manhattan_last) return first;
   std::vector<std::shared_ptr<const localize::Localizer>> stages{first};
   if (chained)
     for (int s = 0; s < num_refine; ++s)
       stages.push_back(make_refine(s, values.refine_iterations, s + 1 == num_refine && !(manhattan_last && translation)));
-  if (manhattan_last) stages.push_back(std::make_shared<localize::ManhattanLocalizer>());
+  if (manhattan_last) stages.push_back(std::make_shared<localize::ManhattanLocalizer>(manhattan_options));
   if (manhattan_last && translation) stages.push_back(make_translation());
   return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ChainedLocalizer>(std::move(stages)));
 }
@@ -252,6 +268,7 @@ std::optional<Pose> LocalizerController::MakeInitialGuess(int frame) const {
 void LocalizerController::Reset() {
   initial_ = MakeInitialGuess(session_->frame());
   iterations_.clear();
+  iteration_stage_names_.clear();
   if (!initial_) Q_EMIT session_->Log(2, tr("no initial guess: this frame has no ground truth; set one by hand"));
   ShowIterations();
 }
@@ -265,7 +282,8 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
   if (!initial_) Reset();
   if (!initial_) return;
   int stage = 0;
-  auto loc = MakeLocalizer(single_step ? static_cast<int>(iterations_.size()) : -1, &stage);
+  std::vector<QString> stage_names;
+  auto loc = MakeLocalizer(single_step ? static_cast<int>(iterations_.size()) : -1, &stage, &stage_names);
   if (!loc.ok()) {
     Q_EMIT session_->Log(2, QString::fromStdString(loc.message()));
     return;
@@ -283,9 +301,9 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
   auto localizer = *loc;
   auto f = *frame;
   const QString name = single_step ? tr("localizer step") : tr("localize frame %1").arg(at_frame);
-  jobs_->Start(name, [this, localizer, f, start, at_frame, single_step, stage](Progress& p) -> JobRunner::Continuation {
+  jobs_->Start(name, [this, localizer, f, start, at_frame, single_step, stage, stage_names](Progress& p) -> JobRunner::Continuation {
     auto r = localizer->Localize(f, start, &p);
-    return [this, r, at_frame, single_step, stage] {
+    return [this, r, at_frame, single_step, stage, stage_names] {
       busy_ = false;
       panel_->SetBusy(false);
       if (!r.ok()) {
@@ -293,13 +311,20 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
         return;
       }
       if (session_->frame() != at_frame) return;  // the user moved on
+      const auto name_of = [&stage_names](int s) {
+        return s >= 0 && s < static_cast<int>(stage_names.size()) ? stage_names[static_cast<size_t>(s)] : QString();
+      };
       if (single_step) {
         if (!r->iterations.empty()) {
           iterations_.push_back(r->iterations.front());
           iterations_.back().stage = stage;
+          iteration_stage_names_.resize(iterations_.size() - 1);
+          iteration_stage_names_.push_back(name_of(stage));
         }
       } else {
         iterations_ = r->iterations;
+        iteration_stage_names_.clear();
+        for (const auto& it : iterations_) iteration_stage_names_.push_back(name_of(it.stage));
         panel_->SetStatus(tr("%1 after %2 iterations, %3 ms")
                               .arg(QString::fromStdString(localize::ToString(r->stop_reason)))
                               .arg(r->iterations.size()).arg(r->total_ms, 0, 'f', 1));
@@ -383,18 +408,11 @@ void LocalizerController::ShowIterations() {
     rows.push_back(row_for(*initial_, std::numeric_limits<double>::quiet_NaN(), 0, QString()));
     session_->SetFramePose("initial guess", *initial_);
   }
-  // Stages after the refine stages in use are the Manhattan stage's.
-  const auto values = panel_->values();
-  const int refine_stages =
-      values.method != "nmi" && values.refine_iterations > 0 ? static_cast<int>(refine_nets_.size()) : 0;
   for (size_t k = 0; k < iterations_.size(); ++k) {
     const auto& it = iterations_[k];
     const QString step = QStringLiteral("%1 cm, %2°").arg(it.step_trans_m * 100, 0, 'f', 1).arg(it.step_rot_deg, 0, 'f', 2);
-    const QString label = it.stage == 0             ? step
-                          : it.stage > refine_stages + 1 ? tr("translation: %1").arg(step)
-                          : it.stage > refine_stages ? tr("manhattan: %1").arg(step)
-                          : it.stage == 1           ? tr("refine: %1").arg(step)
-                                                    : tr("refine %1: %2").arg(it.stage).arg(step);
+    const QString stage_name = k < iteration_stage_names_.size() ? iteration_stage_names_[k] : QString();
+    const QString label = stage_name.isEmpty() ? step : tr("%1: %2").arg(stage_name, step);
     rows.push_back(row_for(it.pose_after, it.value, it.total_ms, label));
     session_->SetFramePose("iteration " + std::to_string(k + 1), it.pose_after);
   }

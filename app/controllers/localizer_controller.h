@@ -58,7 +58,10 @@ class LocalizerController : public QObject {
   // stage it falls in, the last one beyond them (*stage = 1, 2, ...; 0 otherwise). With the
   // Manhattan box checked its two levels come next (one a Step), then the translation stage
   // when a translation model is open.
-  Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(int single_iteration, int* stage = nullptr) const;
+  // `stage_names` receives the rows' name of each stage number (IterationTrace::stage) of
+  // what is built: "" for the first, "refine", "refine 2", ..., "manhattan", "translation".
+  Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(int single_iteration, int* stage = nullptr,
+                                                                   std::vector<QString>* stage_names = nullptr) const;
   // One iteration from the current estimate (Step) or a full run from the initial guess.
   void LocalizeCurrentFrame(bool single_step);
   static Result<localize::Frame> LoadFrame(const SequenceData* seq, int frame);
@@ -78,6 +81,8 @@ class LocalizerController : public QObject {
   QStringList refine_paths_;  // the files refine_nets_ were loaded from (reused by a reload)
   int refine_load_generation_ = 0;  // the latest LoadRefineModel's; older loads are dropped
   std::shared_ptr<const model::PoseNet> translation_net_;
+  // The stage name of each of iterations_, fixed when it ran (the panel may change since).
+  std::vector<QString> iteration_stage_names_;
   std::optional<Pose> initial_;
   std::vector<localize::IterationTrace> iterations_;
   bool busy_ = false;

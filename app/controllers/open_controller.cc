@@ -3,6 +3,7 @@
 #include <QDir>
 #include <QFileInfo>
 #include <QSettings>
+#include <cmath>
 
 #include "app/job_runner.h"
 #include "app/loaders.h"
@@ -10,6 +11,7 @@
 #include "core/dataset/generate.h"
 #include "core/io/point_cloud_io.h"
 #include "core/io/trajectory_io.h"
+#include "core/map/manhattan_axes.h"
 #include "core/render/depth_renderer.h"
 
 namespace camloc::app {
@@ -81,10 +83,20 @@ void OpenController::OpenMap(const QString& path) {
     auto map = std::make_shared<const PointCloud>(std::move(*cloud));
     auto renderer = std::make_shared<const render::DepthRenderer>(map);
     const size_t dropped = info.dropped_non_finite;
-    return [this, map, renderer, path, dropped] {
-      session_->SetMap(map, renderer, path);
+    // The directions it is built along, for the Manhattan rotation stage.
+    const auto axes = map::EstimateManhattanAxes(*map);
+    std::optional<double> yaw;
+    if (axes.ok()) yaw = axes->yaw_rad;
+    const QString axes_error = axes.ok() ? QString() : QString::fromStdString(axes.message());
+    return [this, map, renderer, path, dropped, yaw, axes_error] {
+      session_->SetMap(map, renderer, path, yaw, axes_error);
       Q_EMIT session_->Log(0, tr("map %1: %2 points").arg(path).arg(map->size()));
       if (dropped) Q_EMIT session_->Log(1, tr("map %1: %2 non-finite points dropped").arg(path).arg(dropped));
+      if (yaw)
+        Q_EMIT session_->Log(0, tr("map %1: built along x and y turned %2° about z (Manhattan stage)")
+                                    .arg(path).arg(*yaw * 180.0 / M_PI, 0, 'f', 3));
+      else
+        Q_EMIT session_->Log(1, tr("map %1: no Manhattan axes (%2); the Manhattan stage is skipped").arg(path, axes_error));
     };
   });
   AddRecent(path);

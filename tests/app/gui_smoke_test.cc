@@ -2,6 +2,8 @@
 // that every view updated.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <QApplication>
 #include <QDragEnterEvent>
 #include <QDropEvent>
@@ -107,6 +109,9 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
 
   ASSERT_TRUE(session.map());
   ASSERT_TRUE(session.sequence());
+  // The map's Manhattan axes were found when it was loaded (the garage is built along x, y).
+  ASSERT_TRUE(session.manhattan_yaw_rad().has_value()) << session.manhattan_error().toStdString();
+  EXPECT_LT(std::abs(*session.manhattan_yaw_rad()), 0.3 * M_PI / 180);
   EXPECT_EQ(session.frame_count(), 5);
   // The ceiling is hidden by default: some but not all points are shown.
   EXPECT_GT(window.map_view()->map_points_shown(), 0);
@@ -288,6 +293,22 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_LT(its[5].pose_after.rotation().angularDistance(its[4].pose_after.rotation()), 1e-9);
     EXPECT_GT((its[5].pose_after.translation() - its[4].pose_after.translation()).norm(), 0.0);
   }
+  // Each row is named by the stage that made it, as it was when it ran: turning the refine
+  // stages off before the next Step renames none of the rows before it.
+  const auto row_stage = [&](int row) { return window.localizer_panel()->iteration_step_text(row).section(':', 0, 0); };
+  EXPECT_EQ(row_stage(2), "refine");
+  EXPECT_EQ(row_stage(3), "refine 2");
+  EXPECT_EQ(row_stage(4), "manhattan");
+  EXPECT_EQ(row_stage(5), "manhattan");
+  EXPECT_EQ(row_stage(6), "translation");
+  window.localizer_panel()->SetRefineIterations(0);
+  window.localizer_controller()->Step();
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_EQ(window.localizer_panel()->iteration_rows(), 8);
+  EXPECT_EQ(row_stage(2), "refine");
+  EXPECT_EQ(row_stage(3), "refine 2");
+  EXPECT_EQ(row_stage(7), "translation");
+  window.localizer_panel()->SetRefineIterations(1);
   window.localizer_controller()->Reset();
   for (int expected_stage : {0, 1, 2, 3, 3, 4}) {
     window.localizer_controller()->Step();

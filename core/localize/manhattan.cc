@@ -65,13 +65,20 @@ std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, con
   std::vector<cv::Vec4f> found;
   cv::createLineSegmentDetector(cv::LSD_REFINE_STD, scale > 1 ? 1.0 : 0.8)->detect(grey, found);
   std::vector<ManhattanSegment> segments;
+  const bool distorted = !camera.distortion.IsZero();
   for (cv::Vec4f l : found) {
     // Working pixel centres to camera pixel centres.
     for (int i = 0; i < 4; ++i) l[i] = static_cast<float>((l[i] + 0.5) * scale - 0.5);
     const double length = std::hypot(l[2] - l[0], l[3] - l[1]);
     if (!(length >= options.min_length_px)) continue;
-    const Eigen::Vector2d a((l[0] - camera.cx) / camera.fx, (l[1] - camera.cy) / camera.fy);
-    const Eigen::Vector2d b((l[2] - camera.cx) / camera.fx, (l[3] - camera.cy) / camera.fy);
+    // Normalised image coordinates (distortion undone: a straight 3-D line is a curve in a
+    // distorted image, which LSD cuts into shorter segments whose chords it then gives).
+    const auto normalised = [&camera, distorted](double u, double v) -> Eigen::Vector2d {
+      if (distorted) return camera.Unproject(Eigen::Vector2d(u, v), 1.0).head<2>();
+      return Eigen::Vector2d((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy);
+    };
+    const Eigen::Vector2d a = normalised(l[0], l[1]);
+    const Eigen::Vector2d b = normalised(l[2], l[3]);
     ManhattanSegment s;
     s.midpoint = Eigen::Vector3d(0.5 * (a.x() + b.x()), 0.5 * (a.y() + b.y()), 1.0);
     s.direction = (b - a).normalized();

@@ -61,7 +61,7 @@ struct ManhattanSegment {
 };
 
 // The line segments of an image (8-bit grey or BGR, the camera's size) at least
-// options.min_length_px long. Distortion is ignored (points are normalised with K alone).
+// options.min_length_px long. Lens distortion is undone at the segments' end points.
 std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, const PinholeCamera& camera,
                                                        const ManhattanOptions& options);
 

@@ -42,15 +42,21 @@ cv::Mat DrawScene(const PinholeCamera& cam, const Pose& world_from_camera, doubl
   auto line = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     const Eigen::Vector3d along = (b - a).normalized();
     const Eigen::Vector3d side = 0.04 * (std::abs(along.x()) > 0.5 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX());
-    std::vector<cv::Point> poly;
-    const Eigen::Vector3d corners[4] = {a - side, b - side, b + side, a + side};
-    for (const Eigen::Vector3d& c : corners) {
-      const Eigen::Vector3d p = camera_from_world * (axes * c);
-      if (p.z() < 0.5) return;
-      const Eigen::Vector2d uv = cam.Project(p);
-      poly.emplace_back(static_cast<int>(std::lround(uv.x() * 16)), static_cast<int>(std::lround(uv.y() * 16)));
+    // With lens distortion a 3-D line is a curve: drawn as many short pieces.
+    const int pieces = cam.distortion.IsZero() ? 1 : 64;
+    for (int i = 0; i < pieces; ++i) {
+      const Eigen::Vector3d p0 = a + (b - a) * (static_cast<double>(i) / pieces);
+      const Eigen::Vector3d p1 = a + (b - a) * (static_cast<double>(i + 1) / pieces);
+      std::vector<cv::Point> poly;
+      const Eigen::Vector3d corners[4] = {p0 - side, p1 - side, p1 + side, p0 + side};
+      for (const Eigen::Vector3d& c : corners) {
+        const Eigen::Vector3d p = camera_from_world * (axes * c);
+        if (p.z() < 0.5) return;
+        const Eigen::Vector2d uv = cam.Project(p);
+        poly.emplace_back(static_cast<int>(std::lround(uv.x() * 16)), static_cast<int>(std::lround(uv.y() * 16)));
+      }
+      cv::fillConvexPoly(img, poly, cv::Scalar(230), cv::LINE_AA, 4);  // 4 fractional bits
     }
-    cv::fillConvexPoly(img, poly, cv::Scalar(230), cv::LINE_AA, 4);  // 4 fractional bits
   };
   for (int k = 0; k < 6; ++k) {
     const double y = 4 + 3 * k;
@@ -136,6 +142,33 @@ TEST(Manhattan, TurnsRotatedGuessesBackAndKeepsTheCameraCentre) {
       EXPECT_GT(r->evaluations, 10);
     }
   }
+}
+
+// A wide-angle camera's barrel distortion bends the lines: their end points are undone
+// before they are scored, so the stage turns the guesses back as without distortion; read
+// as if undistorted, the same image leaves them turned.
+TEST(Manhattan, UndoesLensDistortion) {
+  PinholeCamera cam = TestCamera();
+  cam.distortion.k1 = -0.3;
+  cam.distortion.k2 = 0.08;
+  PinholeCamera ignored = cam;
+  ignored.distortion = Distortion{};
+  const ManhattanLocalizer stage;
+  std::vector<double> with, without;
+  for (double yaw : {0.0, 0.4}) {
+    const Pose truth = LevelCamera(yaw);
+    const cv::Mat image = DrawScene(cam, truth);
+    for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1)}) {
+      const Pose initial = Turned(truth, axis, 1.0);
+      auto r = stage.Localize(Frame{image, cam, 0, 0}, initial);
+      auto q = stage.Localize(Frame{image, ignored, 0, 0}, initial);
+      ASSERT_TRUE(r.ok() && q.ok());
+      with.push_back(RotationErrorDeg(truth, r->world_from_camera));
+      without.push_back(RotationErrorDeg(truth, q->world_from_camera));
+      EXPECT_LT(with.back(), 0.2) << "yaw " << yaw << " axis " << axis.transpose();
+    }
+  }
+  EXPECT_GT(eval::ComputeStatistics(without).mean, 2 * eval::ComputeStatistics(with).mean);
 }
 
 TEST(Manhattan, LevelsOneAtATimeEndWhereTheWholeStageDoes) {

@@ -1,5 +1,6 @@
 #include "core/localize/pose_predictor.h"
 
+#include <opencv2/core.hpp>
 #include <utility>
 
 #include "core/base/status.h"
@@ -22,6 +23,39 @@ std::vector<Prediction> PoseNetPredictor::Predict(const cv::Mat& rgb, const std:
                                                   const std::vector<cv::Mat>& intensities,
                                                   const std::vector<Pose>& /*world_from_guess*/) const {
   return net_->Predict(rgb, depths, intensities);
+}
+
+MirrorAveragingPredictor::MirrorAveragingPredictor(std::shared_ptr<const PosePredictor> inner)
+    : inner_(std::move(inner)) {
+  CAMLOC_CHECK(inner_ != nullptr, "MirrorAveragingPredictor needs a predictor");
+}
+
+std::vector<Prediction> MirrorAveragingPredictor::Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
+                                                          const std::vector<cv::Mat>& intensities,
+                                                          const std::vector<Pose>& world_from_guess) const {
+  const auto flipped = [](const cv::Mat& m) {
+    cv::Mat f;
+    cv::flip(m, f, 1);
+    return f;
+  };
+  std::vector<cv::Mat> fd, fi;
+  for (const cv::Mat& d : depths) fd.push_back(flipped(d));
+  for (const cv::Mat& i : intensities) fi.push_back(flipped(i));
+  // The guesses seen in the mirror (an oracle uses them): x -> -x in every camera frame
+  // and in the world, so that P_d^-1 * P_i is mirrored as the predictions are.
+  const Eigen::Matrix3d m = Eigen::Vector3d(-1, 1, 1).asDiagonal();
+  std::vector<Pose> mirrored_guess;
+  for (const Pose& p : world_from_guess)
+    mirrored_guess.emplace_back(Eigen::Matrix3d(m * p.rotation().toRotationMatrix() * m), m * p.translation());
+  std::vector<Prediction> out = inner_->Predict(rgb, depths, intensities, world_from_guess);
+  const std::vector<Prediction> back = inner_->Predict(flipped(rgb), fd, fi, mirrored_guess);
+  CAMLOC_CHECK(out.size() == back.size(), "predictor returned ", back.size(), " predictions for ", out.size());
+  for (size_t i = 0; i < out.size(); ++i) {
+    out[i].delta_t_m = 0.5 * (out[i].delta_t_m + m * back[i].delta_t_m);
+    out[i].delta_r_rad = 0.5 * (out[i].delta_r_rad - m * back[i].delta_r_rad);
+    out[i].value = 0.5 * (out[i].value + back[i].value);
+  }
+  return out;
 }
 
 }  // namespace camloc::localize

@@ -59,4 +59,27 @@ class PoseNetPredictor : public PosePredictor {
   std::shared_ptr<const model::PoseNet> net_;
 };
 
+// Test-time mirroring: every prediction is the mean of the inner predictor's on the inputs
+// and on the inputs flipped left to right, mirrored back (a view of the mirrored world,
+// x -> -x in the camera frame: translation (-x, y, z), rotation vector (x, -y, -z)). A
+// network's error that belongs to the view, not to the guess, differs between the two, so
+// that part of it averages down. Exact for a principal point at the image centre. Values
+// are averaged too. Twice the network's work.
+class MirrorAveragingPredictor : public PosePredictor {
+ public:
+  explicit MirrorAveragingPredictor(std::shared_ptr<const PosePredictor> inner);
+  int input_width() const override { return inner_->input_width(); }
+  int input_height() const override { return inner_->input_height(); }
+  bool has_value() const override { return inner_->has_value(); }
+  std::string name() const override { return inner_->name(); }
+  bool wants_intensity() const override { return inner_->wants_intensity(); }
+  int depth_splat_px() const override { return inner_->depth_splat_px(); }
+  std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
+                                  const std::vector<cv::Mat>& intensities,
+                                  const std::vector<Pose>& world_from_guess) const override;
+
+ private:
+  std::shared_ptr<const PosePredictor> inner_;
+};
+
 }  // namespace camloc::localize

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "core/geometry/perturb.h"
 #include "core/localize/learned_localizer.h"
@@ -92,6 +93,83 @@ TEST(PoseNetPredictor, IntensityModelGetsTheMapIntensity) {
                           .Localize(frame, guess);
   ASSERT_FALSE(no_intensity.ok());
   EXPECT_THAT(no_intensity.message(), ::testing::HasSubstr("intensity"));
+}
+
+}  // namespace
+}  // namespace camloc::localize
+
+namespace camloc::localize {
+namespace {
+
+// Reads its "prediction" off the image: the bright pixels' offset from the centre (cx, cy)
+// gives t = (cx, cy, brightness) and r = (0.1 cy, 0.1 cx, 0.2 cx), which is what a view
+// of the mirrored world would give mirrored (x -> -x: t.x, r.y and r.z change sign), plus
+// a constant bias that is not. Records the depths and guesses of each call.
+class ImageReader : public PosePredictor {
+ public:
+  int input_width() const override { return 40; }
+  int input_height() const override { return 30; }
+  bool has_value() const override { return true; }
+  std::string name() const override { return "image-reader"; }
+  std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
+                                  const std::vector<cv::Mat>&, const std::vector<Pose>& guesses) const override {
+    cv::Mat grey;
+    cv::extractChannel(rgb, grey, 0);
+    const cv::Moments mo = cv::moments(grey);
+    const double cx = mo.m10 / mo.m00 - 0.5 * (rgb.cols - 1), cy = mo.m01 / mo.m00 - 0.5 * (rgb.rows - 1);
+    depths_seen.push_back(depths.front().clone());
+    guesses_seen.push_back(guesses.front());
+    std::vector<Prediction> out(depths.size());
+    for (auto& p : out) {
+      p.delta_t_m = Eigen::Vector3d(cx, cy, cv::mean(grey)[0] / 100) + bias_t;
+      p.delta_r_rad = Eigen::Vector3d(0.1 * cy, 0.1 * cx, 0.2 * cx) + bias_r;
+      p.value = -cx * cx - calls;  // differs between the two calls
+      p.has_value = true;
+    }
+    ++calls;
+    return out;
+  }
+  Eigen::Vector3d bias_t{0, 0, 0}, bias_r{0, 0, 0};
+  mutable int calls = 0;
+  mutable std::vector<cv::Mat> depths_seen;
+  mutable std::vector<Pose> guesses_seen;
+};
+
+TEST(MirrorAveragingPredictor, KeepsWhatTheMirrorAgreesWithAndCancelsWhatItDoesNot) {
+  cv::Mat rgb(30, 40, CV_8UC3, cv::Scalar(10, 10, 10));
+  cv::rectangle(rgb, cv::Rect(28, 4, 6, 9), cv::Scalar(250, 250, 250), cv::FILLED);  // right and up
+  cv::Mat depth(30, 40, CV_32FC1, cv::Scalar(5.0f));
+  depth(cv::Rect(0, 0, 10, 30)) = 2.0f;  // near on the left
+  const Pose guess = Pose::FromRotationVector(Eigen::Vector3d(0.01, -0.02, 0.03), Eigen::Vector3d(1, 2, 3));
+
+  auto reader = std::make_shared<ImageReader>();
+  const auto plain = reader->Predict(rgb, {depth}, {}, {guess}).front();
+  ASSERT_GT(plain.delta_t_m.x(), 5.0);
+  reader->calls = 0;
+  reader->depths_seen.clear();
+  reader->guesses_seen.clear();
+  const MirrorAveragingPredictor mirrored(reader);
+  EXPECT_EQ(mirrored.input_width(), 40);
+  EXPECT_TRUE(mirrored.has_value());
+  const auto both = mirrored.Predict(rgb, {depth}, {}, {guess}).front();
+  ASSERT_EQ(reader->calls, 2);
+  // A view-consistent prediction survives the averaging unchanged.
+  EXPECT_LT((both.delta_t_m - plain.delta_t_m).norm(), 1e-9);
+  EXPECT_LT((both.delta_r_rad - plain.delta_r_rad).norm(), 1e-9);
+  EXPECT_DOUBLE_EQ(both.value, plain.value - 0.5);  // the mean of the two calls' values
+  // The second call saw the flipped depth and the guess in the mirrored world.
+  cv::Mat flipped;
+  cv::flip(depth, flipped, 1);
+  EXPECT_EQ(cv::norm(reader->depths_seen[1], flipped, cv::NORM_INF), 0.0);
+  EXPECT_LT((reader->guesses_seen[1].translation() - Eigen::Vector3d(-1, 2, 3)).norm(), 1e-12);
+  EXPECT_LT((reader->guesses_seen[1].RotationVector() - Eigen::Vector3d(0.01, 0.02, -0.03)).norm(), 1e-12);
+
+  // A bias of the network's own: its mirror-odd part (t.x, r.y, r.z) cancels, the rest stays.
+  reader->bias_t = Eigen::Vector3d(0.1, 0.2, 0.3);
+  reader->bias_r = Eigen::Vector3d(0.01, 0.02, 0.03);
+  const auto biased = mirrored.Predict(rgb, {depth}, {}, {guess}).front();
+  EXPECT_LT((biased.delta_t_m - plain.delta_t_m - Eigen::Vector3d(0, 0.2, 0.3)).norm(), 1e-9);
+  EXPECT_LT((biased.delta_r_rad - plain.delta_r_rad - Eigen::Vector3d(0.01, 0, 0)).norm(), 1e-9);
 }
 
 }  // namespace

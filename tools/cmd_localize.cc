@@ -77,6 +77,7 @@ struct LocalizeArgs {
   bool refine_translation_only = false;
   bool quiet = false;
   bool manhattan = false, translation_only = false;
+  std::string translation_mirror = "on";
   // Manhattan stage options; NaN / -1 / empty = not given (ManhattanOptions' defaults).
   std::string manhattan_yaw = "auto";
   double manhattan_min_length_px = std::nan(""),
@@ -373,8 +374,11 @@ int Run(const LocalizeArgs& a) {
       const std::string& path = a.translation_models[i];
       auto net = model::PoseNet::Load(path);
       if (!net.ok()) return Fail("--translation-model: " + net.message());
+      std::shared_ptr<const localize::PosePredictor> predictor =
+          std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
+      if (a.translation_mirror == "on") predictor = std::make_shared<localize::MirrorAveragingPredictor>(predictor);
       append_stage(std::make_shared<const localize::LearnedLocalizer>(
-          renderer, std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net))),
+          renderer, predictor,
           learned_options.TranslationStage(static_cast<int>(a.refine_models.size() + i), /*last=*/i + 1 == n)));
     }
   }
@@ -588,6 +592,11 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
   app.add_option("--translation-model", a->translation_models,
                  "A last stage (after --manhattan): one plain-regression iteration of this model whose "
                  "translation alone is applied; repeatable");
+  app.add_option("--translation-mirror", a->translation_mirror,
+                 "The --translation-model stage averages its prediction over the image and its mirror image "
+                 "(core/localize/pose_predictor.h)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   app.add_flag("--quiet", a->quiet, "No progress line");
   return [a]() { return Run(*a); };
 });

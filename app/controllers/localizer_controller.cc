@@ -179,8 +179,11 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   manhattan_options.axes_yaw_rad = axes_yaw.value_or(0.0);
   const bool translation = manhattan && translation_net_;
   auto make_translation = [this, &renderer, ro_base = o, num_refine] {
+    // Averaged over the image and its mirror image, as camloc-cli localize does by default.
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
-        renderer, std::make_shared<const localize::PoseNetPredictor>(translation_net_),
+        renderer,
+        std::make_shared<const localize::MirrorAveragingPredictor>(
+            std::make_shared<const localize::PoseNetPredictor>(translation_net_)),
         ro_base.TranslationStage(num_refine)));
   };
   auto make_refine = [this, &renderer, ro_base = o, num_refine](int s, int iterations, bool last) {

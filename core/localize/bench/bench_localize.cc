@@ -7,9 +7,11 @@
 //
 //   camloc-bench-localize [--frames N] [--model MODEL] [--candidates K] [--iterations I]
 //                         [--threads T] [--refine-model MODEL2 [--refine-iterations N]]
-//                         [--manhattan]
+//                         [--manhattan] [--translation-model MODEL3 [--translation-mirror on|off]]
 // (--refine-model may be repeated: one stage each, --refine-iterations for every one;
-// --manhattan adds the Manhattan rotation stage last, as camloc-cli localize --manhattan.)
+// --manhattan adds the Manhattan rotation stage last, as camloc-cli localize --manhattan;
+// --translation-model adds the translation stage after it, averaged over the mirror image
+// unless --translation-mirror off.)
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -48,6 +50,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> refine_paths;
   int refine_iterations = 1;
   bool manhattan = false;
+  std::string translation_path, translation_mirror = "on";
   localize::LearnedLocalizerOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -66,12 +69,18 @@ int main(int argc, char** argv) {
     else if (a == "--refine-model") refine_paths.push_back(next());
     else if (a == "--refine-iterations") refine_iterations = std::atoi(next());
     else if (a == "--manhattan") manhattan = true;
+    else if (a == "--translation-model") translation_path = next();
+    else if (a == "--translation-mirror") translation_mirror = next();
     else {
       std::fprintf(stderr, "usage: camloc-bench-localize [--frames N] [--model MODEL] [--candidates K] "
                            "[--iterations I] [--threads T] [--refine-model MODEL2 [--refine-iterations N]] "
-                           "[--manhattan]\n");
+                           "[--manhattan] [--translation-model MODEL3 [--translation-mirror on|off]]\n");
       return 2;
     }
+  }
+  if (translation_mirror != "on" && translation_mirror != "off") {
+    std::fprintf(stderr, "error: --translation-mirror: expected on or off, got '%s'\n", translation_mirror.c_str());
+    return 2;
   }
   if (frames < 1) frames = 1;
   const Status st = options.Check();
@@ -93,7 +102,8 @@ int main(int argc, char** argv) {
   const PointCloud room = localize::MakeSyntheticRoom();
   auto renderer = std::make_shared<const render::DepthRenderer>(room);
   localize::LearnedLocalizerOptions first_options = options;
-  first_options.score_final = refine_paths.empty();  // a refine stage evaluates the final pose anyway
+  // A later learned stage evaluates the final pose anyway.
+  first_options.score_final = refine_paths.empty() && translation_path.empty();
   std::vector<std::shared_ptr<const localize::Localizer>> stages{
       std::make_shared<const localize::LearnedLocalizer>(renderer, predictor, first_options)};
   for (size_t i = 0; i < refine_paths.size(); ++i) {  // as camloc-cli localize builds a cascade
@@ -103,7 +113,8 @@ int main(int argc, char** argv) {
       return 1;
     }
     const localize::LearnedLocalizerOptions refine_options =
-        options.RefineStage(refine_iterations, 1, static_cast<int>(i), /*last=*/i + 1 == refine_paths.size());
+        options.RefineStage(refine_iterations, 1, static_cast<int>(i),
+                            /*last=*/i + 1 == refine_paths.size() && translation_path.empty());
     if (const Status rs = refine_options.Check(); !rs.ok()) {
       std::fprintf(stderr, "error: --refine-iterations: %s\n", rs.message().c_str());
       return 2;
@@ -114,6 +125,18 @@ int main(int argc, char** argv) {
         refine_options));
   }
   if (manhattan) stages.push_back(std::make_shared<const localize::ManhattanLocalizer>());
+  if (!translation_path.empty()) {  // as camloc-cli localize --translation-model
+    auto net3 = model::PoseNet::Load(translation_path);
+    if (!net3.ok()) {
+      std::fprintf(stderr, "error: --translation-model: %s\n", net3.message().c_str());
+      return 1;
+    }
+    std::shared_ptr<const localize::PosePredictor> p3 =
+        std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net3)));
+    if (translation_mirror == "on") p3 = std::make_shared<localize::MirrorAveragingPredictor>(p3);
+    stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
+        renderer, p3, options.TranslationStage(static_cast<int>(refine_paths.size()))));
+  }
   std::shared_ptr<const localize::Localizer> localizer =
       stages.size() == 1 ? stages[0] : std::make_shared<const localize::ChainedLocalizer>(std::move(stages));
   const PinholeCamera camera = localize::RoomCameraIntrinsics();
@@ -165,6 +188,9 @@ int main(int argc, char** argv) {
   for (const std::string& path : refine_paths)
     std::printf("refine stage %s: %d iterations, plain regression\n", path.c_str(), refine_iterations);
   if (manhattan) std::printf("manhattan stage: rotation from the image's line segments\n");
+  if (!translation_path.empty())
+    std::printf("translation stage %s: 1 iteration, translation only, mirror averaging %s\n", translation_path.c_str(),
+                translation_mirror.c_str());
   std::printf("frames %zu (after %d warm-up), failures %d\n", ms.size(), warmup, failures);
   std::printf("per frame (median): %.1f iterations, rendering %.2f ms, network %.2f ms\n", Quantile(iterations, 0.5),
               Quantile(render_ms, 0.5), Quantile(predict_ms, 0.5));

@@ -58,8 +58,11 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
       LearnedLocalizerOptions().RefineStage(1, 1, /*stage=*/1));
   // Then the Manhattan stage and the translation stage (its translation alone), as the GUI.
   const ManhattanLocalizer manhattan;
+  // (averaged over the image and its mirror image, the default).
   const LearnedLocalizer translate(
-      renderer, std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*translate_net))),
+      renderer,
+      std::make_shared<MirrorAveragingPredictor>(
+          std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*translate_net)))),
       LearnedLocalizerOptions().TranslationStage(/*stage=*/2));
 
   const Trajectory& gt = seq->world_from_camera();
@@ -129,9 +132,10 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   // still 1.6-2.3 deg off). So: below 0.75x, translation exactly the same.
   EXPECT_LT(mr4, 0.75 * mr3);
   EXPECT_DOUBLE_EQ(mt4, mt3);
-  // The translation stage moves and does not turn: over the same seeds translation
-  // 0.87-0.96x of its input. So: translation must fall, rotation exactly the same.
-  EXPECT_LT(mt5, 1.00 * mt4);
+  // The translation stage moves and does not turn: over seeds 1-5 translation 0.72-0.94x
+  // of its input averaged over the mirror image (0.87-0.96x over seeds 5, 1, 2, 3 without
+  // it). So: translation below 0.97x, rotation exactly the same.
+  EXPECT_LT(mt5, 0.97 * mt4);
   EXPECT_DOUBLE_EQ(mr5, mr4);
 }
 

@@ -260,6 +260,24 @@ TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
     EXPECT_GT((last.pose_before.translation() - last.pose_after.translation()).norm(), 0.0);
     EXPECT_TRUE(std::isfinite(f.result.value));
   }
+  // The translation stage is averaged over the mirror image unless told not to: the
+  // estimates differ, the rotation is still that of the stage before.
+  ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --refine-model " + refine + " --manhattan "
+                "--translation-model " + refine + " --translation-mirror off --frames 0:2 --threads 1 --quiet --out " +
+                *root_ + "/chain3.tum"),
+            0)
+      << err_;
+  auto mirrored = io::ReadTrajectory(*root_ + "/chain2.tum"), plain = io::ReadTrajectory(*root_ + "/chain3.tum");
+  ASSERT_TRUE(mirrored.ok() && plain.ok());
+  ASSERT_EQ(mirrored->size(), plain->size());
+  for (size_t i = 0; i < plain->size(); ++i) {
+    EXPECT_GT((mirrored->poses[i].translation() - plain->poses[i].translation()).norm(), 1e-6) << i;
+    EXPECT_LT(mirrored->poses[i].rotation().angularDistance(plain->poses[i].rotation()), 1e-9) << i;
+  }
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan --translation-model " + refine +
+                " --translation-mirror sideways --out " + out),
+            0);
+  EXPECT_THAT(err_, HasSubstr("--translation-mirror"));
   // --translation-only on the first stage: the estimates keep the guesses' rotation.
   ASSERT_EQ(Run("localize --data " + seq + " --model " + refine + " --method poseregression --candidates 1 "
                 "--iterations 1 --translation-only --frames 0:2 --threads 1 --quiet --out " + *root_ + "/tonly.tum"),

@@ -14,7 +14,8 @@ for run in 1 2; do
     for i in 1 2 3; do
       pitch_deg=$(python3 -c "print(($run * 3 + $i) * 0.1)")
       x=$(python3 -c "import math; print(-5 * math.radians($pitch_deg))")
-      echo "$i,$i.0,0.$run$i,$i.5,$x,0,0,0,$pitch_deg,0,-1,0.5,5,3,12,max_iterations,30"
+      z=$(python3 -c "print($i * 0.1 + ($run - 1) * 0.02)")
+      echo "$i,$i.0,0.$run$i,$i.5,$x,0,$z,0,$pitch_deg,0,-1,0.5,5,3,12,max_iterations,30"
     done
   } > "$d/T1_J0_K0.errors.csv"
 done
@@ -23,7 +24,11 @@ echo "$out"
 # E_trans 0.11 0.12 0.13 0.21 0.22 0.23: mean 0.170, median 0.170; E_rot 1.5 2.5 3.5 twice: mean 2.50.
 expect="enforcenet: 6 frames, E_trans mean 0.170 m median 0.170 m, E_rot mean 2.50 deg median 2.50 deg; E_x vs E_pitch: correlation -1.00, slope -5.0 m/rad"
 [[ "$out" == "$expect"* ]] || { echo "expected: $expect"; exit 1; }
-[[ "$out" == *"0.000 m without that line" ]] || { echo "expected no residual"; exit 1; }
+[[ "$out" == *"0.000 m without that line"* ]] || { echo "expected no residual"; exit 1; }
+# E_z of the same three frames in both runs: 0.1 i and 0.1 i + 0.02, so the frames' means
+# (0.11, 0.21, 0.31) spread 0.082 m and the runs 0.010 m about them.
+[[ "$out" == *"E_z over the 2 runs of 3 frames: the frames' means spread 0.082 m, the runs 0.010 m about their frame's mean" ]] ||
+  { echo "expected the E_z spread line"; exit 1; }
 # A bad row names its file and line.
 echo "4,4.0,oops,1,0,0,0,0,0,0,0,0,0,1,1,max_iterations,1" >> "$tmp/res-2/SPDT/mix/enforcenet/G0/T1_J0_K0.errors.csv"
 if err=$("$script" "$tmp/res-2" 2>&1); then echo "a bad row was accepted"; exit 1; fi

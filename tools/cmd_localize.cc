@@ -77,7 +77,7 @@ struct LocalizeArgs {
   bool refine_translation_only = false;
   bool quiet = false;
   bool manhattan = false, translation_only = false;
-  std::string translation_mirror = "on";
+  std::string translation_mirror;  // "" = not given: on
   // Manhattan stage options; NaN / -1 / empty = not given (ManhattanOptions' defaults).
   std::string manhattan_yaw = "auto";
   double manhattan_min_length_px = std::nan(""),
@@ -367,6 +367,8 @@ int Run(const LocalizeArgs& a) {
     if (const Status st = mo.Check(); !st.ok()) return Fail("--manhattan-*: " + st.message());
     append_stage(std::make_shared<const localize::ManhattanLocalizer>(mo));
   }
+  if (!a.translation_mirror.empty() && a.translation_models.empty())
+    return Fail("--translation-mirror needs --translation-model");
   if (!a.translation_models.empty()) {
     if (!learned) return Fail("--translation-model needs a learned --method (enforcenet or poseregression)");
     const size_t n = a.translation_models.size();
@@ -376,7 +378,7 @@ int Run(const LocalizeArgs& a) {
       if (!net.ok()) return Fail("--translation-model: " + net.message());
       std::shared_ptr<const localize::PosePredictor> predictor =
           std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
-      if (a.translation_mirror == "on") predictor = std::make_shared<localize::MirrorAveragingPredictor>(predictor);
+      if (a.translation_mirror != "off") predictor = std::make_shared<localize::MirrorAveragingPredictor>(predictor);
       append_stage(std::make_shared<const localize::LearnedLocalizer>(
           renderer, predictor,
           learned_options.TranslationStage(static_cast<int>(a.refine_models.size() + i), /*last=*/i + 1 == n)));
@@ -594,9 +596,8 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "translation alone is applied; repeatable");
   app.add_option("--translation-mirror", a->translation_mirror,
                  "The --translation-model stage averages its prediction over the image and its mirror image "
-                 "(core/localize/pose_predictor.h)")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str();
+                 "(core/localize/pose_predictor.h): on (default) or off")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_flag("--quiet", a->quiet, "No progress line");
   return [a]() { return Run(*a); };
 });

@@ -32,13 +32,14 @@ if(CAMLOC_BUILD_BENCHMARKS AND TARGET camloc_model)
     DEPS camloc::localize camloc::model)
   if(CAMLOC_BUILD_TESTS)
     # A few frames with the bundled model, two refine stages (the bundled refine model, then
-    # the first model again) and the Manhattan stage: every stage is listed and the summary
-    # line comes last.
+    # the first model again), the Manhattan stage and the translation stage: every stage is
+    # listed and the summary line comes last.
     add_test(NAME bench_localize_refine COMMAND camloc-bench-localize --frames 2 --threads 1
              --model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet.pt
              --refine-model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet-refine.pt
-             --refine-model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet.pt --refine-iterations 2 --manhattan)
+             --refine-model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet.pt --refine-iterations 2 --manhattan
+             --translation-model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet-translate.pt)
     set_tests_properties(bench_localize_refine PROPERTIES LABELS bench TIMEOUT 120
-      PASS_REGULAR_EXPRESSION "refine stage [^\n]*enforcenet-refine.pt: 2 iterations, plain regression\nrefine stage [^\n]*enforcenet.pt: 2 iterations, plain regression\nmanhattan stage: [^\n]*\n.*summary median_ms=[0-9.]+ p95_ms=[0-9.]+\n$")
+      PASS_REGULAR_EXPRESSION "refine stage [^\n]*enforcenet-refine.pt: 2 iterations, plain regression\nrefine stage [^\n]*enforcenet.pt: 2 iterations, plain regression\nmanhattan stage: [^\n]*\ntranslation stage [^\n]*enforcenet-translate.pt: [^\n]*mirror averaging on\n.*summary median_ms=[0-9.]+ p95_ms=[0-9.]+\n$")
   endif()
 endif()

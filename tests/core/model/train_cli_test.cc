@@ -278,6 +278,8 @@ TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
                 " --translation-mirror sideways --out " + out),
             0);
   EXPECT_THAT(err_, HasSubstr("--translation-mirror"));
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --translation-mirror off --out " + out), 0);
+  EXPECT_THAT(err_, HasSubstr("--translation-mirror needs --translation-model"));
   // --translation-only on the first stage: the estimates keep the guesses' rotation.
   ASSERT_EQ(Run("localize --data " + seq + " --model " + refine + " --method poseregression --candidates 1 "
                 "--iterations 1 --translation-only --frames 0:2 --threads 1 --quiet --out " + *root_ + "/tonly.tum"),

@@ -80,7 +80,7 @@ struct LocalizeArgs {
   std::string translation_mirror;  // "" = not given: on
   // Manhattan stage options; NaN / -1 / empty = not given (ManhattanOptions' defaults).
   std::string manhattan_yaw = "auto";
-  double manhattan_min_length_px = std::nan(""),
+  double manhattan_min_length_px = std::nan(""), manhattan_length_exponent = std::nan(""),
          manhattan_max_correction_deg = std::nan("");
   std::vector<double> manhattan_sigma_deg;
   std::vector<std::string> translation_models;
@@ -338,6 +338,7 @@ int Run(const LocalizeArgs& a) {
   const bool manhattan_stage = a.method == "manhattan" || a.manhattan;
   const bool manhattan_options = a.manhattan_yaw != "auto" || !a.manhattan_sigma_deg.empty() ||
                                  std::isfinite(a.manhattan_min_length_px) || a.manhattan_width != -1 ||
+                                 std::isfinite(a.manhattan_length_exponent) ||
                                  std::isfinite(a.manhattan_max_correction_deg);
   if (manhattan_options && !manhattan_stage)
     return Fail("the --manhattan-* options need --manhattan (or --method manhattan)");
@@ -362,6 +363,7 @@ int Run(const LocalizeArgs& a) {
     }
     if (!a.manhattan_sigma_deg.empty()) mo.sigma_deg = a.manhattan_sigma_deg;
     if (std::isfinite(a.manhattan_min_length_px)) mo.min_length_px = a.manhattan_min_length_px;
+    if (std::isfinite(a.manhattan_length_exponent)) mo.length_weight_exponent = a.manhattan_length_exponent;
     if (a.manhattan_width != -1) mo.max_width = a.manhattan_width;
     if (std::isfinite(a.manhattan_max_correction_deg)) mo.max_correction_deg = a.manhattan_max_correction_deg;
     if (const Status st = mo.Check(); !st.ok()) return Fail("--manhattan-*: " + st.message());
@@ -591,6 +593,8 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "Width at which line segments are found, pixels (0 = the image's own; default 0)");
   app.add_option("--manhattan-min-length", a->manhattan_min_length_px,
                  "Shortest line segment used, pixels (default 15)");
+  app.add_option("--manhattan-length-exponent", a->manhattan_length_exponent,
+                 "A segment weighs its length to this power in the score (default 1.5)");
   app.add_option("--translation-model", a->translation_models,
                  "A last stage (after --manhattan): one plain-regression iteration of this model whose "
                  "translation alone is applied; repeatable");

@@ -30,6 +30,8 @@ Status ManhattanOptions::Check() const {
   if (max_width < 0) return Status::Error("Manhattan max_width must be >= 0 (0 = the camera's size)");
   if (!(min_length_px >= 0) || !std::isfinite(min_length_px))
     return Status::Error("Manhattan min_length_px must be finite and >= 0");
+  if (!(length_weight_exponent >= 0) || !std::isfinite(length_weight_exponent))
+    return Status::Error("Manhattan length_weight_exponent must be finite and >= 0");
   if (min_segments < 1) return Status::Error("Manhattan min_segments must be >= 1");
   if (sigma_deg.empty()) return Status::Error("Manhattan sigma_deg needs at least one level");
   for (double s : sigma_deg)
@@ -89,7 +91,7 @@ std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, con
 }
 
 double ManhattanScore(const std::vector<ManhattanSegment>& segments, const Eigen::Matrix3d& camera_from_world,
-                      double axes_yaw_rad, double sigma_deg) {
+                      double axes_yaw_rad, double sigma_deg, double length_weight_exponent) {
   const Eigen::Matrix3d d = camera_from_world * AxesInWorld(axes_yaw_rad);  // columns: directions in camera
   const double s = sigma_deg * kDegToRad;
   const double inv = 1.0 / (2 * s * s);
@@ -103,8 +105,9 @@ double ManhattanScore(const std::vector<ManhattanSegment>& segments, const Eigen
       const double sine = (g.direction.x() * l.x() + g.direction.y() * l.y()) / std::sqrt(nn);
       best = std::max(best, std::exp(-sine * sine * inv));
     }
-    sum += g.length_px * best;
-    total += g.length_px;
+    const double w = length_weight_exponent == 1 ? g.length_px : std::pow(g.length_px, length_weight_exponent);
+    sum += w * best;
+    total += w;
   }
   return total > 0 ? sum / total : 0.0;
 }
@@ -127,7 +130,8 @@ Result<LocalizationResult> ManhattanLocalizer::Localize(const Frame& frame, cons
   const Eigen::Matrix3d r0 = initial.RotationMatrix();  // world_from_camera
   const auto rotation_at = [&](const Eigen::Vector3d& w) { return Eigen::Matrix3d(r0 * SmallRotation(w)); };
   const auto score_at = [&](const Eigen::Vector3d& w, double sigma) {
-    return ManhattanScore(segments, rotation_at(w).transpose(), options_.axes_yaw_rad, sigma);
+    return ManhattanScore(segments, rotation_at(w).transpose(), options_.axes_yaw_rad, sigma,
+                          options_.length_weight_exponent);
   };
 
   Eigen::Vector3d best = Eigen::Vector3d::Zero();

@@ -13,7 +13,8 @@
 // coordinates) and every axis k, the image line through m towards vanishing point
 // d_k = R_cw * a_k has unit normal n_k (from m × d_k); the segment counts
 // exp(-(u·n_k)² / 2σ²) for its best axis (u·n_k is the sine of the angle between the
-// segment and that line), weighted by its length. The score is the weighted mean, in
+// segment and that line), weighted by its length to the power 1.5 (length_weight_exponent). The
+// score is the weighted mean, in
 // [0, 1]. Maximised by Nelder–Mead over a rotation vector in the camera frame, coarse
 // (wide σ) to fine.
 #pragma once
@@ -37,6 +38,10 @@ struct ManhattanOptions {
   // Segments shorter than this (pixels of the camera image) are left out: their direction
   // is too uncertain.
   double min_length_px = 15;
+  // A segment weighs its length to this power in the score (a longer segment's direction is
+  // surer; 1.5 was chosen on frames 20-49 of the seed-3 garages and the demo garage: README
+  // "The Manhattan stage").
+  double length_weight_exponent = 1.5;
   int min_segments = 10;  // fewer: the guess is returned unchanged (nothing to measure)
   // Angular tolerance of the score, degrees, one entry per coarse-to-fine level.
   std::vector<double> sigma_deg{2.0, 0.5};
@@ -68,7 +73,7 @@ std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, con
 // Score in [0, 1] (higher is better) of a camera rotation R_cw (camera_from_world); 0
 // without segments.
 double ManhattanScore(const std::vector<ManhattanSegment>& segments, const Eigen::Matrix3d& camera_from_world,
-                      double axes_yaw_rad, double sigma_deg);
+                      double axes_yaw_rad, double sigma_deg, double length_weight_exponent = 1.5);
 
 class ManhattanLocalizer : public Localizer {
  public:

@@ -127,14 +127,16 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   // below 1.20x, rotation below 1.08x.
   EXPECT_LT(mt3, 1.20 * mt2);
   EXPECT_LT(mr3, 1.08 * mr2);
-  // The Manhattan stage turns and does not move: over seeds 5, 1, 2, 3 rotation 0.49-0.63x of
-  // the second refine stage's (it may turn 1.5 deg at most, and this garage's guesses are
-  // still 1.6-2.3 deg off). So: below 0.75x, translation exactly the same.
-  EXPECT_LT(mr4, 0.75 * mr3);
+  // The Manhattan stage turns and does not move: over seeds 1-5 rotation 0.33-0.58x of the
+  // second refine stage's (0.49-0.63x over seeds 5, 1, 2, 3 with segments weighted by their
+  // length alone; it may turn 1.5 deg at most, and this garage's guesses are still 1.6-2.3
+  // deg off). So: below 0.70x, translation exactly the same.
+  EXPECT_LT(mr4, 0.70 * mr3);
   EXPECT_DOUBLE_EQ(mt4, mt3);
-  // The translation stage moves and does not turn: over seeds 1-5 translation 0.72-0.94x
-  // of its input averaged over the mirror image (0.87-0.96x over seeds 5, 1, 2, 3 without
-  // it). So: translation below 0.97x, rotation exactly the same.
+  // The translation stage moves and does not turn: over seeds 1-5 translation 0.74-0.91x
+  // of its input averaged over the mirror image (0.72-0.94x after the Manhattan stage with
+  // segments weighted by their length alone; 0.87-0.96x over seeds 5, 1, 2, 3 without the
+  // mirror). So: translation below 0.97x, rotation exactly the same.
   EXPECT_LT(mt5, 0.97 * mt4);
   EXPECT_DOUBLE_EQ(mr5, mr4);
 }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -169,6 +170,30 @@ TEST(Manhattan, UndoesLensDistortion) {
     }
   }
   EXPECT_GT(eval::ComputeStatistics(without).mean, 2 * eval::ComputeStatistics(with).mean);
+}
+
+// The score weighs each segment by its length to a power: the pooled score of two segments
+// is their own scores' weighted mean.
+TEST(Manhattan, SegmentsWeighTheirLengthToAPower) {
+  const PinholeCamera cam = TestCamera();
+  const Pose truth = LevelCamera(0.2);
+  const std::vector<ManhattanSegment> all = ExtractManhattanSegments(DrawScene(cam, truth), cam, ManhattanOptions());
+  ASSERT_GE(all.size(), 2u);
+  const Eigen::Matrix3d r = Turned(truth, Eigen::Vector3d(0, 1, 0), 0.8).RotationMatrix().transpose();
+  // The longest and the shortest segment: their scores differ at a turned rotation.
+  const auto [shortest, longest] = std::minmax_element(
+      all.begin(), all.end(), [](const ManhattanSegment& a, const ManhattanSegment& b) { return a.length_px < b.length_px; });
+  const double b1 = ManhattanScore({*longest}, r, 0, 0.5), b2 = ManhattanScore({*shortest}, r, 0, 0.5);
+  ASSERT_GT(std::abs(b1 - b2), 1e-3);
+  for (const double p : {0.0, 1.0, 2.0, 3.0}) {
+    const double w1 = std::pow(longest->length_px, p), w2 = std::pow(shortest->length_px, p);
+    EXPECT_NEAR(ManhattanScore({*longest, *shortest}, r, 0, 0.5, p), (w1 * b1 + w2 * b2) / (w1 + w2), 1e-12) << p;
+  }
+  ManhattanOptions o;
+  o.length_weight_exponent = -1;
+  EXPECT_FALSE(o.Check().ok());
+  o.length_weight_exponent = std::nan("");
+  EXPECT_FALSE(o.Check().ok());
 }
 
 TEST(Manhattan, LevelsOneAtATimeEndWhereTheWholeStageDoes) {

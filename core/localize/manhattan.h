@@ -73,7 +73,8 @@ std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, con
 // Score in [0, 1] (higher is better) of a camera rotation R_cw (camera_from_world); 0
 // without segments.
 double ManhattanScore(const std::vector<ManhattanSegment>& segments, const Eigen::Matrix3d& camera_from_world,
-                      double axes_yaw_rad, double sigma_deg, double length_weight_exponent = 1.5);
+                      double axes_yaw_rad, double sigma_deg,
+                      double length_weight_exponent = ManhattanOptions{}.length_weight_exponent);
 
 class ManhattanLocalizer : public Localizer {
  public:

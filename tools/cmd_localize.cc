@@ -378,11 +378,10 @@ int Run(const LocalizeArgs& a) {
       const std::string& path = a.translation_models[i];
       auto net = model::PoseNet::Load(path);
       if (!net.ok()) return Fail("--translation-model: " + net.message());
-      std::shared_ptr<const localize::PosePredictor> predictor =
-          std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
-      if (a.translation_mirror != "off") predictor = std::make_shared<localize::MirrorAveragingPredictor>(predictor);
       append_stage(std::make_shared<const localize::LearnedLocalizer>(
-          renderer, predictor,
+          renderer,
+          localize::MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net)),
+                                             /*mirror=*/a.translation_mirror != "off"),
           learned_options.TranslationStage(static_cast<int>(a.refine_models.size() + i), /*last=*/i + 1 == n)));
     }
   }

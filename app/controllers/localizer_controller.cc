@@ -138,7 +138,7 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
                                                                                      std::vector<QString>* stage_names) const {
   using R = Result<std::shared_ptr<const localize::Localizer>>;
   if (stage) *stage = 0;
-  if (stage_names) *stage_names = {QString()};
+  if (stage_names) stage_names->clear();  // NMI: no names (one stage)
   auto renderer = session_->renderer();
   if (!renderer) return R::Error("no map is open");
   const auto values = panel_->values();
@@ -179,34 +179,33 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   manhattan_options.axes_yaw_rad = axes_yaw.value_or(0.0);
   const bool translation = manhattan && translation_net_;
   auto make_translation = [this, &renderer, ro_base = o, num_refine] {
-    // Averaged over the image and its mirror image, as camloc-cli localize does by default.
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
-        renderer,
-        std::make_shared<const localize::MirrorAveragingPredictor>(
-            std::make_shared<const localize::PoseNetPredictor>(translation_net_)),
-        ro_base.TranslationStage(num_refine)));
+        renderer, localize::MakeTranslationPredictor(translation_net_), ro_base.TranslationStage(num_refine)));
   };
   auto make_refine = [this, &renderer, ro_base = o, num_refine](int s, int iterations, bool last) {
     const localize::LearnedLocalizerOptions ro = ro_base.RefineStage(iterations, 1, s, last);
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
         renderer, std::make_shared<const localize::PoseNetPredictor>(refine_nets_[static_cast<size_t>(s)]), ro));
   };
-  if (stage_names) {
-    if (refine)
-      for (int s = 0; s < num_refine; ++s) stage_names->push_back(s == 0 ? tr("refine") : tr("refine %1").arg(s + 1));
-    if (manhattan) stage_names->push_back(tr("manhattan"));
-    if (translation) stage_names->push_back(tr("translation"));
-  }
+  // The stages in order, numbered as IterationTrace::stage numbers them.
+  std::vector<QString> names{QString()};
+  if (refine)
+    for (int s = 0; s < num_refine; ++s) names.push_back(s == 0 ? tr("refine") : tr("refine %1").arg(s + 1));
+  const int manhattan_stage = static_cast<int>(names.size());
+  if (manhattan) names.push_back(tr("manhattan"));
+  const int translation_stage = static_cast<int>(names.size());
+  if (translation) names.push_back(tr("translation"));
+  if (stage_names) *stage_names = names;
   // The Manhattan stage comes after every learned iteration; a step runs one of its levels.
   const int learned_iterations = values.max_iterations + (refine ? num_refine * values.refine_iterations : 0);
   const int manhattan_levels = static_cast<int>(manhattan_options.sigma_deg.size());
   if (translation && single_iteration >= learned_iterations + manhattan_levels) {
-    if (stage) *stage = (refine ? num_refine : 0) + 2;
+    if (stage) *stage = translation_stage;
     return make_translation();
   }
   if (manhattan && single_iteration >= learned_iterations) {
     const int level = std::min(single_iteration - learned_iterations, manhattan_levels - 1);
-    if (stage) *stage = (refine ? num_refine : 0) + 1;
+    if (stage) *stage = manhattan_stage;
     return std::shared_ptr<const localize::Localizer>(
         std::make_shared<localize::ManhattanLocalizer>(manhattan_options.Level(level)));
   }

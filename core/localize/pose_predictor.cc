@@ -41,8 +41,7 @@ std::vector<Prediction> MirrorAveragingPredictor::Predict(const cv::Mat& rgb, co
   std::vector<cv::Mat> fd, fi;
   for (const cv::Mat& d : depths) fd.push_back(flipped(d));
   for (const cv::Mat& i : intensities) fi.push_back(flipped(i));
-  // The guesses seen in the mirror (an oracle uses them): x -> -x in every camera frame
-  // and in the world, so that P_d^-1 * P_i is mirrored as the predictions are.
+  // The guesses seen in the mirror: x -> -x in the world and in every camera frame.
   const Eigen::Matrix3d m = Eigen::Vector3d(-1, 1, 1).asDiagonal();
   std::vector<Pose> mirrored_guess;
   for (const Pose& p : world_from_guess)
@@ -56,6 +55,12 @@ std::vector<Prediction> MirrorAveragingPredictor::Predict(const cv::Mat& rgb, co
     out[i].value = 0.5 * (out[i].value + back[i].value);
   }
   return out;
+}
+
+std::shared_ptr<const PosePredictor> MakeTranslationPredictor(std::shared_ptr<const model::PoseNet> net, bool mirror) {
+  auto plain = std::make_shared<const PoseNetPredictor>(std::move(net));
+  if (!mirror) return plain;
+  return std::make_shared<const MirrorAveragingPredictor>(plain);
 }
 
 }  // namespace camloc::localize

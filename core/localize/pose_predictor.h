@@ -64,7 +64,9 @@ class PoseNetPredictor : public PosePredictor {
 // x -> -x in the camera frame: translation (-x, y, z), rotation vector (x, -y, -z)). A
 // network's error that belongs to the view, not to the guess, differs between the two, so
 // that part of it averages down. Exact for a principal point at the image centre. Values
-// are averaged too. Twice the network's work.
+// are averaged too. Twice the network's work. The second call gets the guesses mirrored
+// too (x -> -x in the world and in every camera frame); a predictor that also knows the
+// true pose (an oracle) must mirror it likewise.
 class MirrorAveragingPredictor : public PosePredictor {
  public:
   explicit MirrorAveragingPredictor(std::shared_ptr<const PosePredictor> inner);
@@ -81,5 +83,10 @@ class MirrorAveragingPredictor : public PosePredictor {
  private:
   std::shared_ptr<const PosePredictor> inner_;
 };
+
+// The translation stage's predictor (camloc-cli localize --translation-model, the GUI, the
+// benchmark): the network, averaged over the mirror image unless `mirror` is false.
+std::shared_ptr<const PosePredictor> MakeTranslationPredictor(std::shared_ptr<const model::PoseNet> net,
+                                                              bool mirror = true);
 
 }  // namespace camloc::localize

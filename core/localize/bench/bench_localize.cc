@@ -131,11 +131,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "error: --translation-model: %s\n", net3.message().c_str());
       return 1;
     }
-    std::shared_ptr<const localize::PosePredictor> p3 =
-        std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net3)));
-    if (translation_mirror == "on") p3 = std::make_shared<localize::MirrorAveragingPredictor>(p3);
     stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
-        renderer, p3, options.TranslationStage(static_cast<int>(refine_paths.size()))));
+        renderer,
+        localize::MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net3)),
+                                           /*mirror=*/translation_mirror == "on"),
+        options.TranslationStage(static_cast<int>(refine_paths.size()))));
   }
   std::shared_ptr<const localize::Localizer> localizer =
       stages.size() == 1 ? stages[0] : std::make_shared<const localize::ChainedLocalizer>(std::move(stages));

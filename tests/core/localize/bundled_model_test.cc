@@ -59,11 +59,9 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   // Then the Manhattan stage and the translation stage (its translation alone), as the GUI.
   const ManhattanLocalizer manhattan;
   // (averaged over the image and its mirror image, the default).
-  const LearnedLocalizer translate(
-      renderer,
-      std::make_shared<MirrorAveragingPredictor>(
-          std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*translate_net)))),
-      LearnedLocalizerOptions().TranslationStage(/*stage=*/2));
+  const LearnedLocalizer translate(renderer,
+                                   MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*translate_net))),
+                                   LearnedLocalizerOptions().TranslationStage(/*stage=*/2));
 
   const Trajectory& gt = seq->world_from_camera();
   // Each stage from the estimate of the one before; errors [0] of the guess, [k] after stage k.

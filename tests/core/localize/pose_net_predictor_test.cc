@@ -172,5 +172,17 @@ TEST(MirrorAveragingPredictor, KeepsWhatTheMirrorAgreesWithAndCancelsWhatItDoesN
   EXPECT_LT((biased.delta_r_rad - plain.delta_r_rad - Eigen::Vector3d(0.01, 0, 0)).norm(), 1e-9);
 }
 
+TEST(MakeTranslationPredictor, MirrorsByDefault) {
+  auto net = model::PoseNet::Create(SmallConfig(model::Architecture::kEnforceNet));
+  ASSERT_TRUE(net.ok()) << net.message();
+  auto shared = std::make_shared<const model::PoseNet>(std::move(net).value());
+  const auto mirrored = MakeTranslationPredictor(shared);
+  const auto plain = MakeTranslationPredictor(shared, /*mirror=*/false);
+  EXPECT_NE(dynamic_cast<const MirrorAveragingPredictor*>(mirrored.get()), nullptr);
+  ASSERT_NE(dynamic_cast<const PoseNetPredictor*>(plain.get()), nullptr);
+  EXPECT_EQ(&dynamic_cast<const PoseNetPredictor*>(plain.get())->net(), shared.get());
+  EXPECT_EQ(mirrored->input_width(), 64);
+}
+
 }  // namespace
 }  // namespace camloc::localize

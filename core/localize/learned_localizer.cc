@@ -235,7 +235,7 @@ Result<LocalizationResult> LearnedLocalizer::Localize(const Frame& frame, const 
                                                std::to_string(it) + ": rendering failed: " + error);
     tr.render_ms = t.Millis();
     t.Restart();
-    const std::vector<Prediction> pred = predictor_->Predict(rgb, depths, intensities, poses);
+    const std::vector<Prediction> pred = predictor_->Predict(rgb, depths, intensities, poses, camera);
     tr.predict_ms = t.Millis();
     if (pred.size() != poses.size())
       return Result<LocalizationResult>::Error("the predictor returned " + std::to_string(pred.size()) +
@@ -292,7 +292,7 @@ Result<LocalizationResult> LearnedLocalizer::Localize(const Frame& frame, const 
     std::string error;
     if (!render_all(&error))
       return Result<LocalizationResult>::Error("frame " + std::to_string(frame.index) + ": rendering the estimate failed: " + error);
-    const auto pred = predictor_->Predict(rgb, depths, intensities, poses);
+    const auto pred = predictor_->Predict(rgb, depths, intensities, poses, camera);
     ++res.evaluations;
     res.value = !pred.empty() && pred[0].has_value ? pred[0].value : kNoValue;
   } else if (!predictor_->has_value()) {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/geometry/camera.h"
 #include "core/geometry/pose.h"
 #include "core/model/pose_net.h"
 
@@ -33,10 +34,12 @@ class PosePredictor {
   // size). depths[i] (CV_32FC1 metres, 0 = no return, input size) was rendered at
   // world_from_guess[i]; a network ignores the poses, an oracle uses them. `intensities`
   // is empty unless wants_intensity(); then intensities[i] (CV_32FC1) was rendered with
-  // depths[i]. Must be callable from several threads at once.
+  // depths[i]. `camera` is the camera at the input size, the one the depths were rendered
+  // with. Must be callable from several threads at once.
   virtual std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
                                           const std::vector<cv::Mat>& intensities,
-                                          const std::vector<Pose>& world_from_guess) const = 0;
+                                          const std::vector<Pose>& world_from_guess,
+                                          const PinholeCamera& camera) const = 0;
 };
 
 // A trained (or freshly initialised) model::PoseNet as a predictor. Defined only when
@@ -51,8 +54,8 @@ class PoseNetPredictor : public PosePredictor {
   bool wants_intensity() const override;
   int depth_splat_px() const override;
   std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
-                                  const std::vector<cv::Mat>& intensities,
-                                  const std::vector<Pose>& world_from_guess) const override;
+                                  const std::vector<cv::Mat>& intensities, const std::vector<Pose>& world_from_guess,
+                                  const PinholeCamera& camera) const override;
   const model::PoseNet& net() const { return *net_; }
 
  private:
@@ -63,10 +66,14 @@ class PoseNetPredictor : public PosePredictor {
 // and on the inputs flipped left to right, mirrored back (a view of the mirrored world,
 // x -> -x in the camera frame: translation (-x, y, z), rotation vector (x, -y, -z)). A
 // network's error that belongs to the view, not to the guess, differs between the two, so
-// that part of it averages down. Exact for a principal point at the image centre. Values
-// are averaged too. Twice the network's work. The second call gets the guesses mirrored
-// too (x -> -x in the world and in every camera frame); a predictor that also knows the
-// true pose (an oracle) must mirror it likewise.
+// that part of it averages down. The mirror is taken about the principal point, not the
+// image centre: the inputs are flipped and then shifted by round(2 cx - (width - 1))
+// pixels (depth and intensity filled with 0 = no return, colour with its edge), so that
+// they are what the same camera would see of the mirrored world, to half a pixel; for a
+// centred principal point that is the plain flip. Values are averaged too. Twice the
+// network's work. The second call gets the guesses mirrored too (x -> -x in the world and
+// in every camera frame) and the same camera; a predictor that also knows the true pose
+// (an oracle) must mirror it likewise.
 class MirrorAveragingPredictor : public PosePredictor {
  public:
   explicit MirrorAveragingPredictor(std::shared_ptr<const PosePredictor> inner);
@@ -77,8 +84,8 @@ class MirrorAveragingPredictor : public PosePredictor {
   bool wants_intensity() const override { return inner_->wants_intensity(); }
   int depth_splat_px() const override { return inner_->depth_splat_px(); }
   std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
-                                  const std::vector<cv::Mat>& intensities,
-                                  const std::vector<Pose>& world_from_guess) const override;
+                                  const std::vector<cv::Mat>& intensities, const std::vector<Pose>& world_from_guess,
+                                  const PinholeCamera& camera) const override;
 
  private:
   std::shared_ptr<const PosePredictor> inner_;

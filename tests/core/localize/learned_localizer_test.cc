@@ -33,10 +33,12 @@ class OraclePredictor : public PosePredictor {
   bool has_value() const override { return with_value_; }
   std::string name() const override { return "oracle"; }
   std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
-                                  const std::vector<cv::Mat>& intensities,
-                                  const std::vector<Pose>& guesses) const override {
+                                  const std::vector<cv::Mat>& intensities, const std::vector<Pose>& guesses,
+                                  const PinholeCamera& camera) const override {
     std::lock_guard<std::mutex> lock(mu_);
     ++calls_;
+    EXPECT_EQ(camera.width, 160);
+    EXPECT_EQ(camera.height, 120);
     EXPECT_EQ(depths.size(), guesses.size());
     EXPECT_TRUE(intensities.empty()) << "no intensity was asked for";
     EXPECT_EQ(rgb.type(), CV_8UC3);
@@ -84,7 +86,7 @@ class SplatRecorder : public PosePredictor {
   std::string name() const override { return "splat-recorder"; }
   int depth_splat_px() const override { return splat_; }
   std::vector<Prediction> Predict(const cv::Mat&, const std::vector<cv::Mat>& depths, const std::vector<cv::Mat>&,
-                                  const std::vector<Pose>&) const override {
+                                  const std::vector<Pose>&, const PinholeCamera&) const override {
     std::lock_guard<std::mutex> lock(mu_);
     for (const auto& d : depths) returns_ = std::max(returns_, cv::countNonZero(d > 0));
     return std::vector<Prediction>(depths.size());

@@ -35,7 +35,7 @@ TEST(PoseNetPredictor, ForwardsThePoseNetsPredictionsAndShape) {
   cv::Mat rgb(48, 64, CV_8UC3, cv::Scalar(100, 120, 140));
   std::vector<cv::Mat> depths{cv::Mat(48, 64, CV_32FC1, cv::Scalar(3.0f)), cv::Mat(48, 64, CV_32FC1, cv::Scalar(8.0f))};
   const auto direct = shared->Predict(rgb, depths);
-  const auto via = predictor.Predict(rgb, depths, {}, {Pose(), Pose()});
+  const auto via = predictor.Predict(rgb, depths, {}, {Pose(), Pose()}, PinholeCamera(50, 50, 31.5, 23.5, 64, 48));
   ASSERT_EQ(via.size(), 2u);
   for (size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(via[i].delta_t_m, direct[i].delta_t_m);
@@ -101,7 +101,8 @@ TEST(PoseNetPredictor, IntensityModelGetsTheMapIntensity) {
 namespace camloc::localize {
 namespace {
 
-// Reads its "prediction" off the image: the bright pixels' offset from the centre (cx, cy)
+// Reads its "prediction" off the image: the bright pixels' offset (cx, cy) from the
+// camera's principal point
 // gives t = (cx, cy, brightness) and r = (0.1 cy, 0.1 cx, 0.2 cx), which is what a view
 // of the mirrored world would give mirrored (x -> -x: t.x, r.y and r.z change sign), plus
 // a constant bias that is not. Records the depths and guesses of each call.
@@ -112,12 +113,15 @@ class ImageReader : public PosePredictor {
   bool has_value() const override { return true; }
   std::string name() const override { return "image-reader"; }
   std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
-                                  const std::vector<cv::Mat>&, const std::vector<Pose>& guesses) const override {
+                                  const std::vector<cv::Mat>&, const std::vector<Pose>& guesses,
+                                  const PinholeCamera& camera) const override {
     cv::Mat grey;
     cv::extractChannel(rgb, grey, 0);
-    const cv::Moments mo = cv::moments(grey);
-    const double cx = mo.m10 / mo.m00 - 0.5 * (rgb.cols - 1), cy = mo.m01 / mo.m00 - 0.5 * (rgb.rows - 1);
+    cv::Mat bright = grey > 128;  // the background must not weigh in
+    const cv::Moments mo = cv::moments(bright, true);
+    const double cx = mo.m10 / mo.m00 - camera.cx, cy = mo.m01 / mo.m00 - camera.cy;
     depths_seen.push_back(depths.front().clone());
+    images_seen.push_back(rgb.clone());
     guesses_seen.push_back(guesses.front());
     std::vector<Prediction> out(depths.size());
     for (auto& p : out) {
@@ -131,9 +135,11 @@ class ImageReader : public PosePredictor {
   }
   Eigen::Vector3d bias_t{0, 0, 0}, bias_r{0, 0, 0};
   mutable int calls = 0;
-  mutable std::vector<cv::Mat> depths_seen;
+  mutable std::vector<cv::Mat> depths_seen, images_seen;
   mutable std::vector<Pose> guesses_seen;
 };
+
+PinholeCamera ReaderCamera(double cx) { return PinholeCamera(30, 30, cx, 14.5, 40, 30); }
 
 TEST(MirrorAveragingPredictor, KeepsWhatTheMirrorAgreesWithAndCancelsWhatItDoesNot) {
   cv::Mat rgb(30, 40, CV_8UC3, cv::Scalar(10, 10, 10));
@@ -143,7 +149,8 @@ TEST(MirrorAveragingPredictor, KeepsWhatTheMirrorAgreesWithAndCancelsWhatItDoesN
   const Pose guess = Pose::FromRotationVector(Eigen::Vector3d(0.01, -0.02, 0.03), Eigen::Vector3d(1, 2, 3));
 
   auto reader = std::make_shared<ImageReader>();
-  const auto plain = reader->Predict(rgb, {depth}, {}, {guess}).front();
+  const PinholeCamera camera = ReaderCamera(19.5);  // centred: the mirror is the flip
+  const auto plain = reader->Predict(rgb, {depth}, {}, {guess}, camera).front();
   ASSERT_GT(plain.delta_t_m.x(), 5.0);
   reader->calls = 0;
   reader->depths_seen.clear();
@@ -151,7 +158,7 @@ TEST(MirrorAveragingPredictor, KeepsWhatTheMirrorAgreesWithAndCancelsWhatItDoesN
   const MirrorAveragingPredictor mirrored(reader);
   EXPECT_EQ(mirrored.input_width(), 40);
   EXPECT_TRUE(mirrored.has_value());
-  const auto both = mirrored.Predict(rgb, {depth}, {}, {guess}).front();
+  const auto both = mirrored.Predict(rgb, {depth}, {}, {guess}, camera).front();
   ASSERT_EQ(reader->calls, 2);
   // A view-consistent prediction survives the averaging unchanged.
   EXPECT_LT((both.delta_t_m - plain.delta_t_m).norm(), 1e-9);
@@ -167,9 +174,58 @@ TEST(MirrorAveragingPredictor, KeepsWhatTheMirrorAgreesWithAndCancelsWhatItDoesN
   // A bias of the network's own: its mirror-odd part (t.x, r.y, r.z) cancels, the rest stays.
   reader->bias_t = Eigen::Vector3d(0.1, 0.2, 0.3);
   reader->bias_r = Eigen::Vector3d(0.01, 0.02, 0.03);
-  const auto biased = mirrored.Predict(rgb, {depth}, {}, {guess}).front();
+  const auto biased = mirrored.Predict(rgb, {depth}, {}, {guess}, camera).front();
   EXPECT_LT((biased.delta_t_m - plain.delta_t_m - Eigen::Vector3d(0, 0.2, 0.3)).norm(), 1e-9);
   EXPECT_LT((biased.delta_r_rad - plain.delta_r_rad - Eigen::Vector3d(0.01, 0, 0)).norm(), 1e-9);
+}
+
+TEST(MirrorAveragingPredictor, MirrorsAboutAnOffCentrePrincipalPoint) {
+  cv::Mat rgb(30, 40, CV_8UC3, cv::Scalar(10, 20, 30));
+  rgb.col(39).setTo(cv::Scalar(1, 2, 3));  // the right edge column, to find it in the mirror
+  cv::rectangle(rgb, cv::Rect(28, 4, 6, 9), cv::Scalar(250, 250, 250), cv::FILLED);
+  cv::Mat depth(30, 40, CV_32FC1, cv::Scalar(5.0f));
+  depth(cv::Rect(0, 0, 10, 30)) = 2.0f;
+  for (const double cx : {22.0, 17.0}) {  // 2 cx - 39 = +5 and -5 pixels
+    SCOPED_TRACE(cx);
+    const PinholeCamera camera = ReaderCamera(cx);
+    auto reader = std::make_shared<ImageReader>();
+    const auto plain = reader->Predict(rgb, {depth}, {}, {Pose()}, camera).front();
+    const MirrorAveragingPredictor mirrored(reader);
+    const auto both = mirrored.Predict(rgb, {depth}, {}, {Pose()}, camera).front();
+    ASSERT_EQ(reader->calls, 3);
+    // Mirrored about cx, the bright block's offset from it changes sign exactly (the
+    // shift is a whole number of pixels here); a plain flip would leave t.x off by
+    // (2 cx - 39) / 2 after the averaging.
+    EXPECT_NEAR(both.delta_t_m.x(), plain.delta_t_m.x(), 1e-9);
+    EXPECT_NEAR(both.delta_r_rad.y(), plain.delta_r_rad.y(), 1e-9);
+    // What the second call saw: the flip moved by the shift, depth filled with no return,
+    // colour with the edge next to the band.
+    const int shift = static_cast<int>(std::lround(2 * cx - 39));
+    const int n = std::abs(shift);
+    cv::Mat flipped;
+    cv::flip(depth, flipped, 1);
+    const cv::Mat& seen = reader->depths_seen[2];
+    const cv::Mat& seen_rgb = reader->images_seen[2];
+    for (int u = 0; u < 40; ++u) {
+      const int from = u - shift;  // column of the flip that lands on u
+      if (from >= 0 && from < 40) {
+        EXPECT_EQ(cv::norm(seen.col(u), flipped.col(from), cv::NORM_INF), 0.0) << "column " << u;
+      } else {
+        EXPECT_EQ(cv::countNonZero(seen.col(u)), 0) << "column " << u;
+        const int edge = shift > 0 ? n : 39 - n;
+        EXPECT_EQ(cv::norm(seen_rgb.col(u), seen_rgb.col(edge), cv::NORM_INF), 0.0) << "column " << u;
+      }
+    }
+    // The original right edge column (flipped to column 0) sits at the shift, if in view.
+    if (shift > 0) EXPECT_EQ(seen_rgb.at<cv::Vec3b>(0, shift), cv::Vec3b(1, 2, 3));
+  }
+}
+
+TEST(MirrorAveragingPredictor, RefusesAPrincipalPointOutsideTheInput) {
+  const MirrorAveragingPredictor mirrored(std::make_shared<ImageReader>());
+  cv::Mat rgb(30, 40, CV_8UC3, cv::Scalar(250, 250, 250));
+  cv::Mat depth(30, 40, CV_32FC1, cv::Scalar(5.0f));
+  EXPECT_THROW(mirrored.Predict(rgb, {depth}, {}, {Pose()}, ReaderCamera(80.0)), CheckError);
 }
 
 TEST(MakeTranslationPredictor, MirrorsByDefault) {

@@ -99,6 +99,7 @@ Result<ordered_json> DescribePointCloud(const std::string& path) {
       a["wall_patches"] = axes->wall_patches;
       a["floor_patches"] = axes->floor_patches;
       a["walls_on_axes"] = axes->inlier_share;
+      a["points_used"] = axes->points_used;
       j["manhattan_axes"] = a;
     } else {
       j["manhattan_axes"] = "none (" + axes.message() + ")";

@@ -23,6 +23,13 @@ double WrapQuarter(double a) {
   return a - M_PI / 4;
 }
 
+uint64_t SplitMix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
 struct Patch {
   Eigen::Vector3d normal;
   double weight;
@@ -55,9 +62,21 @@ Status ManhattanAxesOptions::Check() const {
   return Status::Ok();
 }
 
-Result<ManhattanAxes> EstimateManhattanAxes(const PointCloud& map, const ManhattanAxesOptions& options) {
+Result<ManhattanAxes> EstimateManhattanAxes(const PointCloud& full_map, const ManhattanAxesOptions& options) {
   CAMLOC_RETURN_IF_ERROR(options.Check());
-  if (map.empty()) return Result<ManhattanAxes>::Error("the map holds no points");
+  if (full_map.empty()) return Result<ManhattanAxes>::Error("the map holds no points");
+  PointCloud thinned;
+  if (options.max_points > 0 && full_map.size() > options.max_points) {
+    // Point i is kept when a hash of i falls below the wanted share (a stride would pick
+    // single lasers out of a scan's interleaved order).
+    const double share = static_cast<double>(options.max_points) / static_cast<double>(full_map.size());
+    const uint64_t below = static_cast<uint64_t>(share * 18446744073709551615.0);
+    thinned.xyz.reserve(options.max_points + options.max_points / 16);
+    for (size_t i = 0; i < full_map.size(); ++i)
+      if (SplitMix64(i) < below) thinned.xyz.push_back(full_map.xyz[i]);
+    if (thinned.empty()) return Result<ManhattanAxes>::Error("the map holds no points");
+  }
+  const PointCloud& map = thinned.empty() ? full_map : thinned;
   // Patches are balls, weighted by their number of points. (Taking a patch as the points
   // inside a cube, or thinning the map by cubic voxels first, would select noisy points by
   // where they sit against the cube's faces, which turns a plane's fitted normal towards the
@@ -139,6 +158,7 @@ Result<ManhattanAxes> EstimateManhattanAxes(const PointCloud& map, const Manhatt
   }
 
   ManhattanAxes axes;
+  axes.points_used = map.size();
   axes.wall_patches = static_cast<int>(walls.size());
   axes.floor_patches = static_cast<int>(floors.size());
   if (axes.wall_patches < options.min_wall_patches)

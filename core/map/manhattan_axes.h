@@ -33,6 +33,10 @@ struct ManhattanAxesOptions {
   int min_wall_patches = 30;       // fewer: no estimate
   double min_inlier_share = 0.3;   // a smaller share of the wall points on the axes: no estimate
   double max_tilt_deg = 1.0;       // floors further from horizontal: no estimate (z is not up)
+  // A larger map is thinned to about this many points first (each point kept or not by a
+  // hash of its index, so no scan pattern is picked out), which bounds the estimate's
+  // time for dense maps; 0: every point.
+  size_t max_points = 2'000'000;
 
   Status Check() const;
 };
@@ -43,6 +47,7 @@ struct ManhattanAxes {
   int wall_patches = 0;         // planar patches classed as walls
   int floor_patches = 0;        // ... as floors or ceilings
   double inlier_share = 0;      // share of the wall points (in planar patches) within inlier_deg of an axis
+  size_t points_used = 0;       // points the estimate looked at (all of them unless thinned)
 };
 
 // Fails (with the reason, in words a user can act on) when the map is empty, has too few

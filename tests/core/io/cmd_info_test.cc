@@ -74,6 +74,7 @@ TEST(CmdInfo, PlyAndKittiBins) {
   EXPECT_LT(axes["tilt_deg"].get<double>(), 1.0);
   EXPECT_GE(axes["wall_patches"].get<int>(), 30);
   EXPECT_GE(axes["walls_on_axes"].get<double>(), 0.3);
+  EXPECT_EQ(axes["points_used"].get<size_t>(), j["points"].get<size_t>());  // under the thinning cap
 }
 
 TEST(CmdInfo, TransformIsNotATrajectory) {

@@ -127,6 +127,36 @@ TEST(EstimateManhattanAxes, NonFinitePointsAreIgnored) {
   EXPECT_NEAR(axes->yaw_rad / kDeg, 15, 0.1);
 }
 
+TEST(EstimateManhattanAxes, ThinsALargeMapWithoutPickingOutAPattern) {
+  // The hall's points interleaved with as many scattered far above it (too sparse to form
+  // a patch): a stride of 2 would keep only the scatter (or only the hall).
+  const PointCloud hall = Hall(12 * kDeg);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<float> far(-500, 500);
+  PointCloud c;
+  for (const auto& p : hall.xyz) {
+    c.xyz.emplace_back(far(rng), far(rng), 100.0f + far(rng) / 50);
+    c.xyz.push_back(p);
+  }
+  const auto full = EstimateManhattanAxes(c);  // under the default cap: every point
+  ASSERT_TRUE(full.ok()) << full.message();
+  EXPECT_EQ(full->points_used, c.size());
+  ManhattanAxesOptions o;
+  o.max_points = c.size() / 2;
+  const auto thinned = EstimateManhattanAxes(c, o);
+  ASSERT_TRUE(thinned.ok()) << thinned.message();
+  EXPECT_NEAR(static_cast<double>(thinned->points_used), static_cast<double>(o.max_points), 0.02 * o.max_points);
+  EXPECT_NEAR(thinned->yaw_rad / kDeg, 12.0, 0.1);
+  EXPECT_NEAR(thinned->yaw_rad / kDeg, full->yaw_rad / kDeg, 0.05);
+  EXPECT_GT(thinned->wall_patches, full->wall_patches / 2);
+  // A quarter is still enough for this hall; the same call is repeatable.
+  o.max_points = c.size() / 8;
+  const auto quarter = EstimateManhattanAxes(c, o);
+  ASSERT_TRUE(quarter.ok()) << quarter.message();
+  EXPECT_NEAR(quarter->yaw_rad / kDeg, 12.0, 0.1);
+  EXPECT_EQ(EstimateManhattanAxes(c, o)->yaw_rad, quarter->yaw_rad);
+}
+
 TEST(EstimateManhattanAxes, RejectsBadOptions) {
   const PointCloud c = Hall(0);
   const auto bad = [&c](auto edit) {

@@ -29,6 +29,17 @@ expect="enforcenet: 6 frames, E_trans mean 0.170 m median 0.170 m, E_rot mean 2.
 # (0.11, 0.21, 0.31) spread 0.082 m and the runs 0.010 m about them.
 [[ "$out" == *"E_z over the 2 runs of 3 frames: the frames' means spread 0.082 m, the runs 0.010 m about their frame's mean" ]] ||
   { echo "expected the E_z spread line"; exit 1; }
+# Per sequence: a second sequence of one frame (E_trans 0.5) in run 1.
+mkdir -p "$tmp/res-1/SPDT/mix/enforcenet/G1"
+{ echo "$header"; echo "1,1.0,0.5,1,0,0,-0.4,0,0,0,-1,0.5,5,3,12,max_iterations,30"; } > "$tmp/res-1/SPDT/mix/enforcenet/G1/T2_J1_K0.errors.csv"
+out=$("$script" --by-sequence "$tmp/res-1" "$tmp/res-2")
+echo "$out"
+[[ "$out" == *"enforcenet: G0/T1_J0_K0: 6 frames, E_trans mean 0.170 m median 0.170 m, |E_z| mean 0.210 m; the others' mean 0.500 m"* ]] ||
+  { echo "expected the G0 sequence line"; exit 1; }
+[[ "$out" == *"enforcenet: G1/T2_J1_K0: 1 frames, E_trans mean 0.500 m median 0.500 m, |E_z| mean 0.400 m; the others' mean 0.170 m"* ]] ||
+  { echo "expected the G1 sequence line"; exit 1; }
+[[ "$("$script" "$tmp/res-1" "$tmp/res-2")" != *"G1/T2_J1_K0"* ]] || { echo "sequence lines without --by-sequence"; exit 1; }
+rm -r "$tmp/res-1/SPDT/mix/enforcenet/G1"
 # A bad row names its file and line.
 echo "4,4.0,oops,1,0,0,0,0,0,0,0,0,0,1,1,max_iterations,1" >> "$tmp/res-2/SPDT/mix/enforcenet/G0/T1_J0_K0.errors.csv"
 if err=$("$script" "$tmp/res-2" 2>&1); then echo "a bad row was accepted"; exit 1; fi

@@ -175,7 +175,7 @@ int main(int argc, char** argv) {
   if (cli.isSet(translation_opt)) {
     window.localizer_controller()->OpenTranslationModel(cli.value(translation_opt));
   } else if (!cli.isSet(model_opt)) {
-    const QString path = QString::fromStdString(camloc::ResourcePath("models/enforcenet-translate.pt"));
+    const QString path = QString::fromStdString(camloc::ResourcePath("models/enforcenet-translate320.pt"));
     if (QFileInfo::exists(path)) window.localizer_controller()->OpenTranslationModel(path);
   }
   if (!args.isEmpty()) window.open_controller()->Open(args.front(), cli.value(seq_opt));

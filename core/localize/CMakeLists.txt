@@ -38,8 +38,8 @@ if(CAMLOC_BUILD_BENCHMARKS AND TARGET camloc_model)
              --model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet.pt
              --refine-model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet-refine.pt
              --refine-model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet.pt --refine-iterations 2 --manhattan
-             --translation-model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet-translate.pt)
+             --translation-model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet-translate320.pt)
     set_tests_properties(bench_localize_refine PROPERTIES LABELS bench TIMEOUT 120
-      PASS_REGULAR_EXPRESSION "refine stage [^\n]*enforcenet-refine.pt: 2 iterations, plain regression\nrefine stage [^\n]*enforcenet.pt: 2 iterations, plain regression\nmanhattan stage: [^\n]*\ntranslation stage [^\n]*enforcenet-translate.pt: [^\n]*mirror averaging on\n.*summary median_ms=[0-9.]+ p95_ms=[0-9.]+\n$")
+      PASS_REGULAR_EXPRESSION "refine stage [^\n]*enforcenet-refine.pt: 2 iterations, plain regression\nrefine stage [^\n]*enforcenet.pt: 2 iterations, plain regression\nmanhattan stage: [^\n]*\ntranslation stage [^\n]*enforcenet-translate320.pt: [^\n]*mirror averaging on\n.*summary median_ms=[0-9.]+ p95_ms=[0-9.]+\n$")
   endif()
 endif()

@@ -279,7 +279,7 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   // and keeps the Manhattan stage's rotation; a Step past the Manhattan levels runs it.
   ASSERT_FALSE(window.localizer_controller()->translation_model_loaded());
   window.localizer_controller()->OpenTranslationModel(QString(CAMLOC_SOURCE_DIR) +
-                                                      "/resources/models/enforcenet-translate.pt");
+                                                      "/resources/models/enforcenet-translate320.pt");
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_TRUE(window.localizer_controller()->translation_model_loaded());
   window.localizer_controller()->Run();

@@ -1,7 +1,7 @@
 // The learned localizer with the bundled model (resources/models/enforcenet.pt) and then its
 // two bundled refine stages (resources/models/enforcenet-refine.pt, then enforcenet-refine2.pt,
 // one plain-regression iteration each), the Manhattan stage and the bundled translation stage
-// (enforcenet-translate.pt, its translation alone), as the GUI runs them, on a garage the
+// (enforcenet-translate320.pt, its translation alone), as the GUI runs them, on a garage the
 // models never saw: a demo-size one
 // generated here with another seed, imaged by the paper preset's forward camera at half
 // resolution (the same field of view). Seeded and bounded: 16 frames, initial guesses
@@ -32,7 +32,7 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   ASSERT_TRUE(refine_net.ok()) << refine_net.message();
   auto refine2_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-refine2.pt");
   ASSERT_TRUE(refine2_net.ok()) << refine2_net.message();
-  auto translate_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-translate.pt");
+  auto translate_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-translate320.pt");
   ASSERT_TRUE(translate_net.ok()) << translate_net.message();
   model::SetComputeThreads(0);
 
@@ -131,9 +131,10 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   // deg off). So: below 0.70x, translation exactly the same.
   EXPECT_LT(mr4, 0.70 * mr3);
   EXPECT_DOUBLE_EQ(mt4, mt3);
-  // The translation stage moves and does not turn: over seeds 1-5 translation 0.74-0.91x
-  // of its input averaged over the mirror image (0.72-0.94x after the Manhattan stage with
-  // segments weighted by their length alone; 0.87-0.96x over seeds 5, 1, 2, 3 without the
+  // The translation stage moves and does not turn: over seeds 1-5 translation 0.78-0.89x
+  // of its input (the 320x240 stage, averaged over the mirror image; the former 160x120
+  // stage, enforcenet-translate.pt: 0.74-0.91x, 0.72-0.94x after the Manhattan stage with
+  // segments weighted by their length alone, 0.87-0.96x over seeds 5, 1, 2, 3 without the
   // mirror). So: translation below 0.97x, rotation exactly the same.
   EXPECT_LT(mt5, 0.97 * mt4);
   EXPECT_DOUBLE_EQ(mr5, mr4);

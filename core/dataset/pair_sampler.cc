@@ -6,22 +6,16 @@
 #include <random>
 #include <sstream>
 
+#include "core/base/mix64.h"
 #include "core/io/image_io.h"
 
 namespace camloc::dataset {
 
 namespace {
 
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 // Seed of stream `salt` of pair `index`.
 uint64_t PairSeed(uint64_t seed, int64_t index, uint64_t salt) {
-  return SplitMix64(SplitMix64(SplitMix64(seed) ^ static_cast<uint64_t>(index)) ^ salt);
+  return Mix64(Mix64(Mix64(seed) ^ static_cast<uint64_t>(index)) ^ salt);
 }
 
 void Augment(const PhotometricAugmentation& a, uint64_t seed, cv::Mat* bgr) {

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "core/base/enum_names.h"
+#include "core/base/mix64.h"
 #include "core/base/parallel.h"
 #include "core/base/timer.h"
 #include "core/geometry/perturb.h"
@@ -17,13 +18,6 @@ namespace camloc::localize {
 namespace {
 Status Field(bool ok, const std::string& what) {
   return ok ? Status::Ok() : Status::Error("learned localizer options: " + what);
-}
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
 }
 
 // The frame's image as the network wants it: BGR at the input size.
@@ -42,7 +36,7 @@ cv::Mat NetworkImage(const cv::Mat& image, int width, int height) {
 }  // namespace
 
 uint64_t FrameSeed(uint64_t seed, int64_t frame_index) {
-  return SplitMix64(seed ^ SplitMix64(static_cast<uint64_t>(frame_index)));
+  return Mix64(seed ^ Mix64(static_cast<uint64_t>(frame_index)));
 }
 
 render::RenderOptions LearnedLocalizerOptions::DefaultRenderOptions() {

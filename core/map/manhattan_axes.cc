@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/base/mix64.h"
 #include "core/map/grid_key.h"
 
 namespace camloc::map {
@@ -21,13 +22,6 @@ double WrapQuarter(double a) {
   a = std::fmod(a + M_PI / 4, q);
   if (a < 0) a += q;
   return a - M_PI / 4;
-}
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
 }
 
 struct Patch {
@@ -73,8 +67,10 @@ Result<ManhattanAxes> EstimateManhattanAxes(const PointCloud& full_map, const Ma
     const uint64_t below = static_cast<uint64_t>(share * 18446744073709551615.0);
     thinned.xyz.reserve(options.max_points + options.max_points / 16);
     for (size_t i = 0; i < full_map.size(); ++i)
-      if (SplitMix64(i) < below) thinned.xyz.push_back(full_map.xyz[i]);
-    if (thinned.empty()) return Result<ManhattanAxes>::Error("the map holds no points");
+      if (Mix64(i) < below) thinned.xyz.push_back(full_map.xyz[i]);
+    if (thinned.empty())
+      return Result<ManhattanAxes>::Error("thinning the map to max_points (" + std::to_string(options.max_points) +
+                                          ") kept no point");
   }
   const PointCloud& map = thinned.empty() ? full_map : thinned;
   // Patches are balls, weighted by their number of points. (Taking a patch as the points

@@ -5,15 +5,11 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/base/mix64.h"
+
 namespace camloc::sim {
 
-// SplitMix64 finaliser: a bijective 64-bit mix with good avalanche.
-inline uint64_t Mix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+using camloc::Mix64;
 
 inline uint64_t HashCombine(uint64_t a, uint64_t b) { return Mix64(a ^ (Mix64(b) + 0x632BE59BD9B4E019ull)); }
 inline uint64_t HashOf(uint64_t a, uint64_t b, uint64_t c) { return HashCombine(HashCombine(a, b), c); }

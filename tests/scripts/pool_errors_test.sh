@@ -31,6 +31,19 @@ expect="enforcenet: 6 frames, E_trans mean 0.170 m median 0.170 m, E_rot mean 2.
 # (0.11, 0.21, 0.31) spread 0.082 m and the runs 0.010 m about them.
 [[ "$out" == *"E_z over the 2 runs of 3 frames: the frames' means spread 0.082 m, the runs 0.010 m about their frame's mean" ]] ||
   { echo "expected the E_z spread line"; exit 1; }
+# --compare: E_trans 0.11 0.12 0.13 against 0.21 0.22 0.23, so every frame differs by 0.1 m;
+# run 1's fourth frame has no partner and is left out.
+echo "4,4.0,0.9,1,0,0,0,0,0,0,-1,0.5,5,3,12,max_iterations,30" >> "$tmp/res-1/SPDT/mix/enforcenet/G0/T1_J0_K0.errors.csv"
+out=$("$script" --compare "$tmp/res-1" "$tmp/res-2")
+[[ "$out" == *"enforcenet: E_trans of 3 frames in both runs differs by median 0.1000 m, p90 0.1000 m, max 0.1000 m"* ]] ||
+  { echo "expected the compare line in: $out"; exit 1; }
+sed -i '$d' "$tmp/res-1/SPDT/mix/enforcenet/G0/T1_J0_K0.errors.csv"
+# Pairs: res-1 against res-2 (0.1 m three times) and res-2 against itself (0 three times).
+out=$("$script" --compare "$tmp/res-1" "$tmp/res-2" "$tmp/res-2" "$tmp/res-2")
+[[ "$out" == *"E_trans of 6 frames in both runs differs by median 0.0500 m, p90 0.1000 m, max 0.1000 m"* ]] ||
+  { echo "expected the pooled compare line in: $out"; exit 1; }
+if "$script" --compare "$tmp/res-1" 2>/dev/null; then echo "--compare with an odd number of directories was accepted"; exit 1; fi
+[[ "$("$script" "$tmp/res-1" "$tmp/res-2")" != *"differs by"* ]] || { echo "compare line without --compare"; exit 1; }
 # Per sequence: a second sequence of one frame (E_trans 0.5) in run 1.
 mkdir -p "$tmp/res-1/SPDT/mix/enforcenet/G1"
 { echo "$header"; echo "1,1.0,0.5,1,0,0,-0.4,0,0,0,-1,0.5,5,3,12,max_iterations,30"; } > "$tmp/res-1/SPDT/mix/enforcenet/G1/T2_J1_K0.errors.csv"

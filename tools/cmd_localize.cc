@@ -19,7 +19,10 @@
 //   STEM.values.txt    "stamp value" per frame (the value head, or the NMI score)
 //   STEM.iter<n>.tum   the estimates after iteration n (learned methods)
 //   STEM.errors.csv    per-frame errors against poses.tum (when it exists)
-// Ctrl-C stops after the current frame and writes what is done (exit code 130).
+// --threads N localizes N frames at once, each on one thread (--parallel frames, the
+// default), so the results do not depend on N; --parallel within (and --init previous,
+// whose frames depend on each other) runs one frame at a time on N threads.
+// Ctrl-C stops after the frames under way and writes what is done (exit code 130).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -34,6 +37,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/base/parallel.h"
 #include "core/base/progress.h"
 #include "core/base/timer.h"
 #include "core/eval/frame_errors.h"
@@ -48,6 +52,7 @@
 #include "core/localize/manhattan.h"
 #include "core/map/manhattan_axes.h"
 #include "core/localize/nmi_localizer.h"
+#include "core/localize/sequence.h"
 #include "core/localize/trace_io.h"
 #include "core/model/pose_net.h"
 #include "tools/command.h"
@@ -65,6 +70,7 @@ struct LocalizeArgs {
   double trans_noise_m = 0.5, rot_noise_deg = 5.0;
   uint64_t seed = 1;
   int threads = 0;
+  std::string parallel = "auto";  // frames, within, or auto: frames unless --init previous
   int candidates = -1, iterations = -1;  // -1: the localizer's defaults
   double spread_trans_m = -1, spread_rot_deg = -1;
   std::string fusion;
@@ -87,17 +93,6 @@ struct LocalizeArgs {
   int manhattan_width = -1;
 };
 
-// Forwards cancellation only: the per-iteration reports of a frame would garble the
-// per-frame progress line.
-class CancelOnly : public Progress {
- public:
-  explicit CancelOnly(const Progress* p) : p_(p) {}
-  void Report(int64_t, int64_t, const std::string&) override {}
-  bool Cancelled() const override { return p_->Cancelled(); }
-
- private:
-  const Progress* p_;
-};
 
 Result<std::pair<int, int>> ParseFrames(const std::string& text, int n) {
   if (text.empty()) return std::make_pair(0, n);
@@ -204,6 +199,16 @@ int Run(const LocalizeArgs& a) {
   if (!(a.trans_noise_m >= 0) || !(a.rot_noise_deg >= 0) || !std::isfinite(a.trans_noise_m) || !std::isfinite(a.rot_noise_deg))
     return Fail("--trans-noise and --rot-noise must be finite and >= 0");
   const PerturbationRange noise = PerturbationRange::Symmetric(a.trans_noise_m, a.rot_noise_deg);
+  // Several frames at once, each on one thread (results independent of the thread count),
+  // or one frame at a time on all of them.
+  if (a.parallel != "auto" && a.parallel != "frames" && a.parallel != "within")
+    return Fail("--parallel: expected auto, frames or within, got '" + a.parallel + "'");
+  if (a.parallel == "frames" && previous)
+    return Fail("--parallel frames: with --init previous each frame starts from the one before's estimate, so "
+                "frames run one at a time; use --parallel within (or leave --parallel out)");
+  const int threads = a.threads > 0 ? a.threads : HardwareThreads();
+  const bool frame_parallel = a.parallel != "within" && !previous;
+  const int frame_threads = frame_parallel ? 1 : a.threads;  // threads within a frame (0 = all)
   auto initial_of = [&](int i) -> Result<Pose> {
     if (init_file) {
       if (init_file->has_stamps && gt) {
@@ -247,7 +252,7 @@ int Run(const LocalizeArgs& a) {
   localize::LearnedLocalizerOptions learned_options;  // the first stage's; later stages derive theirs
   if (learned) {
     if (a.model.empty()) return Fail("--method " + a.method + " needs --model MODEL (a model file written by camloc-cli train)");
-    model::SetComputeThreads(a.threads);
+    model::SetComputeThreads(frame_threads);
     auto net = model::PoseNet::Load(a.model);
     if (!net.ok()) return Fail(net.message());
     if (a.method == "enforcenet" && !net->config().has_value_head())
@@ -265,7 +270,8 @@ int Run(const LocalizeArgs& a) {
       o.fusion = *f;
     }
     o.seed = a.seed;
-    o.threads = a.threads;
+    o.threads = frame_threads;
+    if (frame_parallel) o.render.threads = 1;
     o.correct_rotation = !a.translation_only;
     // A later stage evaluates the final pose anyway.
     o.score_final = a.refine_models.empty() && a.translation_models.empty();
@@ -316,7 +322,7 @@ int Run(const LocalizeArgs& a) {
     if (!ch.ok()) return Fail(ch.message());
     o.channel = *ch;
     if (a.iterations > 0) o.levels = a.iterations;
-    o.render.threads = a.threads;
+    o.render.threads = frame_parallel ? 1 : a.threads;
     const Status st = o.Check();
     if (!st.ok()) return Fail(st.message());
     localizer = std::make_unique<localize::NmiLocalizer>(renderer, o);
@@ -392,45 +398,23 @@ int Run(const LocalizeArgs& a) {
   auto old_int = std::signal(SIGINT, OnLocalizeSigint);
   auto old_term = std::signal(SIGTERM, OnLocalizeSigint);
   ConsoleProgress progress(&g_cancel, 0.5, !a.quiet);
-  CancelOnly frame_progress(&progress);
-  std::vector<localize::FrameTrace> done;
-  std::vector<Pose> initials;
-  std::string failure;
-  std::optional<Pose> last_estimate;
-  for (int i = first; i < last; ++i) {
-    if (progress.Cancelled()) break;
-    progress.Report(i - first, last - first, "localize " + a.method);
+  localize::SequenceOptions so;
+  so.workers = frame_parallel ? threads : 1;
+  so.from_previous = previous;
+  so.label = "localize " + a.method;
+  so.frame_name = [&images](int i) { return images[i]; };
+  const auto load = [&](int i) -> Result<localize::Frame> {
     auto image = io::ReadColorImage(images[i]);
-    if (!image.ok()) {
-      failure = image.message();
-      break;
-    }
-    Pose initial;
-    if (previous && last_estimate) {
-      initial = *last_estimate;
-    } else {
-      auto p = initial_of(i);
-      if (!p.ok()) {
-        failure = p.message();
-        break;
-      }
-      initial = *p;
-    }
-    localize::Frame frame{std::move(*image), calib->camera, i, stamp_of(i)};
-    auto r = localizer->Localize(frame, initial, &frame_progress);
-    if (!r.ok()) {
-      failure = images[i] + ": " + r.message();
-      break;
-    }
-    if (r->stop_reason == localize::StopReason::kCancelled) break;  // an incomplete frame is dropped
-    last_estimate = r->world_from_camera;
-    initials.push_back(initial);
-    done.push_back({i, stamp_of(i), std::move(*r)});
-  }
-  if (!progress.Cancelled() && failure.empty()) progress.Report(last - first, last - first, "localize " + a.method);
+    if (!image.ok()) return image.status();
+    return localize::Frame{std::move(*image), calib->camera, i, stamp_of(i)};
+  };
+  localize::SequenceRun run = localize::LocalizeSequence(*localizer, first, last, load, initial_of, so, &progress);
   progress.Finish();
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
+  const std::vector<localize::FrameTrace>& done = run.done;
+  const std::vector<Pose>& initials = run.initials;
+  const std::string& failure = run.failure;
 
   // Outputs: whatever is done, even after a failure or Ctrl-C.
   const std::string stem = StemOf(a.out);
@@ -542,6 +526,11 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
   app.add_option("--out", a->out, "Estimated trajectory (TUM)")->required();
   app.add_option("--trace", a->trace, "Per-iteration trace of every frame (JSON)");
   app.add_option("--threads", a->threads, "Threads for rendering and the network (0 = all)")->capture_default_str();
+  app.add_option("--parallel", a->parallel,
+                 "frames: as many frames at once as --threads, each on one thread (the results do not depend on "
+                 "the thread count); within: one frame at a time on all the threads (results move with the "
+                 "thread count); auto: frames, unless --init previous (whose frames depend on each other)")
+      ->capture_default_str();
   app.add_option("--frames", a->frames, "Frames A:B (A to B-1; either may be left out)");
   app.add_option("--candidates", a->candidates, "Learned: poses scored per iteration (default 4)");
   app.add_option("--spread-trans", a->spread_trans_m, "Learned: candidate spread in the first iteration, +- m per axis (default 0.25)");

@@ -14,6 +14,7 @@
 #include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/manhattan.h"
+#include "core/localize/sequence.h"
 #include "core/localize/nmi_localizer.h"
 #include "core/localize/pose_predictor.h"
 #include "core/model/pose_net.h"
@@ -356,33 +357,37 @@ void LocalizerController::RunSequence() {
   const bool previous = values.init_mode == 1;
   sequence_job_ = jobs_->Start(tr("localize %1 (%2)").arg(QString::fromStdString(seq->name), values.method),
       [this, localizer, seq, values, previous](Progress& p) -> JobRunner::Continuation {
+    // One frame at a time (on all the threads), each from its seeded guess or from the
+    // previous frame's estimate; frames localized before a failure are kept.
+    const int n = static_cast<int>(seq->size());
+    localize::SequenceOptions so;
+    so.from_previous = previous;
+    so.label = "localizing";
+    so.frame_name = [&seq](int i) { return seq->image_paths[static_cast<size_t>(i)]; };
+    const auto load = [&seq](int i) { return LoadFrame(seq.get(), i); };
+    const auto guess = [&seq, &values](int i) -> Result<Pose> {
+      if (i >= static_cast<int>(seq->gt.size()))
+        return Result<Pose>::Error("frame " + std::to_string(i) + " has no ground truth to perturb");
+      PoseSampler sampler(static_cast<uint64_t>(values.seed) * 1000003ULL + static_cast<uint64_t>(i));
+      return sampler.Perturb(seq->gt.poses[i], PerturbationRange::Symmetric(values.trans_noise_m, values.rot_noise_deg));
+    };
+    const localize::SequenceRun run = localize::LocalizeSequence(*localizer, 0, n, load, guess, so, &p);
+    if (run.done.empty() && !run.failure.empty()) throw std::runtime_error(run.failure);
     Estimate est;
     est.name = values.method.toStdString();
     est.world_from_camera.resize(seq->size());
     est.value.assign(seq->size(), std::numeric_limits<double>::quiet_NaN());
-    std::optional<Pose> last;
-    const int n = static_cast<int>(seq->size());
-    for (int i = 0; i < n && !p.Cancelled(); ++i) {
-      p.Report(i, n, "localizing frame " + std::to_string(i));
-      auto frame = LoadFrame(seq.get(), i);
-      if (!frame.ok()) throw std::runtime_error(frame.message());
-      std::optional<Pose> init;
-      if (previous && last) init = last;
-      else if (i < static_cast<int>(seq->gt.size())) {
-        PoseSampler sampler(static_cast<uint64_t>(values.seed) * 1000003ULL + static_cast<uint64_t>(i));
-        init = sampler.Perturb(seq->gt.poses[i], PerturbationRange::Symmetric(values.trans_noise_m, values.rot_noise_deg));
-      }
-      if (!init) throw std::runtime_error("frame " + std::to_string(i) + " has no ground truth to perturb");
-      auto r = localizer->Localize(*frame, *init, nullptr);
-      if (!r.ok()) throw std::runtime_error("frame " + std::to_string(i) + ": " + r.message());
-      est.world_from_camera[i] = r->world_from_camera;
-      est.value[i] = r->value;
-      last = r->world_from_camera;
+    for (const auto& f : run.done) {
+      est.world_from_camera[static_cast<size_t>(f.frame)] = f.result.world_from_camera;
+      est.value[static_cast<size_t>(f.frame)] = f.result.value;
     }
-    p.Report(n, n, "done");
-    return [this, est] {
+    const int kept = static_cast<int>(run.done.size());
+    return [this, est, kept, n, failure = run.failure] {
       session_->SetEstimate(est);
       Q_EMIT session_->Log(0, tr("estimate '%1' added").arg(QString::fromStdString(est.name)));
+      if (!failure.empty())
+        Q_EMIT session_->Log(2, tr("localization stopped: %1 (the %2 of %3 frames localized before are kept)")
+                                    .arg(QString::fromStdString(failure)).arg(kept).arg(n));
     };
   });
 }

@@ -20,3 +20,4 @@ if(TARGET camloc_dataset)
   camloc_add_test(NAME localize_manhattan_test SRCS manhattan_test.cc
     DEPS camloc::localize camloc::dataset camloc::eval camloc::testing)
 endif()
+camloc_add_test(NAME localize_sequence_test SRCS sequence_test.cc DEPS camloc::localize camloc::testing)

@@ -411,6 +411,37 @@ TEST_F(TrainCliTest, IntensityPlaneFromAFourPlaneModel) {
   EXPECT_THAT(err_, HasSubstr("intensity_input"));
 }
 
+// Frames localized at once, each on one thread, give exactly what one thread gives: the
+// results do not depend on the thread count (the whole chain, with the bundled models).
+TEST_F(TrainCliTest, FramesInParallelGiveWhatOneThreadGives) {
+  const std::string seq = *root_ + "/data/G0/T1_J0_K0";
+  const std::string models = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/";
+  const std::string chain = "localize --data " + seq + " --model " + models + "enforcenet.pt --refine-model " + models +
+                            "enforcenet-refine.pt --manhattan --translation-model " + models +
+                            "enforcenet-translate320.pt --quiet --seed 4 ";
+  const std::string one = *root_ + "/par-1", two = *root_ + "/par-2", three = *root_ + "/par-3";
+  ASSERT_EQ(Run(chain + "--threads 1 --out " + one + ".tum"), 0) << err_;
+  ASSERT_EQ(Run(chain + "--threads 2 --out " + two + ".tum"), 0) << err_;  // --parallel frames by default
+  ASSERT_EQ(Run(chain + "--threads 3 --parallel frames --out " + three + ".tum"), 0) << err_;
+  EXPECT_EQ(Lines(one + ".tum"), 4);
+  for (const std::string ext : {".tum", ".init.txt", ".values.txt", ".iter1.tum", ".iter5.tum"}) {
+    const std::string expected = testing::ReadTextFile(one + ext);
+    ASSERT_FALSE(expected.empty()) << ext;
+    EXPECT_EQ(testing::ReadTextFile(two + ext), expected) << ext;
+    EXPECT_EQ(testing::ReadTextFile(three + ext), expected) << ext;
+  }
+  // One frame at a time on two threads runs, and so does --init previous (always so).
+  ASSERT_EQ(Run(chain + "--threads 2 --parallel within --frames 0:2 --out " + *root_ + "/par-w.tum"), 0) << err_;
+  EXPECT_EQ(Lines(*root_ + "/par-w.tum"), 2);
+  ASSERT_EQ(Run(chain + "--threads 2 --init previous --frames 0:2 --out " + *root_ + "/par-p.tum"), 0) << err_;
+  EXPECT_EQ(Lines(*root_ + "/par-p.tum"), 2);
+  // Frames that depend on each other cannot run at once; bad values are named.
+  EXPECT_NE(Run(chain + "--threads 2 --init previous --parallel frames --out " + *root_ + "/x.tum"), 0);
+  EXPECT_THAT(err_, HasSubstr("--init previous"));
+  EXPECT_NE(Run(chain + "--parallel sometimes --out " + *root_ + "/x.tum"), 0);
+  EXPECT_THAT(err_, HasSubstr("--parallel: expected auto, frames or within, got 'sometimes'"));
+}
+
 TEST_F(TrainCliTest, BadLossWeightsAreRefused) {
   EXPECT_NE(Run(Train(*root_ + "/bad.pt", "--loss-rot -1")), 0);
   EXPECT_THAT(err_, HasSubstr("loss"));

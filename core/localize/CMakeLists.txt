@@ -41,5 +41,11 @@ if(CAMLOC_BUILD_BENCHMARKS AND TARGET camloc_model)
              --translation-model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet-translate320.pt)
     set_tests_properties(bench_localize_refine PROPERTIES LABELS bench TIMEOUT 120
       PASS_REGULAR_EXPRESSION "refine stage [^\n]*enforcenet-refine.pt: 2 iterations, plain regression\nrefine stage [^\n]*enforcenet.pt: 2 iterations, plain regression\nmanhattan stage: [^\n]*\ntranslation stage [^\n]*enforcenet-translate320.pt: [^\n]*mirror averaging on\n.*summary median_ms=[0-9.]+ p95_ms=[0-9.]+\n$")
+    # The throughput of a sequence both ways (one frame at a time on two threads, two at
+    # once on one each): a line a round, the summary last.
+    add_test(NAME bench_localize_throughput COMMAND camloc-bench-localize --throughput --frames 4 --rounds 2
+             --threads 2 --model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet.pt)
+    set_tests_properties(bench_localize_throughput PROPERTIES LABELS bench TIMEOUT 120
+      PASS_REGULAR_EXPRESSION "throughput: 4 frames[^\n]*\nround 1: within [0-9.]+ frames/s, frames [0-9.]+ frames/s\nround 2: [^\n]*\n[^\n]*\nsummary within_fps=[0-9.]+ frames_fps=[0-9.]+ ratio=[0-9.]+\n$")
   endif()
 endif()

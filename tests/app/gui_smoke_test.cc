@@ -191,6 +191,29 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
   EXPECT_EQ(window.localizer_controller()->iterations().size(), 1u);
+  // Run sequence localizes every frame into an estimate named after the method. A frame
+  // whose image cannot be read stops it; the frames before are kept and the log says why.
+  window.localizer_controller()->RunSequence();
+  ASSERT_TRUE(jobs.WaitForIdle(120000));
+  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  ASSERT_EQ(session.estimates().count("enforcenet"), 1u);
+  for (const auto& p : session.estimates().at("enforcenet").world_from_camera) EXPECT_TRUE(p.has_value());
+  EXPECT_EQ(session.estimates().at("enforcenet").world_from_camera.size(), 5u);
+  {
+    const std::string image3 = session.sequence()->image_paths[3];
+    fs::rename(image3, image3 + ".away");
+    window.localizer_controller()->RunSequence();
+    ASSERT_TRUE(jobs.WaitForIdle(120000));
+    fs::rename(image3 + ".away", image3);
+    ASSERT_EQ(errors.size(), 1u);
+    EXPECT_NE(errors[0].indexOf("localization stopped"), -1) << errors[0].toStdString();
+    EXPECT_NE(errors[0].indexOf(QString::fromStdString(image3)), -1) << errors[0].toStdString();
+    EXPECT_NE(errors[0].indexOf("3 of 5 frames"), -1) << errors[0].toStdString();
+    const auto& kept = session.estimates().at("enforcenet").world_from_camera;
+    ASSERT_EQ(kept.size(), 5u);
+    for (int i = 0; i < 5; ++i) EXPECT_EQ(kept[static_cast<size_t>(i)].has_value(), i < 3) << i;
+    errors.clear();
+  }
   // A refine model (here the same file) chains its iterations after the first model's;
   // a Step past the first model's iterations is a refine step; 0 refine iterations: off.
   ASSERT_FALSE(window.localizer_controller()->refine_model_loaded());

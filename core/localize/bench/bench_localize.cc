@@ -12,6 +12,13 @@
 // --manhattan adds the Manhattan rotation stage last, as camloc-cli localize --manhattan;
 // --translation-model adds the translation stage after it, averaged over the mirror image
 // unless --translation-mirror off.)
+//
+// --throughput [--rounds R] times a sequence instead: the same frames localized one at a
+// time on T threads (camloc-cli localize --parallel within), then T at once on one thread
+// each (--parallel frames, the default), alternating over R rounds (default 3); it prints
+// frames a second of each round and, as the last line,
+//   summary within_fps=<x> frames_fps=<y> ratio=<y/x>
+// (medians over the rounds), and how far the two ways' estimates lie apart.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -27,6 +34,7 @@
 #include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/manhattan.h"
+#include "core/localize/sequence.h"
 #include "core/localize/synthetic_room.h"
 #include "core/model/pose_net.h"
 
@@ -49,7 +57,8 @@ int main(int argc, char** argv) {
   std::string model_path;
   std::vector<std::string> refine_paths;
   int refine_iterations = 1;
-  bool manhattan = false;
+  bool manhattan = false, throughput = false;
+  int rounds = 3;
   std::string translation_path, translation_mirror = "on";
   localize::LearnedLocalizerOptions options;
   for (int i = 1; i < argc; ++i) {
@@ -71,10 +80,13 @@ int main(int argc, char** argv) {
     else if (a == "--manhattan") manhattan = true;
     else if (a == "--translation-model") translation_path = next();
     else if (a == "--translation-mirror") translation_mirror = next();
+    else if (a == "--throughput") throughput = true;
+    else if (a == "--rounds") rounds = std::atoi(next());
     else {
       std::fprintf(stderr, "usage: camloc-bench-localize [--frames N] [--model MODEL] [--candidates K] "
                            "[--iterations I] [--threads T] [--refine-model MODEL2 [--refine-iterations N]] "
-                           "[--manhattan] [--translation-model MODEL3 [--translation-mirror on|off]]\n");
+                           "[--manhattan] [--translation-model MODEL3 [--translation-mirror on|off]] "
+                           "[--throughput [--rounds R]]\n");
       return 2;
     }
   }
@@ -83,6 +95,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (frames < 1) frames = 1;
+  if (rounds < 1) rounds = 1;
   const Status st = options.Check();
   if (!st.ok()) {
     std::fprintf(stderr, "error: %s\n", st.message().c_str());
@@ -101,45 +114,136 @@ int main(int argc, char** argv) {
       std::make_shared<const model::PoseNet>(std::move(net).value()));
   const PointCloud room = localize::MakeSyntheticRoom();
   auto renderer = std::make_shared<const render::DepthRenderer>(room);
-  localize::LearnedLocalizerOptions first_options = options;
-  // A later learned stage evaluates the final pose anyway.
-  first_options.score_final = refine_paths.empty() && translation_path.empty();
-  std::vector<std::shared_ptr<const localize::Localizer>> stages{
-      std::make_shared<const localize::LearnedLocalizer>(renderer, predictor, first_options)};
-  for (size_t i = 0; i < refine_paths.size(); ++i) {  // as camloc-cli localize builds a cascade
-    auto refine_net = model::PoseNet::Load(refine_paths[i]);
+  // The chain, its learned stages rendering and running the network on `stage_threads`
+  // threads (1: one frame's stages all on the calling thread). nullptr after an error.
+  std::vector<std::shared_ptr<const model::PoseNet>> refine_nets;
+  for (const std::string& path : refine_paths) {
+    auto refine_net = model::PoseNet::Load(path);
     if (!refine_net.ok()) {
       std::fprintf(stderr, "error: --refine-model: %s\n", refine_net.message().c_str());
       return 1;
     }
-    const localize::LearnedLocalizerOptions refine_options =
-        options.RefineStage(refine_iterations, 1, static_cast<int>(i),
-                            /*last=*/i + 1 == refine_paths.size() && translation_path.empty());
-    if (const Status rs = refine_options.Check(); !rs.ok()) {
-      std::fprintf(stderr, "error: --refine-iterations: %s\n", rs.message().c_str());
-      return 2;
-    }
-    stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
-        renderer,
-        std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))),
-        refine_options));
+    refine_nets.push_back(std::make_shared<const model::PoseNet>(std::move(*refine_net)));
   }
-  if (manhattan) stages.push_back(std::make_shared<const localize::ManhattanLocalizer>());
-  if (!translation_path.empty()) {  // as camloc-cli localize --translation-model
+  std::shared_ptr<const model::PoseNet> translation_net;
+  if (!translation_path.empty()) {
     auto net3 = model::PoseNet::Load(translation_path);
     if (!net3.ok()) {
       std::fprintf(stderr, "error: --translation-model: %s\n", net3.message().c_str());
       return 1;
     }
-    stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
-        renderer,
-        localize::MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net3)),
-                                           /*mirror=*/translation_mirror == "on"),
-        options.TranslationStage(static_cast<int>(refine_paths.size()))));
+    translation_net = std::make_shared<const model::PoseNet>(std::move(*net3));
   }
-  std::shared_ptr<const localize::Localizer> localizer =
-      stages.size() == 1 ? stages[0] : std::make_shared<const localize::ChainedLocalizer>(std::move(stages));
+  const auto build = [&](int stage_threads) -> std::shared_ptr<const localize::Localizer> {
+    localize::LearnedLocalizerOptions o = options;
+    o.threads = stage_threads;
+    if (stage_threads == 1) o.render.threads = 1;
+    localize::LearnedLocalizerOptions first_options = o;
+    // A later learned stage evaluates the final pose anyway.
+    first_options.score_final = refine_paths.empty() && translation_path.empty();
+    std::vector<std::shared_ptr<const localize::Localizer>> stages{
+        std::make_shared<const localize::LearnedLocalizer>(renderer, predictor, first_options)};
+    for (size_t i = 0; i < refine_nets.size(); ++i) {  // as camloc-cli localize builds a cascade
+      const localize::LearnedLocalizerOptions refine_options =
+          o.RefineStage(refine_iterations, 1, static_cast<int>(i),
+                        /*last=*/i + 1 == refine_paths.size() && translation_path.empty());
+      if (const Status rs = refine_options.Check(); !rs.ok()) {
+        std::fprintf(stderr, "error: --refine-iterations: %s\n", rs.message().c_str());
+        return nullptr;
+      }
+      stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
+          renderer, std::make_shared<localize::PoseNetPredictor>(refine_nets[i]), refine_options));
+    }
+    if (manhattan) stages.push_back(std::make_shared<const localize::ManhattanLocalizer>());
+    if (translation_net)  // as camloc-cli localize --translation-model
+      stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
+          renderer, localize::MakeTranslationPredictor(translation_net, /*mirror=*/translation_mirror == "on"),
+          o.TranslationStage(static_cast<int>(refine_paths.size()))));
+    if (stages.size() == 1) return stages[0];
+    return std::make_shared<const localize::ChainedLocalizer>(std::move(stages));
+  };
+  const std::shared_ptr<const localize::Localizer> localizer = build(threads);
+  if (!localizer) return 2;
   const PinholeCamera camera = localize::RoomCameraIntrinsics();
+  const auto print_settings = [&] {
+    std::printf("model %s (%s, %dx%d, %lld parameters)\n", model_path.empty() ? "random-init" : model_path.c_str(),
+                predictor->name().c_str(), predictor->input_width(), predictor->input_height(),
+                static_cast<long long>(predictor->net().parameter_count()));
+    std::printf("map synthetic room, %zu points; image %dx%d\n", room.size(), camera.width, camera.height);
+    std::printf("settings K=%d iterations=%d spread=%.2fm/%.1fdeg shrink=%.2f threads=%d (hardware %d)\n",
+                options.num_candidates, options.max_iterations, options.spread_trans_m, options.spread_rot_deg,
+                options.spread_shrink, threads, HardwareThreads());
+    for (const std::string& path : refine_paths)
+      std::printf("refine stage %s: %d iterations, plain regression\n", path.c_str(), refine_iterations);
+    if (manhattan) std::printf("manhattan stage: rotation from the image's line segments\n");
+    if (!translation_path.empty())
+      std::printf("translation stage %s: 1 iteration, translation only, mirror averaging %s\n",
+                  translation_path.c_str(), translation_mirror.c_str());
+  };
+
+  if (throughput) {
+    // The same frames and guesses both ways.
+    const int workers = threads > 0 ? threads : HardwareThreads();
+    const std::shared_ptr<const localize::Localizer> one_thread = build(1);
+    if (!one_thread) return 2;
+    PoseSampler ts(7);
+    std::vector<localize::Frame> seq;
+    std::vector<Pose> guesses;
+    for (int f = 0; f < frames; ++f) {
+      const Pose gt = localize::RoomCamera({ts.Uniform(2.5, 5.5), ts.Uniform(2, 4), ts.Uniform(1.2, 1.8)},
+                                           ts.Uniform(-3.14159, 3.14159));
+      auto image = localize::RenderRoomImage(*renderer, camera, gt);
+      if (!image.ok()) {
+        std::fprintf(stderr, "error: %s\n", image.message().c_str());
+        return 1;
+      }
+      seq.push_back({*image, camera, f, 0.1 * f});
+      guesses.push_back(ts.Perturb(gt, PerturbationRange::Paper()));
+    }
+    const auto load = [&](int i) -> Result<localize::Frame> { return seq[static_cast<size_t>(i)]; };
+    const auto guess = [&](int i) -> Result<Pose> { return guesses[static_cast<size_t>(i)]; };
+    localize::SequenceOptions within, at_once;
+    at_once.workers = workers;
+    // One way's pass over the first n frames: frames a second, or < 0 after a failure.
+    const auto pass = [&](const localize::Localizer& loc, const localize::SequenceOptions& so, int compute_threads,
+                          int n, localize::SequenceRun* run) {
+      model::SetComputeThreads(compute_threads);
+      const Timer t;
+      *run = localize::LocalizeSequence(loc, 0, n, load, guess, so);
+      const double s = t.Seconds();
+      if (!run->failure.empty()) {
+        std::fprintf(stderr, "error: %s\n", run->failure.c_str());
+        return -1.0;
+      }
+      return n / s;
+    };
+    localize::SequenceRun a, b;
+    const int warmup = std::min(frames, 3);
+    if (pass(*localizer, within, threads, warmup, &a) < 0 || pass(*one_thread, at_once, 1, warmup, &b) < 0) return 1;
+    print_settings();
+    std::printf("throughput: %d frames; within: one at a time on %d threads; frames: %d at once, one thread each\n",
+                frames, workers, workers);
+    std::vector<double> within_fps, frames_fps;
+    for (int r = 0; r < rounds; ++r) {
+      const double w = pass(*localizer, within, threads, frames, &a);
+      const double f = pass(*one_thread, at_once, 1, frames, &b);
+      if (w < 0 || f < 0) return 1;
+      within_fps.push_back(w);
+      frames_fps.push_back(f);
+      std::printf("round %d: within %.2f frames/s, frames %.2f frames/s\n", r + 1, w, f);
+    }
+    double max_m = 0, max_deg = 0;
+    for (size_t k = 0; k < a.done.size() && k < b.done.size(); ++k) {
+      double dt = 0, dr = 0;
+      localize::PoseStep(a.done[k].result.world_from_camera, b.done[k].result.world_from_camera, &dt, &dr);
+      max_m = std::max(max_m, dt);
+      max_deg = std::max(max_deg, dr);
+    }
+    std::printf("estimates of the two ways apart by at most %.3g m, %.3g deg\n", max_m, max_deg);
+    const double wm = Quantile(within_fps, 0.5), fm = Quantile(frames_fps, 0.5);
+    std::printf("summary within_fps=%.3f frames_fps=%.3f ratio=%.3f\n", wm, fm, fm / wm);
+    return 0;
+  }
 
   PoseSampler sampler(7);
   std::vector<double> ms, render_ms, predict_ms, iterations;
@@ -178,19 +282,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: every frame failed\n");
     return 1;
   }
-  std::printf("model %s (%s, %dx%d, %lld parameters)\n", model_path.empty() ? "random-init" : model_path.c_str(),
-              predictor->name().c_str(), predictor->input_width(), predictor->input_height(),
-              static_cast<long long>(predictor->net().parameter_count()));
-  std::printf("map synthetic room, %zu points; image %dx%d\n", room.size(), camera.width, camera.height);
-  std::printf("settings K=%d iterations=%d spread=%.2fm/%.1fdeg shrink=%.2f threads=%d (hardware %d)\n",
-              options.num_candidates, options.max_iterations, options.spread_trans_m, options.spread_rot_deg,
-              options.spread_shrink, threads, HardwareThreads());
-  for (const std::string& path : refine_paths)
-    std::printf("refine stage %s: %d iterations, plain regression\n", path.c_str(), refine_iterations);
-  if (manhattan) std::printf("manhattan stage: rotation from the image's line segments\n");
-  if (!translation_path.empty())
-    std::printf("translation stage %s: 1 iteration, translation only, mirror averaging %s\n", translation_path.c_str(),
-                translation_mirror.c_str());
+  print_settings();
   std::printf("frames %zu (after %d warm-up), failures %d\n", ms.size(), warmup, failures);
   std::printf("per frame (median): %.1f iterations, rendering %.2f ms, network %.2f ms\n", Quantile(iterations, 0.5),
               Quantile(render_ms, 0.5), Quantile(predict_ms, 0.5));

@@ -93,7 +93,6 @@ struct LocalizeArgs {
   int manhattan_width = -1;
 };
 
-
 Result<std::pair<int, int>> ParseFrames(const std::string& text, int n) {
   if (text.empty()) return std::make_pair(0, n);
   const auto colon = text.find(':');

@@ -10,6 +10,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 #include "core/dataset/dataset.h"
 #include "core/eval/statistics.h"
@@ -138,6 +139,78 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   // mirror). So: translation below 0.97x, rotation exactly the same.
   EXPECT_LT(mt5, 0.97 * mt4);
   EXPECT_DOUBLE_EQ(mr5, mr4);
+}
+
+// The bundled wide first stage (resources/models/enforcenet-wide.pt, trained on guesses
+// within +-2 m / +-10 deg) before the bundled first stage, as the README's wide chain runs
+// them, against the bundled first stage alone, from guesses within +-2 m / +-10 deg per
+// axis on the same unseen garage: 16 frames, three perturbation seeds, pooled.
+TEST(BundledModel, WideStageBringsFarGuessesIn) {
+  const std::string models = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/";
+  auto wide_net = model::PoseNet::Load(models + "enforcenet-wide.pt");
+  ASSERT_TRUE(wide_net.ok()) << wide_net.message();
+  auto net = model::PoseNet::Load(models + "enforcenet.pt");
+  ASSERT_TRUE(net.ok()) << net.message();
+  model::SetComputeThreads(0);
+  const camloc::testing::DemoGarage garage(11);
+  ASSERT_TRUE(garage.status().ok()) << garage.status().message();
+  auto data = dataset::Dataset::Open(garage.root());
+  ASSERT_TRUE(data.ok()) << data.message();
+  auto seq = data->OpenSequence(camloc::testing::DemoGarage::kSequence);
+  ASSERT_TRUE(seq.ok()) << seq.message();
+  auto map = data->LoadMap(0);
+  ASSERT_TRUE(map.ok()) << map.message();
+  auto renderer = std::make_shared<const render::DepthRenderer>(std::move(*map));
+  auto first = std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
+  const LearnedLocalizer wide(
+      renderer, std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*wide_net))),
+      LearnedLocalizerOptions());
+  const LearnedLocalizer alone(renderer, first, LearnedLocalizerOptions());
+  // camloc-cli localize --model enforcenet-wide.pt --refine-model enforcenet.pt
+  // --refine-iterations 3 --refine-candidates 4: the first stage as it runs alone.
+  const LearnedLocalizer after_wide(renderer, first, LearnedLocalizerOptions().RefineStage(3, 4, /*stage=*/0));
+
+  const Trajectory& gt = seq->world_from_camera();
+  std::vector<double> guess_m, alone_m, wide_m, chain_m, guess_deg, chain_deg;
+  for (const uint64_t seed : {5, 6, 7}) {
+    for (int i = 0; i < seq->size(); ++i) {
+      auto image = seq->LoadImage(i);
+      ASSERT_TRUE(image.ok()) << image.message();
+      const Pose truth = gt.poses[i];
+      PoseSampler sampler(FrameSeed(seed, i));
+      const Pose guess = sampler.Perturb(truth, PerturbationRange::Symmetric(2.0, 10.0));
+      const Frame frame{*image, seq->calibration().camera, i, gt.stamps[i]};
+      auto a = alone.Localize(frame, guess);
+      ASSERT_TRUE(a.ok()) << a.message();
+      auto w = wide.Localize(frame, guess);
+      ASSERT_TRUE(w.ok()) << w.message();
+      auto c = after_wide.Localize(frame, w->world_from_camera);
+      ASSERT_TRUE(c.ok()) << c.message();
+      double t, deg;
+      PoseStep(truth, guess, &t, &deg);
+      guess_m.push_back(t);
+      guess_deg.push_back(deg);
+      PoseStep(truth, a->world_from_camera, &t, &deg);
+      alone_m.push_back(t);
+      PoseStep(truth, w->world_from_camera, &t, &deg);
+      wide_m.push_back(t);
+      PoseStep(truth, c->world_from_camera, &t, &deg);
+      chain_m.push_back(t);
+      chain_deg.push_back(deg);
+    }
+  }
+  using eval::Median;
+  const double g = Median(guess_m), a = Median(alone_m), w = Median(wide_m), c = Median(chain_m);
+  std::printf("from +-2 m / +-10 deg, %zu guesses: median E_trans %.3f m; first stage alone %.3f m; wide stage %.3f m, "
+              "then the first stage %.3f m (E_rot %.2f -> %.2f deg)\n",
+              guess_m.size(), g, a, w, c, Median(guess_deg), Median(chain_deg));
+  // On the paper garages (README, "A first stage for far guesses") the wide chain takes
+  // SPDT-mix from 0.998 to 0.396 m mean. Here, over seeds 5-7, 1-3 and 8-10 (changed by
+  // hand): the wide stage 0.56-0.66x of the guesses' median, the chain 0.67-0.71x of the
+  // first stage alone, rotation 0.24-0.29x of the guesses'. So: below 0.80x, 0.80x, 0.40x.
+  EXPECT_LT(w, 0.80 * g);
+  EXPECT_LT(c, 0.80 * a);
+  EXPECT_LT(Median(chain_deg), 0.40 * Median(guess_deg));
 }
 
 }  // namespace

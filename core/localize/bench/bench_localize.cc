@@ -165,6 +165,20 @@ int main(int argc, char** argv) {
   const std::shared_ptr<const localize::Localizer> localizer = build(threads);
   if (!localizer) return 2;
   const PinholeCamera camera = localize::RoomCameraIntrinsics();
+  // A frame of the room seen from a random pose, and its guess within +-0.5 m / +-5 deg;
+  // false after a failed render.
+  const auto room_frame = [&](PoseSampler& s, int f, localize::Frame* frame, Pose* guess) {
+    const Pose gt = localize::RoomCamera({s.Uniform(2.5, 5.5), s.Uniform(2, 4), s.Uniform(1.2, 1.8)},
+                                         s.Uniform(-3.14159, 3.14159));
+    auto image = localize::RenderRoomImage(*renderer, camera, gt);
+    if (!image.ok()) {
+      std::fprintf(stderr, "error: %s\n", image.message().c_str());
+      return false;
+    }
+    *frame = {*image, camera, f, 0.0};
+    *guess = s.Perturb(gt, PerturbationRange::Paper());
+    return true;
+  };
   const auto print_settings = [&] {
     std::printf("model %s (%s, %dx%d, %lld parameters)\n", model_path.empty() ? "random-init" : model_path.c_str(),
                 predictor->name().c_str(), predictor->input_width(), predictor->input_height(),
@@ -190,15 +204,11 @@ int main(int argc, char** argv) {
     std::vector<localize::Frame> seq;
     std::vector<Pose> guesses;
     for (int f = 0; f < frames; ++f) {
-      const Pose gt = localize::RoomCamera({ts.Uniform(2.5, 5.5), ts.Uniform(2, 4), ts.Uniform(1.2, 1.8)},
-                                           ts.Uniform(-3.14159, 3.14159));
-      auto image = localize::RenderRoomImage(*renderer, camera, gt);
-      if (!image.ok()) {
-        std::fprintf(stderr, "error: %s\n", image.message().c_str());
-        return 1;
-      }
-      seq.push_back({*image, camera, f, 0.1 * f});
-      guesses.push_back(ts.Perturb(gt, PerturbationRange::Paper()));
+      localize::Frame frame;
+      Pose guess;
+      if (!room_frame(ts, f, &frame, &guess)) return 1;
+      seq.push_back(std::move(frame));
+      guesses.push_back(guess);
     }
     const auto load = [&](int i) -> Result<localize::Frame> { return seq[static_cast<size_t>(i)]; };
     const auto guess = [&](int i) -> Result<Pose> { return guesses[static_cast<size_t>(i)]; };
@@ -250,15 +260,9 @@ int main(int argc, char** argv) {
   int failures = 0;
   const int warmup = 3;
   for (int f = 0; f < frames + warmup; ++f) {
-    const Pose gt = localize::RoomCamera({sampler.Uniform(2.5, 5.5), sampler.Uniform(2, 4), sampler.Uniform(1.2, 1.8)},
-                                         sampler.Uniform(-3.14159, 3.14159));
-    auto image = localize::RenderRoomImage(*renderer, camera, gt);
-    if (!image.ok()) {
-      std::fprintf(stderr, "error: %s\n", image.message().c_str());
-      return 1;
-    }
-    localize::Frame frame{*image, camera, f, 0.0};
-    const Pose initial = sampler.Perturb(gt, PerturbationRange::Paper());
+    localize::Frame frame;
+    Pose initial;
+    if (!room_frame(sampler, f, &frame, &initial)) return 1;
     const Timer t;
     auto r = localizer->Localize(frame, initial);
     const double elapsed = t.Millis();

@@ -39,11 +39,9 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
 
   const camloc::testing::DemoGarage garage(11);  // not the bundled model's data set (seed 1)
   ASSERT_TRUE(garage.status().ok()) << garage.status().message();
-  auto data = dataset::Dataset::Open(garage.root());
-  ASSERT_TRUE(data.ok()) << data.message();
-  auto seq = data->OpenSequence(camloc::testing::DemoGarage::kSequence);
+  auto seq = garage.OpenSequence();
   ASSERT_TRUE(seq.ok()) << seq.message();
-  auto map = data->LoadMap(0);
+  auto map = garage.LoadMap();
   ASSERT_TRUE(map.ok()) << map.message();
 
   auto renderer = std::make_shared<const render::DepthRenderer>(std::move(*map));
@@ -154,11 +152,9 @@ TEST(BundledModel, WideStageBringsFarGuessesIn) {
   model::SetComputeThreads(0);
   const camloc::testing::DemoGarage garage(11);
   ASSERT_TRUE(garage.status().ok()) << garage.status().message();
-  auto data = dataset::Dataset::Open(garage.root());
-  ASSERT_TRUE(data.ok()) << data.message();
-  auto seq = data->OpenSequence(camloc::testing::DemoGarage::kSequence);
+  auto seq = garage.OpenSequence();
   ASSERT_TRUE(seq.ok()) << seq.message();
-  auto map = data->LoadMap(0);
+  auto map = garage.LoadMap();
   ASSERT_TRUE(map.ok()) << map.message();
   auto renderer = std::make_shared<const render::DepthRenderer>(std::move(*map));
   auto first = std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));

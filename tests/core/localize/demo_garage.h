@@ -40,6 +40,18 @@ class DemoGarage {
   const std::string& root() const { return root_; }
   static constexpr const char* kSequence = "G0/T0_J0_K0";
 
+  // The generated sequence (kSequence) and the map of its garage.
+  Result<dataset::Sequence> OpenSequence() const {
+    auto data = dataset::Dataset::Open(root_);
+    if (!data.ok()) return data.status();
+    return data->OpenSequence(kSequence);
+  }
+  Result<PointCloud> LoadMap() const {
+    auto data = dataset::Dataset::Open(root_);
+    if (!data.ok()) return data.status();
+    return data->LoadMap(0);
+  }
+
  private:
   std::string root_;
   Status status_;

@@ -319,9 +319,7 @@ TEST(Manhattan, InAChainTheValueOfTheStageBeforeStays) {
 TEST(Manhattan, ReducesRotationErrorOnAGeneratedGarage) {
   const camloc::testing::DemoGarage garage(12);
   ASSERT_TRUE(garage.status().ok()) << garage.status().message();
-  auto data = dataset::Dataset::Open(garage.root());
-  ASSERT_TRUE(data.ok()) << data.message();
-  auto seq = data->OpenSequence(camloc::testing::DemoGarage::kSequence);
+  auto seq = garage.OpenSequence();
   ASSERT_TRUE(seq.ok()) << seq.message();
 
   const ManhattanLocalizer stage;

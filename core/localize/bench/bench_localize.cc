@@ -102,7 +102,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   model::SetComputeThreads(threads);
-  options.threads = threads;
 
   Result<model::PoseNet> net = model_path.empty() ? model::PoseNet::Create(model::ModelConfig{})
                                                   : model::PoseNet::Load(model_path);

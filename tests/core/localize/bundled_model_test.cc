@@ -25,36 +25,65 @@
 namespace camloc::localize {
 namespace {
 
-TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
-  const std::string model_path = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet.pt";
-  auto net = model::PoseNet::Load(model_path);
-  ASSERT_TRUE(net.ok()) << net.message();
-  auto refine_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-refine.pt");
-  ASSERT_TRUE(refine_net.ok()) << refine_net.message();
-  auto refine2_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-refine2.pt");
-  ASSERT_TRUE(refine2_net.ok()) << refine2_net.message();
+// The unseen garage (generated once for the suite), a renderer of its map, and the bundled
+// models by file name.
+class BundledModel : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model::SetComputeThreads(0);
+    garage_ = new camloc::testing::DemoGarage(11);  // not the bundled model's data set (seed 1)
+    if (!garage_->status().ok()) return;
+    auto seq = garage_->OpenSequence();
+    auto map = garage_->LoadMap();
+    if (!seq.ok() || !map.ok()) return;
+    seq_ = new dataset::Sequence(std::move(*seq));
+    renderer_ = new std::shared_ptr<const render::DepthRenderer>(
+        std::make_shared<const render::DepthRenderer>(std::move(*map)));
+  }
+  static void TearDownTestSuite() {
+    delete renderer_;
+    delete seq_;
+    delete garage_;
+    renderer_ = nullptr;
+    seq_ = nullptr;
+    garage_ = nullptr;
+  }
+  void SetUp() override {
+    ASSERT_TRUE(garage_->status().ok()) << garage_->status().message();
+    ASSERT_NE(seq_, nullptr) << "the demo garage's sequence or map could not be read";
+  }
+  // resources/models/NAME as a predictor; nullptr (and a failure) when it cannot be read.
+  static std::shared_ptr<PoseNetPredictor> Predictor(const std::string& name) {
+    auto net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/" + name);
+    if (!net.ok()) {
+      ADD_FAILURE() << net.message();
+      return nullptr;
+    }
+    return std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
+  }
+
+  static camloc::testing::DemoGarage* garage_;
+  static dataset::Sequence* seq_;
+  static std::shared_ptr<const render::DepthRenderer>* renderer_;
+};
+camloc::testing::DemoGarage* BundledModel::garage_ = nullptr;
+dataset::Sequence* BundledModel::seq_ = nullptr;
+std::shared_ptr<const render::DepthRenderer>* BundledModel::renderer_ = nullptr;
+
+TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
+  const auto predictor = Predictor("enforcenet.pt"), refine_net = Predictor("enforcenet-refine.pt"),
+             refine2_net = Predictor("enforcenet-refine2.pt");
+  ASSERT_TRUE(predictor && refine_net && refine2_net);
   auto translate_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-translate320.pt");
   ASSERT_TRUE(translate_net.ok()) << translate_net.message();
-  model::SetComputeThreads(0);
+  const auto& renderer = *renderer_;
+  const dataset::Sequence* seq = seq_;
 
-  const camloc::testing::DemoGarage garage(11);  // not the bundled model's data set (seed 1)
-  ASSERT_TRUE(garage.status().ok()) << garage.status().message();
-  auto seq = garage.OpenSequence();
-  ASSERT_TRUE(seq.ok()) << seq.message();
-  auto map = garage.LoadMap();
-  ASSERT_TRUE(map.ok()) << map.message();
-
-  auto renderer = std::make_shared<const render::DepthRenderer>(std::move(*map));
-  auto predictor = std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
   const LearnedLocalizer localizer(renderer, predictor, LearnedLocalizerOptions());
   // camloc-cli localize --refine-model's stage, 1 iteration.
-  const LearnedLocalizer refine(
-      renderer, std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))),
-      LearnedLocalizerOptions().RefineStage(1));
+  const LearnedLocalizer refine(renderer, refine_net, LearnedLocalizerOptions().RefineStage(1));
   // The second refine stage (resources/models/enforcenet-refine2.pt) from the first's estimate.
-  const LearnedLocalizer refine2(
-      renderer, std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine2_net))),
-      LearnedLocalizerOptions().RefineStage(1, 1, /*stage=*/1));
+  const LearnedLocalizer refine2(renderer, refine2_net, LearnedLocalizerOptions().RefineStage(1, 1, /*stage=*/1));
   // Then the Manhattan stage and the translation stage (its translation alone), as the GUI.
   const ManhattanLocalizer manhattan;
   // (averaged over the image and its mirror image, the default).
@@ -143,24 +172,12 @@ TEST(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
 // within +-2 m / +-10 deg) before the bundled first stage, as the README's wide chain runs
 // them, against the bundled first stage alone, from guesses within +-2 m / +-10 deg per
 // axis on the same unseen garage: 16 frames, three perturbation seeds, pooled.
-TEST(BundledModel, WideStageBringsFarGuessesIn) {
-  const std::string models = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/";
-  auto wide_net = model::PoseNet::Load(models + "enforcenet-wide.pt");
-  ASSERT_TRUE(wide_net.ok()) << wide_net.message();
-  auto net = model::PoseNet::Load(models + "enforcenet.pt");
-  ASSERT_TRUE(net.ok()) << net.message();
-  model::SetComputeThreads(0);
-  const camloc::testing::DemoGarage garage(11);
-  ASSERT_TRUE(garage.status().ok()) << garage.status().message();
-  auto seq = garage.OpenSequence();
-  ASSERT_TRUE(seq.ok()) << seq.message();
-  auto map = garage.LoadMap();
-  ASSERT_TRUE(map.ok()) << map.message();
-  auto renderer = std::make_shared<const render::DepthRenderer>(std::move(*map));
-  auto first = std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
-  const LearnedLocalizer wide(
-      renderer, std::make_shared<PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*wide_net))),
-      LearnedLocalizerOptions());
+TEST_F(BundledModel, WideStageBringsFarGuessesIn) {
+  const auto wide_net = Predictor("enforcenet-wide.pt"), first = Predictor("enforcenet.pt");
+  ASSERT_TRUE(wide_net && first);
+  const auto& renderer = *renderer_;
+  const dataset::Sequence* seq = seq_;
+  const LearnedLocalizer wide(renderer, wide_net, LearnedLocalizerOptions());
   const LearnedLocalizer alone(renderer, first, LearnedLocalizerOptions());
   // camloc-cli localize --model enforcenet-wide.pt --refine-model enforcenet.pt
   // --refine-iterations 3 --refine-candidates 4: the first stage as it runs alone.

@@ -51,6 +51,7 @@ class MainWindow : public QMainWindow {
   widgets::ImagePane* overlay_pane() const { return overlay_; }
   widgets::ErrorPlots* plots() const { return plots_; }
   widgets::LocalizerPanel* localizer_panel() const { return localizer_panel_; }
+  widgets::ViewOptions* view_options() const { return view_options_; }
   widgets::AnnotationPanel* annotation_panel() const { return annotation_panel_; }
   AnnotationController* annotation_controller() const { return annotation_ctl_; }
   PickController* pick_controller() const { return pick_ctl_; }

@@ -220,8 +220,7 @@ int Run(const LocalizeArgs& a) {
       return init_file->poses[i];
     }
     // Seeded per frame, so a sub-range draws the same perturbations as the whole run.
-    PoseSampler sampler(localize::FrameSeed(a.seed ^ 0x5eedULL, i));
-    return sampler.Perturb(gt->poses[i], noise);
+    return localize::GroundTruthNoiseGuess(gt->poses[i], a.seed, i, noise);
   };
 
   // Output folders exist before any work is done.

@@ -8,6 +8,7 @@
 
 #include "app/job_runner.h"
 #include "app/session.h"
+#include "core/base/parallel.h"
 #include "core/geometry/perturb.h"
 #include "core/io/image_io.h"
 #include "core/io/trajectory_io.h"
@@ -136,7 +137,8 @@ void LocalizerController::OpenTranslationModel(const QString& path) {
 
 Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLocalizer(int single_iteration,
                                                                                      int* stage,
-                                                                                     std::vector<QString>* stage_names) const {
+                                                                                     std::vector<QString>* stage_names,
+                                                                                     bool one_thread) const {
   using R = Result<std::shared_ptr<const localize::Localizer>>;
   if (stage) *stage = 0;
   if (stage_names) stage_names->clear();  // NMI: no names (one stage)
@@ -149,6 +151,7 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     auto channel = localize::ParseNmiChannel(values.nmi_channel.toStdString());
     if (!channel.ok()) return channel.status();
     o.channel = *channel;
+    if (one_thread) o.render.threads = 1;
     if (single_iteration >= 0) {
       o.step_trans_m *= std::pow(o.level_shrink, single_iteration);
       o.step_rot_deg *= std::pow(o.level_shrink, single_iteration);
@@ -165,6 +168,7 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   o.seed = static_cast<uint64_t>(values.seed);
   o.num_candidates = values.candidates;
   o.max_iterations = values.max_iterations;
+  if (one_thread) o.threads = o.render.threads = 1;  // the later stages derive theirs from o
   auto fusion = localize::ParseCandidateFusion(values.fusion.toStdString());
   if (!fusion.ok()) return fusion.status();
   o.fusion = *fusion;
@@ -263,9 +267,9 @@ std::optional<Pose> LocalizerController::MakeInitialGuess(int frame) const {
   }
   auto gt = session_->GroundTruth(frame);
   if (!gt) return std::nullopt;
-  // Seeded per frame, so the same seed gives the same guess for the same frame.
-  PoseSampler sampler(static_cast<uint64_t>(v.seed) * 1000003ULL + static_cast<uint64_t>(frame));
-  return sampler.Perturb(*gt, PerturbationRange::Symmetric(v.trans_noise_m, v.rot_noise_deg));
+  // Seeded per frame: the guess camloc-cli localize --init gt-noise --seed draws.
+  return localize::GroundTruthNoiseGuess(*gt, static_cast<uint64_t>(v.seed), frame,
+                                         PerturbationRange::Symmetric(v.trans_noise_m, v.rot_noise_deg));
 }
 
 void LocalizerController::Reset() {
@@ -345,31 +349,42 @@ void LocalizerController::RunSequence() {
     Q_EMIT session_->Log(2, tr("open a sequence first"));
     return;
   }
-  auto loc = MakeLocalizer(-1);
+  const auto values = panel_->values();
+  // Frames several at once, each on one thread, as camloc-cli localize runs them: the
+  // results then depend neither on the core count nor on how many run at once. From the
+  // previous frame's estimate, one at a time on every thread.
+  const bool previous = values.init_mode == 1;
+  auto loc = MakeLocalizer(-1, nullptr, nullptr, /*one_thread=*/!previous);
   if (!loc.ok()) {
     Q_EMIT session_->Log(2, QString::fromStdString(loc.message()));
     return;
   }
   busy_ = true;
   panel_->SetBusy(true);
-  const auto values = panel_->values();
   auto localizer = *loc;
-  const bool previous = values.init_mode == 1;
   sequence_job_ = jobs_->Start(tr("localize %1 (%2)").arg(QString::fromStdString(seq->name), values.method),
       [this, localizer, seq, values, previous](Progress& p) -> JobRunner::Continuation {
-    // One frame at a time (on all the threads), each from its seeded guess or from the
-    // previous frame's estimate; frames localized before a failure are kept.
+    // Each frame from its seeded guess, or from the previous frame's estimate; frames
+    // localized before a failure are kept.
     const int n = static_cast<int>(seq->size());
     localize::SequenceOptions so;
     so.from_previous = previous;
+    so.workers = previous ? 1 : HardwareThreads();
+    // LibTorch's thread count is the process's: one while the frames run, all again after
+    // (interactive steps wait while this runs).
+    struct ComputeThreads {
+      explicit ComputeThreads(bool one) : one_(one) { if (one_) model::SetComputeThreads(1); }
+      ~ComputeThreads() { if (one_) model::SetComputeThreads(0); }
+      bool one_;
+    } compute_threads(!previous);
     so.label = "localizing";
     so.frame_name = [&seq](int i) { return seq->image_paths[static_cast<size_t>(i)]; };
     const auto load = [&seq](int i) { return LoadFrame(seq.get(), i); };
     const auto guess = [&seq, &values](int i) -> Result<Pose> {
       if (i >= static_cast<int>(seq->gt.size()))
         return Result<Pose>::Error("frame " + std::to_string(i) + " has no ground truth to perturb");
-      PoseSampler sampler(static_cast<uint64_t>(values.seed) * 1000003ULL + static_cast<uint64_t>(i));
-      return sampler.Perturb(seq->gt.poses[i], PerturbationRange::Symmetric(values.trans_noise_m, values.rot_noise_deg));
+      return localize::GroundTruthNoiseGuess(seq->gt.poses[i], static_cast<uint64_t>(values.seed), i,
+                                             PerturbationRange::Symmetric(values.trans_noise_m, values.rot_noise_deg));
     };
     const localize::SequenceRun run = localize::LocalizeSequence(*localizer, 0, n, load, guess, so, &p);
     if (run.done.empty() && !run.failure.empty()) throw std::runtime_error(run.failure);

@@ -60,8 +60,11 @@ class LocalizerController : public QObject {
   // when a translation model is open.
   // `stage_names` receives the rows' name of each stage number (IterationTrace::stage) of
   // what is built: "" for the first, "refine", "refine 2", ..., "manhattan", "translation".
+  // `one_thread`: every stage computes on one thread (frames run at once, each on its own;
+  // localize::LocalizeSequence).
   Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(int single_iteration, int* stage = nullptr,
-                                                                   std::vector<QString>* stage_names = nullptr) const;
+                                                                   std::vector<QString>* stage_names = nullptr,
+                                                                   bool one_thread = false) const;
   // One iteration from the current estimate (Step) or a full run from the initial guess.
   void LocalizeCurrentFrame(bool single_step);
   static Result<localize::Frame> LoadFrame(const SequenceData* seq, int frame);

@@ -8,6 +8,8 @@
 #include <thread>
 #include <utility>
 
+#include "core/localize/learned_localizer.h"
+
 namespace camloc::localize {
 
 Status SequenceOptions::Check() const {
@@ -16,6 +18,11 @@ Status SequenceOptions::Check() const {
     return Status::Error("frames that start from the previous frame's estimate run one at a time (workers = 1), got " +
                          std::to_string(workers) + " workers");
   return Status::Ok();
+}
+
+Pose GroundTruthNoiseGuess(const Pose& truth, uint64_t seed, int64_t frame, const PerturbationRange& range) {
+  PoseSampler sampler(FrameSeed(seed ^ 0x5eedULL, frame));
+  return sampler.Perturb(truth, range);
 }
 
 namespace {

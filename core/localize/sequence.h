@@ -20,6 +20,7 @@
 
 #include "core/base/progress.h"
 #include "core/base/status.h"
+#include "core/geometry/perturb.h"
 #include "core/geometry/pose.h"
 #include "core/localize/localizer.h"
 #include "core/localize/trace_io.h"
@@ -35,6 +36,13 @@ struct SequenceOptions {
   std::function<std::string(int)> frame_name;
   Status Check() const;
 };
+
+// The gt-noise initial guess of frame `frame`: its ground truth perturbed within `range`
+// (core/geometry/perturb.h), seeded by `seed` and the frame index alone. So a sub-range of
+// frames draws the same guesses as the whole sequence, frames localized at once draw the
+// same as one at a time, and the GUI draws what camloc-cli localize --init gt-noise draws
+// for the same --seed.
+Pose GroundTruthNoiseGuess(const Pose& truth, uint64_t seed, int64_t frame, const PerturbationRange& range);
 
 // Frame i of the sequence (image, camera, index, stamp); errors name the file.
 using SequenceFrameLoader = std::function<Result<Frame>(int)>;

@@ -25,6 +25,11 @@ endfunction()
 
 # The main window on a small generated data set.
 camloc_add_gui_test(app_gui_smoke_test gui_smoke_test.cc 300 XVFB)
+if(TARGET camloc-cli)
+  # It compares the GUI's Run sequence with camloc-cli localize's.
+  target_compile_definitions(app_gui_smoke_test PRIVATE CAMLOC_CLI_PATH="$<TARGET_FILE:camloc-cli>")
+  add_dependencies(app_gui_smoke_test camloc-cli)
+endif()
 # The annotations dock and its controller, on Qt's offscreen platform (no OpenGL).
 camloc_add_gui_test(app_annotation_controller_test annotation_controller_test.cc 120)
 # The calibration debugger's window on a real KITTI frame.

@@ -36,6 +36,7 @@
 #include "tests/testing/testing.h"
 #include "widgets/image_pane.h"
 #include "widgets/map_view.h"
+#include "widgets/view_options.h"
 
 namespace fs = std::filesystem;
 
@@ -199,6 +200,39 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   ASSERT_EQ(session.estimates().count("enforcenet"), 1u);
   for (const auto& p : session.estimates().at("enforcenet").world_from_camera) EXPECT_TRUE(p.has_value());
   EXPECT_EQ(session.estimates().at("enforcenet").world_from_camera.size(), 5u);
+#ifdef CAMLOC_CLI_PATH
+  // The GUI's Run sequence gives what camloc-cli localize gives with the same settings and
+  // seed (frames several at once, each on one thread, in both), and a Reset's guess is the
+  // CLI's gt-noise guess of that frame.
+  {
+    const std::string out = root + "/cli/est.tum";
+    const std::string cmd = std::string(CAMLOC_CLI_PATH) + " localize --quiet --data " + root +
+                            "/G0/T0_J0_K0 --model " + CAMLOC_SOURCE_DIR +
+                            "/resources/models/enforcenet.pt --candidates 8 --fusion mean --iterations 1 --seed 1 "
+                            "--out " + out;
+    ASSERT_EQ(testing::RunCommand(cmd), 0) << cmd;
+    auto cli = io::ReadTrajectory(out);
+    auto cli_init = io::ReadTrajectory(root + "/cli/est.init.txt");
+    ASSERT_TRUE(cli.ok()) << cli.message();
+    ASSERT_TRUE(cli_init.ok()) << cli_init.message();
+    const auto& gui = session.estimates().at("enforcenet").world_from_camera;
+    ASSERT_EQ(cli->size(), gui.size());
+    for (size_t i = 0; i < gui.size(); ++i) {
+      const PoseError e = ComputePoseError(*gui[i], cli->poses[i]);
+      EXPECT_LT(e.trans_m, 1e-6) << "frame " << i;
+      EXPECT_LT(e.rot_deg(), 1e-5) << "frame " << i;
+    }
+    window.localizer_controller()->Reset();
+    ASSERT_TRUE(window.localizer_controller()->initial().has_value());
+    const PoseError e = ComputePoseError(*window.localizer_controller()->initial(),
+                                         cli_init->poses[static_cast<size_t>(session.frame())]);
+    EXPECT_LT(e.trans_m, 1e-6);
+    EXPECT_LT(e.rot_deg(), 1e-5);
+    // Back to the run's iterations, as the views below expect them.
+    window.localizer_controller()->Run();
+    ASSERT_TRUE(jobs.WaitForIdle(60000));
+  }
+#endif
   {
     const std::string image3 = session.sequence()->image_paths[3];
     fs::rename(image3, image3 + ".away");
@@ -208,10 +242,12 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     ASSERT_EQ(errors.size(), 1u);
     EXPECT_NE(errors[0].indexOf("localization stopped"), -1) << errors[0].toStdString();
     EXPECT_NE(errors[0].indexOf(QString::fromStdString(image3)), -1) << errors[0].toStdString();
-    EXPECT_NE(errors[0].indexOf("3 of 5 frames"), -1) << errors[0].toStdString();
+    // Frames run several at once, so frame 4 may have been under way when frame 3 failed.
     const auto& kept = session.estimates().at("enforcenet").world_from_camera;
     ASSERT_EQ(kept.size(), 5u);
-    for (int i = 0; i < 5; ++i) EXPECT_EQ(kept[static_cast<size_t>(i)].has_value(), i < 3) << i;
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(kept[static_cast<size_t>(i)].has_value(), i < 3) << i;
+    const int kept_count = 3 + (kept[4].has_value() ? 1 : 0);
+    EXPECT_NE(errors[0].indexOf(QStringLiteral("%1 of 5 frames").arg(kept_count)), -1) << errors[0].toStdString();
     errors.clear();
   }
   // A refine model (here the same file) chains its iterations after the first model's;
@@ -359,6 +395,9 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   EXPECT_EQ(window.localizer_controller()->refine_stage_count(), 1);
 
   // Picking: the map point picked in 3-D is marked in the image panes where it projects.
+  // Seen from the ground truth (where the localizer above ended depends on its guesses).
+  window.view_options()->SelectPose("ground truth");
+  ASSERT_TRUE(jobs.WaitForIdle(30000));
   PickController* pick = window.pick_controller();
   auto nearest = [&](const Eigen::Vector3d& q) {
     int64_t best = -1;

@@ -220,5 +220,29 @@ TEST(LocalizeSequence, AnEmptyRangeDoesNothing) {
   EXPECT_EQ(p.last_total, 0);
 }
 
+TEST(GroundTruthNoiseGuess, SeededByTheFrameAloneAndWithinTheRange) {
+  const Pose truth = Pose::FromRollPitchYaw(0.1, -0.2, 1.3, Eigen::Vector3d(4, -2, 1.5));
+  const PerturbationRange range = PerturbationRange::Symmetric(0.5, 5.0);
+  // The same seed and frame: the same guess, however many others were drawn before.
+  const Pose a = GroundTruthNoiseGuess(truth, 7, 12, range);
+  for (int f = 0; f < 12; ++f) GroundTruthNoiseGuess(truth, 7, f, range);
+  EXPECT_THAT(GroundTruthNoiseGuess(truth, 7, 12, range), PoseNear(a, 1e-6, 1e-12));
+  // Other frames and other seeds draw other guesses, all within the range of the truth.
+  double moved_sum = 0;
+  for (int f = 0; f < 50; ++f)
+    for (uint64_t seed : {7u, 8u}) {
+      const Pose g = GroundTruthNoiseGuess(truth, seed, f, range);
+      if (f != 12 || seed != 7) EXPECT_GT((g.translation() - a.translation()).norm(), 1e-9) << f << " " << seed;
+      const Pose delta = truth.Inverse() * g;  // the guess in the truth's frame
+      EXPECT_LE(delta.translation().cwiseAbs().maxCoeff(), 0.5 + 1e-12);
+      const Eigen::Vector3d rpy = RollPitchYawFromQuaternion(delta.rotation()) * (180.0 / M_PI);
+      EXPECT_LE(rpy.cwiseAbs().maxCoeff(), 5.0 + 1e-9);
+      moved_sum += delta.translation().norm();
+    }
+  EXPECT_GT(moved_sum / 100, 0.2);  // not all at the truth
+  // No range: the truth itself.
+  EXPECT_THAT(GroundTruthNoiseGuess(truth, 7, 3, PerturbationRange::Symmetric(0, 0)), PoseNear(truth, 1e-6, 1e-12));
+}
+
 }  // namespace
 }  // namespace camloc::localize

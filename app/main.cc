@@ -1,6 +1,6 @@
 // camloc: the inspection GUI.
 //   camloc [PATH] [--sequence NAME] [--model MODEL] [--refine-model MODEL]...
-//          [--translation-model MODEL] [--frame N]
+//          [--translation-model MODEL] [--wide-model MODEL] [--frame N]
 //          [--localize] [--screenshot out.png [--pane all|rgb|depth|overlay|map]]
 //   camloc --calibrate --calib-image IMG --calib-scan SCAN --calib CALIB [--calib-extrinsic JSON]
 //          [--kitti-camera N] [--calib-perturb "dx dy dz dr dp dy"] [--calib-sweep AXIS[,AXIS]]
@@ -118,6 +118,9 @@ int main(int argc, char** argv) {
                                 "model");
   QCommandLineOption translation_opt("translation-model",
                                      "Model of the translation-only stage after the Manhattan stage.", "model");
+  QCommandLineOption wide_opt("wide-model",
+                              "First stage for far guesses (Far guesses: wide stage first), run before the model.",
+                              "model");
   QCommandLineOption frame_opt("frame", "Frame to show first.", "n", "0");
   QCommandLineOption localize_opt("localize", "Localize the shown frame before the screenshot.");
   QCommandLineOption shot_opt("screenshot", "Render the window (or --pane) to a PNG and exit.", "png");
@@ -131,7 +134,7 @@ int main(int argc, char** argv) {
   QCommandLineOption calib_perturb_opt("calib-perturb", "Calibration debugger: start from the calibration corrected by "
                                        "\"dx dy dz droll dpitch dyaw\" (m, deg, camera frame); Blink shows the given one.", "six numbers");
   QCommandLineOption calib_sweep_opt("calib-sweep", "Calibration debugger: sweep this axis (or two, \"yaw,pitch\") once open.", "axes");
-  for (auto* o : {&seq_opt, &model_opt, &refine_opt, &translation_opt, &frame_opt, &localize_opt, &shot_opt, &pane_opt, &calibrate_opt, &calib_image_opt,
+  for (auto* o : {&seq_opt, &model_opt, &refine_opt, &translation_opt, &wide_opt, &frame_opt, &localize_opt, &shot_opt, &pane_opt, &calibrate_opt, &calib_image_opt,
                   &calib_scan_opt, &calib_opt, &calib_ext_opt, &kitti_cam_opt, &calib_perturb_opt, &calib_sweep_opt})
     cli.addOption(*o);
   cli.process(qapp);
@@ -177,6 +180,13 @@ int main(int argc, char** argv) {
   } else if (!cli.isSet(model_opt)) {
     const QString path = QString::fromStdString(camloc::ResourcePath("models/enforcenet-translate320.pt"));
     if (QFileInfo::exists(path)) window.localizer_controller()->OpenTranslationModel(path);
+  }
+  if (cli.isSet(wide_opt)) {
+    window.localizer_controller()->OpenWideModel(cli.value(wide_opt));
+  } else if (!cli.isSet(model_opt)) {
+    // Open but not checked: it harms guesses within 0.5 m / 5 deg.
+    const QString path = QString::fromStdString(camloc::ResourcePath("models/enforcenet-wide.pt"));
+    if (QFileInfo::exists(path)) window.localizer_controller()->OpenWideModel(path);
   }
   if (!args.isEmpty()) window.open_controller()->Open(args.front(), cli.value(seq_opt));
 

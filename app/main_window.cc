@@ -214,6 +214,14 @@ void MainWindow::BuildMenus() {
     const QString f = QFileDialog::getOpenFileName(this, tr("Add refine stage"), {}, tr("Models (*.pt)"));
     if (!f.isEmpty()) open_->AddRefineModel(f);
   });
+  file->addAction(tr("Open tra&nslation model..."), this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, tr("Open translation model"), {}, tr("Models (*.pt)"));
+    if (!f.isEmpty()) localizer_controller()->OpenTranslationModel(f);
+  });
+  file->addAction(tr("Open &wide model (far guesses)..."), this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, tr("Open wide model"), {}, tr("Models (*.pt)"));
+    if (!f.isEmpty()) localizer_controller()->OpenWideModel(f);
+  });
   recent_menu_ = file->addMenu(tr("Recent"));
   connect(open_, &OpenController::RecentFilesChanged, this, &MainWindow::UpdateRecentMenu);
   UpdateRecentMenu();

@@ -38,6 +38,16 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   cand->addWidget(candidates_);
   cand->addWidget(fusion_);
   form->addRow(tr("Candidates"), cand);
+  wide_ = new QCheckBox(tr("wide stage first"), this);
+  wide_->setChecked(false);
+  wide_->setToolTip(tr("Learned methods, for guesses off by up to 2 m / 10 degrees: a network trained on such "
+                       "guesses runs first with these candidates and iterations, then the model with the same "
+                       "(File > Open wide model). From guesses within 0.5 m / 5 degrees it does harm: leave it off"));
+  wide_model_ = new QLabel(tr("no wide model"), this);
+  auto* wide_row = new QHBoxLayout();
+  wide_row->addWidget(wide_);
+  wide_row->addWidget(wide_model_, 1);
+  form->addRow(tr("Far guesses"), wide_row);
   max_iterations_ = new QSpinBox(this);
   max_iterations_->setRange(1, 50);
   max_iterations_->setValue(3);
@@ -161,6 +171,7 @@ LocalizerPanelValues LocalizerPanel::values() const {
   v.max_iterations = max_iterations_->value();
   v.refine_iterations = refine_iterations_->value();
   v.manhattan = manhattan_->isChecked();
+  v.wide = wide_->isChecked();
   v.nmi_channel = nmi_channel_->currentText();
   v.init_mode = init_->currentIndex();
   v.trans_noise_m = trans_noise_->value();
@@ -197,6 +208,14 @@ void LocalizerPanel::SetRefineModel(const QString& name) {
   UpdateEnabled();
 }
 
+void LocalizerPanel::SetWideModel(const QString& name) {
+  has_wide_model_ = !name.isEmpty();
+  wide_model_->setText(has_wide_model_ ? name : tr("no wide model"));
+  UpdateEnabled();
+}
+
+void LocalizerPanel::SetWide(bool on) { wide_->setChecked(on); }
+
 void LocalizerPanel::SetNmiChannel(const QString& channel) {
   const int i = nmi_channel_->findText(channel);
   if (i >= 0) nmi_channel_->setCurrentIndex(i);
@@ -207,6 +226,7 @@ void LocalizerPanel::UpdateEnabled() {
   for (QWidget* w : std::initializer_list<QWidget*>{candidates_, fusion_, max_iterations_}) w->setEnabled(!nmi);
   refine_iterations_->setEnabled(!nmi && has_refine_model_);
   manhattan_->setEnabled(!nmi);
+  wide_->setEnabled(!nmi && has_wide_model_);
   nmi_channel_->setEnabled(nmi);
 }
 

@@ -23,6 +23,7 @@ struct LocalizerPanelValues {
   int max_iterations = 3;   // learned: Run stops after this many iterations
   int refine_iterations = 1;  // learned, with a refine model open: its iterations after those (0: off)
   bool manhattan = true;    // learned: the Manhattan rotation stage last (core/localize/manhattan.h)
+  bool wide = false;        // learned, with a wide model open: it runs first (far guesses)
   QString nmi_channel = "auto";  // nmi: "auto", "intensity", "depth-edges" or "both"
   int init_mode = 0;        // 0 ground truth + noise, 1 previous estimate, 2 by hand
   double trans_noise_m = 0.5;
@@ -54,6 +55,10 @@ class LocalizerPanel : public QWidget {
   void SetTranslationModel(const QString& name);
   // The refine model's file name, or empty when none is open (its options are disabled then).
   void SetRefineModel(const QString& name);
+  // The wide model's file name (the first stage for far guesses), empty when none is open
+  // (its box is disabled then).
+  void SetWideModel(const QString& name);
+  void SetWide(bool on);
   void SetNmiChannel(const QString& channel);
   void SetManualPose(const std::array<double, 6>& xyz_rpy_deg);
   void SetIterations(const std::vector<IterationRow>& rows);
@@ -84,6 +89,9 @@ class LocalizerPanel : public QWidget {
   QLabel* refine_model_;
   QCheckBox* manhattan_;
   QLabel* translation_model_;
+  QCheckBox* wide_;
+  QLabel* wide_model_;
+  bool has_wide_model_ = false;
   bool has_refine_model_ = false;
   QComboBox* nmi_channel_;
   QDoubleSpinBox* trans_noise_;

@@ -135,6 +135,24 @@ void LocalizerController::OpenTranslationModel(const QString& path) {
   });
 }
 
+void LocalizerController::OpenWideModel(const QString& path) {
+  if (!QFileInfo::exists(path)) {
+    Q_EMIT session_->Log(2, tr("wide model %1 does not exist").arg(path));
+    return;
+  }
+  jobs_->Start(tr("load wide model %1").arg(QFileInfo(path).fileName()),
+               [this, path](Progress&) -> JobRunner::Continuation {
+    auto net = model::PoseNet::Load(path.toStdString());
+    if (!net.ok()) throw std::runtime_error(net.message());
+    auto shared = std::make_shared<const model::PoseNet>(std::move(*net));
+    return [this, shared, path] {
+      wide_net_ = shared;
+      panel_->SetWideModel(QFileInfo(path).fileName());
+      Q_EMIT session_->Log(0, tr("wide model %1: %2 parameters").arg(path).arg(shared->parameter_count()));
+    };
+  });
+}
+
 Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLocalizer(int single_iteration,
                                                                                      int* stage,
                                                                                      std::vector<QString>* stage_names,
@@ -172,10 +190,6 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   auto fusion = localize::ParseCandidateFusion(values.fusion.toStdString());
   if (!fusion.ok()) return fusion.status();
   o.fusion = *fusion;
-  // The refine stages: plain regression (one pose an iteration), each with its model, as
-  // camloc-cli localize builds them (a stage's own seed; only the last scores its final pose).
-  const bool refine = !refine_nets_.empty() && values.refine_iterations > 0;
-  const int num_refine = static_cast<int>(refine_nets_.size());
   // The Manhattan stage needs the map's axes (found when it was loaded; a map without them
   // skips the stage, as its load said).
   const std::optional<double> axes_yaw = session_->manhattan_yaw_rad();
@@ -183,60 +197,87 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   localize::ManhattanOptions manhattan_options;
   manhattan_options.axes_yaw_rad = axes_yaw.value_or(0.0);
   const bool translation = manhattan && translation_net_;
-  auto make_translation = [this, &renderer, ro_base = o, num_refine] {
-    return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
-        renderer, localize::MakeTranslationPredictor(translation_net_), ro_base.TranslationStage(num_refine)));
+
+  // The learned stages in order, as camloc-cli localize chains them: the wide model when
+  // far guesses are asked for (the panel's candidates and iterations), then the model (the
+  // same; after the wide model it is the CLI's first --refine-model), then the refine
+  // stages (plain regression, one pose an iteration, each with its model). Every stage
+  // after the first has a refine stage's options: its own seed, and only the last learned
+  // stage of the chain scores its final pose.
+  struct LearnedStage {
+    QString name;
+    std::shared_ptr<const model::PoseNet> net;
+    int iterations, candidates;
   };
-  auto make_refine = [this, &renderer, ro_base = o, num_refine](int s, int iterations, bool last) {
-    const localize::LearnedLocalizerOptions ro = ro_base.RefineStage(iterations, 1, s, last);
+  std::vector<LearnedStage> learned;
+  if (values.wide && wide_net_) learned.push_back({tr("wide"), wide_net_, values.max_iterations, values.candidates});
+  learned.push_back({QString(), net_, values.max_iterations, values.candidates});
+  if (!refine_nets_.empty() && values.refine_iterations > 0)
+    for (size_t s = 0; s < refine_nets_.size(); ++s)
+      learned.push_back({s == 0 ? tr("refine") : tr("refine %1").arg(s + 1), refine_nets_[s], values.refine_iterations, 1});
+  const int num_learned = static_cast<int>(learned.size());
+  // Stage i's options; `step` >= 0: its iteration `step` alone (spread shrunk as that
+  // iteration's, other candidates than the iterations before).
+  auto options_of = [&o, &learned](int i, int step, bool last) {
+    const LearnedStage& l = learned[static_cast<size_t>(i)];
+    localize::LearnedLocalizerOptions r =
+        i == 0 ? o : o.RefineStage(l.iterations, l.candidates, i - 1, last);
+    r.score_final = last;
+    if (step >= 0) {
+      r.spread_trans_m *= std::pow(r.spread_shrink, step);
+      r.spread_rot_deg *= std::pow(r.spread_shrink, step);
+      r.max_iterations = 1;
+      r.seed += static_cast<uint64_t>(step) * 7919;
+      r.score_final = true;
+    }
+    return r;
+  };
+  auto make_learned = [&renderer, &learned, &options_of](int i, int step, bool last) {
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
-        renderer, std::make_shared<const localize::PoseNetPredictor>(refine_nets_[static_cast<size_t>(s)]), ro));
+        renderer, std::make_shared<const localize::PoseNetPredictor>(learned[static_cast<size_t>(i)].net),
+        options_of(i, step, last)));
+  };
+  auto make_translation = [this, &renderer, &o, num_learned] {
+    return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
+        renderer, localize::MakeTranslationPredictor(translation_net_), o.TranslationStage(num_learned - 1)));
   };
   // The stages in order, numbered as IterationTrace::stage numbers them.
-  std::vector<QString> names{QString()};
-  if (refine)
-    for (int s = 0; s < num_refine; ++s) names.push_back(s == 0 ? tr("refine") : tr("refine %1").arg(s + 1));
+  std::vector<QString> names;
+  for (const auto& l : learned) names.push_back(l.name);
   const int manhattan_stage = static_cast<int>(names.size());
   if (manhattan) names.push_back(tr("manhattan"));
   const int translation_stage = static_cast<int>(names.size());
   if (translation) names.push_back(tr("translation"));
   if (stage_names) *stage_names = names;
-  // The Manhattan stage comes after every learned iteration; a step runs one of its levels.
-  const int learned_iterations = values.max_iterations + (refine ? num_refine * values.refine_iterations : 0);
-  const int manhattan_levels = static_cast<int>(manhattan_options.sigma_deg.size());
-  if (translation && single_iteration >= learned_iterations + manhattan_levels) {
-    if (stage) *stage = translation_stage;
-    return make_translation();
-  }
-  if (manhattan && single_iteration >= learned_iterations) {
-    const int level = std::min(single_iteration - learned_iterations, manhattan_levels - 1);
+
+  if (single_iteration >= 0) {
+    // A step: the iteration of the learned stage it falls in, then the Manhattan stage's
+    // levels (one a step), then the translation stage; beyond the end, the last stage again.
+    int offset = 0;
+    for (int i = 0; i < num_learned; ++i) {
+      const int its = learned[static_cast<size_t>(i)].iterations;
+      const bool last_learned = i + 1 == num_learned;
+      if (single_iteration < offset + its || (last_learned && !manhattan)) {
+        if (stage) *stage = i;
+        return make_learned(i, single_iteration - offset, true);
+      }
+      offset += its;
+    }
+    const int manhattan_levels = static_cast<int>(manhattan_options.sigma_deg.size());
+    if (translation && single_iteration >= offset + manhattan_levels) {
+      if (stage) *stage = translation_stage;
+      return make_translation();
+    }
+    const int level = std::min(single_iteration - offset, manhattan_levels - 1);
     if (stage) *stage = manhattan_stage;
     return std::shared_ptr<const localize::Localizer>(
         std::make_shared<localize::ManhattanLocalizer>(manhattan_options.Level(level)));
   }
-  if (refine && single_iteration >= values.max_iterations) {
-    const int s = std::min((single_iteration - values.max_iterations) / values.refine_iterations, num_refine - 1);
-    if (stage) *stage = s + 1;
-    return make_refine(s, 1, true);
-  }
-  if (single_iteration >= 0) {
-    o.spread_trans_m *= std::pow(o.spread_shrink, single_iteration);
-    o.spread_rot_deg *= std::pow(o.spread_shrink, single_iteration);
-    o.max_iterations = 1;
-    o.seed += static_cast<uint64_t>(single_iteration) * 7919;
-  }
-  const bool chained = refine && single_iteration < 0;
-  o.score_final = !chained && !(translation && single_iteration < 0);  // a later stage evaluates it
-  auto predictor = std::make_shared<const localize::PoseNetPredictor>(net_);
-  auto first = std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(renderer, predictor, o));
-  const bool manhattan_last = manhattan && single_iteration < 0;
-  if (!chained && !manhattan_last) return first;
-  std::vector<std::shared_ptr<const localize::Localizer>> stages{first};
-  if (chained)
-    for (int s = 0; s < num_refine; ++s)
-      stages.push_back(make_refine(s, values.refine_iterations, s + 1 == num_refine && !(manhattan_last && translation)));
-  if (manhattan_last) stages.push_back(std::make_shared<localize::ManhattanLocalizer>(manhattan_options));
-  if (manhattan_last && translation) stages.push_back(make_translation());
+  std::vector<std::shared_ptr<const localize::Localizer>> stages;
+  for (int i = 0; i < num_learned; ++i) stages.push_back(make_learned(i, -1, i + 1 == num_learned && !translation));
+  if (manhattan) stages.push_back(std::make_shared<localize::ManhattanLocalizer>(manhattan_options));
+  if (translation) stages.push_back(make_translation());
+  if (stages.size() == 1) return stages.front();
   return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ChainedLocalizer>(std::move(stages)));
 }
 

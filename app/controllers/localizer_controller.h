@@ -46,20 +46,25 @@ class LocalizerController : public QObject {
   // stage already open kept.
   void OpenTranslationModel(const QString& path);
   bool translation_model_loaded() const { return static_cast<bool>(translation_net_); }
+  // The first stage for far guesses (a network trained on guesses up to +-2 m / +-10 deg),
+  // run before the model when the panel's "wide stage first" is checked; read off the GUI
+  // thread, a bad file logged and the stage already open kept.
+  void OpenWideModel(const QString& path);
+  bool wide_model_loaded() const { return static_cast<bool>(wide_net_); }
 
  Q_SIGNALS:
   void Updated();
 
  private:
   // A localizer for the panel's method; `iteration` scales the learned localizer's spread
-  // and the NMI step for a single Step; -1 = the full schedule. With refine models and
-  // refine iterations, the full schedule chains them after the learned method (each stage
-  // the refine iterations), and a Step past the method's iterations is a step of the refine
-  // stage it falls in, the last one beyond them (*stage = 1, 2, ...; 0 otherwise). With the
-  // Manhattan box checked its two levels come next (one a Step), then the translation stage
-  // when a translation model is open.
-  // `stage_names` receives the rows' name of each stage number (IterationTrace::stage) of
-  // what is built: "" for the first, "refine", "refine 2", ..., "manhattan", "translation".
+  // and the NMI step for a single Step; -1 = the full schedule. The full schedule chains,
+  // as camloc-cli localize does: the wide model (when checked and open), the model, the
+  // refine stages (each the refine iterations), the Manhattan stage's two levels (when
+  // checked), the translation stage (when a translation model is open). A Step is one
+  // iteration (one level) of the stage it falls in, the last stage beyond them all;
+  // *stage receives that stage's number (IterationTrace::stage).
+  // `stage_names` receives the rows' name of each stage number of what is built: "wide"
+  // (when it runs), "" for the model, "refine", "refine 2", ..., "manhattan", "translation".
   // `one_thread`: every stage computes on one thread (frames run at once, each on its own;
   // localize::LocalizeSequence).
   Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(int single_iteration, int* stage = nullptr,
@@ -84,6 +89,7 @@ class LocalizerController : public QObject {
   QStringList refine_paths_;  // the files refine_nets_ were loaded from (reused by a reload)
   int refine_load_generation_ = 0;  // the latest LoadRefineModel's; older loads are dropped
   std::shared_ptr<const model::PoseNet> translation_net_;
+  std::shared_ptr<const model::PoseNet> wide_net_;
   // The stage name of each of iterations_, fixed when it ran (the panel may change since).
   std::vector<QString> iteration_stage_names_;
   std::optional<Pose> initial_;

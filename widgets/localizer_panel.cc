@@ -41,8 +41,10 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   wide_ = new QCheckBox(tr("wide stage first"), this);
   wide_->setChecked(false);
   wide_->setToolTip(tr("Learned methods, for guesses off by up to 2 m / 10 degrees: a network trained on such "
-                       "guesses runs first with these candidates and iterations, then the model with the same "
-                       "(File > Open wide model). From guesses within 0.5 m / 5 degrees it does harm: leave it off"));
+                       "guesses (File > Open wide model) takes the model's place as the first stage. Checking it "
+                       "sets 1 candidate, 3 refine iterations and 2 translation iterations (the far-guess chain); "
+                       "unchecking puts back the earlier values. From guesses within 0.5 m / 5 degrees it does "
+                       "harm: leave it off"));
   wide_model_ = new QLabel(tr("no wide model"), this);
   auto* wide_row = new QHBoxLayout();
   wide_row->addWidget(wide_);
@@ -72,9 +74,15 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
                             "position is kept. No map rendering, no learning"));
   translation_model_ = new QLabel(this);
   translation_model_->setToolTip(tr("After the Manhattan stage: one iteration of this network, its translation alone"));
+  translation_iterations_ = new QSpinBox(this);
+  translation_iterations_->setRange(1, 5);
+  translation_iterations_->setValue(1);
+  translation_iterations_->setPrefix(QString::fromUtf8("× "));
+  translation_iterations_->setToolTip(tr("Iterations of the translation stage"));
   auto* manhattan_row = new QHBoxLayout();
   manhattan_row->addWidget(manhattan_);
   manhattan_row->addWidget(translation_model_, 1);
+  manhattan_row->addWidget(translation_iterations_);
   form->addRow(tr("Manhattan"), manhattan_row);
   nmi_channel_ = new QComboBox(this);
   nmi_channel_->addItems({"auto", "intensity", "depth-edges", "both"});
@@ -152,6 +160,18 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   v->addWidget(status_);
 
   connect(method_, &QComboBox::currentTextChanged, this, [this] { UpdateEnabled(); });
+  connect(wide_, &QCheckBox::toggled, this, [this](bool on) {
+    if (on) {
+      before_wide_ = {candidates_->value(), refine_iterations_->value(), translation_iterations_->value()};
+      candidates_->setValue(1);
+      refine_iterations_->setValue(3);
+      translation_iterations_->setValue(2);
+    } else {
+      candidates_->setValue(before_wide_[0]);
+      refine_iterations_->setValue(before_wide_[1]);
+      translation_iterations_->setValue(before_wide_[2]);
+    }
+  });
   UpdateEnabled();
   connect(step_, &QPushButton::clicked, this, &LocalizerPanel::StepRequested);
   connect(run_, &QPushButton::clicked, this, &LocalizerPanel::RunRequested);
@@ -172,6 +192,7 @@ LocalizerPanelValues LocalizerPanel::values() const {
   v.refine_iterations = refine_iterations_->value();
   v.manhattan = manhattan_->isChecked();
   v.wide = wide_->isChecked();
+  v.translation_iterations = translation_iterations_->value();
   v.nmi_channel = nmi_channel_->currentText();
   v.init_mode = init_->currentIndex();
   v.trans_noise_m = trans_noise_->value();
@@ -215,6 +236,8 @@ void LocalizerPanel::SetWideModel(const QString& name) {
 }
 
 void LocalizerPanel::SetWide(bool on) { wide_->setChecked(on); }
+
+void LocalizerPanel::SetTranslationIterations(int n) { translation_iterations_->setValue(n); }
 
 void LocalizerPanel::SetNmiChannel(const QString& channel) {
   const int i = nmi_channel_->findText(channel);

@@ -23,7 +23,11 @@ struct LocalizerPanelValues {
   int max_iterations = 3;   // learned: Run stops after this many iterations
   int refine_iterations = 1;  // learned, with a refine model open: its iterations after those (0: off)
   bool manhattan = true;    // learned: the Manhattan rotation stage last (core/localize/manhattan.h)
-  bool wide = false;        // learned, with a wide model open: it runs first (far guesses)
+  // Learned, with a wide model open: it takes the model's place as the first stage (far
+  // guesses). Checking it sets 1 candidate, 3 refine iterations and 2 translation iterations
+  // (the far-guess chain); unchecking it puts back what was set before.
+  bool wide = false;
+  int translation_iterations = 1;  // learned, with a translation model open: its iterations
   QString nmi_channel = "auto";  // nmi: "auto", "intensity", "depth-edges" or "both"
   int init_mode = 0;        // 0 ground truth + noise, 1 previous estimate, 2 by hand
   double trans_noise_m = 0.5;
@@ -59,6 +63,7 @@ class LocalizerPanel : public QWidget {
   // (its box is disabled then).
   void SetWideModel(const QString& name);
   void SetWide(bool on);
+  void SetTranslationIterations(int n);
   void SetNmiChannel(const QString& channel);
   void SetManualPose(const std::array<double, 6>& xyz_rpy_deg);
   void SetIterations(const std::vector<IterationRow>& rows);
@@ -90,6 +95,9 @@ class LocalizerPanel : public QWidget {
   QCheckBox* manhattan_;
   QLabel* translation_model_;
   QCheckBox* wide_;
+  QSpinBox* translation_iterations_;
+  // What "wide stage first" replaced: candidates, refine and translation iterations.
+  std::array<int, 3> before_wide_{4, 1, 1};
   QLabel* wide_model_;
   bool has_wide_model_ = false;
   bool has_refine_model_ = false;

@@ -198,20 +198,21 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   manhattan_options.axes_yaw_rad = axes_yaw.value_or(0.0);
   const bool translation = manhattan && translation_net_;
 
-  // The learned stages in order, as camloc-cli localize chains them: the wide model when
-  // far guesses are asked for (the panel's candidates and iterations), then the model (the
-  // same; after the wide model it is the CLI's first --refine-model), then the refine
-  // stages (plain regression, one pose an iteration, each with its model). Every stage
-  // after the first has a refine stage's options: its own seed, and only the last learned
-  // stage of the chain scores its final pose.
+  // The learned stages in order, as camloc-cli localize chains them: the model (in its
+  // place the wide model when far guesses are asked for) with the panel's candidates and
+  // iterations, then the refine stages (plain regression, one pose an iteration, each with
+  // its model). Every stage after the first has a refine stage's options: its own seed,
+  // and only the last learned stage of the chain scores its final pose.
   struct LearnedStage {
     QString name;
     std::shared_ptr<const model::PoseNet> net;
     int iterations, candidates;
   };
   std::vector<LearnedStage> learned;
-  if (values.wide && wide_net_) learned.push_back({tr("wide"), wide_net_, values.max_iterations, values.candidates});
-  learned.push_back({QString(), net_, values.max_iterations, values.candidates});
+  if (values.wide && wide_net_)
+    learned.push_back({tr("wide"), wide_net_, values.max_iterations, values.candidates});
+  else
+    learned.push_back({QString(), net_, values.max_iterations, values.candidates});
   if (!refine_nets_.empty() && values.refine_iterations > 0)
     for (size_t s = 0; s < refine_nets_.size(); ++s)
       learned.push_back({s == 0 ? tr("refine") : tr("refine %1").arg(s + 1), refine_nets_[s], values.refine_iterations, 1});
@@ -237,9 +238,13 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
         renderer, std::make_shared<const localize::PoseNetPredictor>(learned[static_cast<size_t>(i)].net),
         options_of(i, step, last)));
   };
-  auto make_translation = [this, &renderer, &o, num_learned] {
+  // The translation stage's k-th iteration (as camloc-cli localize --translation-model
+  // given k + 1 times).
+  const int num_translation = translation ? std::max(1, values.translation_iterations) : 0;
+  auto make_translation = [this, &renderer, &o, num_learned, num_translation](int k) {
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
-        renderer, localize::MakeTranslationPredictor(translation_net_), o.TranslationStage(num_learned - 1)));
+        renderer, localize::MakeTranslationPredictor(translation_net_),
+        o.TranslationStage(num_learned - 1 + k, /*last=*/k + 1 == num_translation)));
   };
   // The stages in order, numbered as IterationTrace::stage numbers them.
   std::vector<QString> names;
@@ -247,7 +252,8 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   const int manhattan_stage = static_cast<int>(names.size());
   if (manhattan) names.push_back(tr("manhattan"));
   const int translation_stage = static_cast<int>(names.size());
-  if (translation) names.push_back(tr("translation"));
+  for (int k = 0; k < num_translation; ++k)
+    names.push_back(k == 0 ? tr("translation") : tr("translation %1").arg(k + 1));
   if (stage_names) *stage_names = names;
 
   if (single_iteration >= 0) {
@@ -265,8 +271,9 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     }
     const int manhattan_levels = static_cast<int>(manhattan_options.sigma_deg.size());
     if (translation && single_iteration >= offset + manhattan_levels) {
-      if (stage) *stage = translation_stage;
-      return make_translation();
+      const int k = std::min(single_iteration - offset - manhattan_levels, num_translation - 1);
+      if (stage) *stage = translation_stage + k;
+      return make_translation(k);
     }
     const int level = std::min(single_iteration - offset, manhattan_levels - 1);
     if (stage) *stage = manhattan_stage;
@@ -276,7 +283,7 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   std::vector<std::shared_ptr<const localize::Localizer>> stages;
   for (int i = 0; i < num_learned; ++i) stages.push_back(make_learned(i, -1, i + 1 == num_learned && !translation));
   if (manhattan) stages.push_back(std::make_shared<localize::ManhattanLocalizer>(manhattan_options));
-  if (translation) stages.push_back(make_translation());
+  for (int k = 0; k < num_translation; ++k) stages.push_back(make_translation(k));
   if (stages.size() == 1) return stages.front();
   return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ChainedLocalizer>(std::move(stages)));
 }

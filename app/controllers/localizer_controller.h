@@ -58,13 +58,14 @@ class LocalizerController : public QObject {
  private:
   // A localizer for the panel's method; `iteration` scales the learned localizer's spread
   // and the NMI step for a single Step; -1 = the full schedule. The full schedule chains,
-  // as camloc-cli localize does: the wide model (when checked and open), the model, the
-  // refine stages (each the refine iterations), the Manhattan stage's two levels (when
-  // checked), the translation stage (when a translation model is open). A Step is one
-  // iteration (one level) of the stage it falls in, the last stage beyond them all;
-  // *stage receives that stage's number (IterationTrace::stage).
-  // `stage_names` receives the rows' name of each stage number of what is built: "wide"
-  // (when it runs), "" for the model, "refine", "refine 2", ..., "manhattan", "translation".
+  // as camloc-cli localize does: the model (or in its place the wide model, when checked
+  // and open), the refine stages (each the refine iterations), the Manhattan stage's two
+  // levels (when checked), the translation stage's iterations (when a translation model is
+  // open; one stage each). A Step is one iteration (one level) of the stage it falls in,
+  // the last stage beyond them all; *stage receives that stage's number
+  // (IterationTrace::stage). `stage_names` receives the rows' name of each stage number of
+  // what is built: "" for the model ("wide" for the wide one), "refine", "refine 2", ...,
+  // "manhattan", "translation", "translation 2", ...
   // `one_thread`: every stage computes on one thread (frames run at once, each on its own;
   // localize::LocalizeSequence).
   Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(int single_iteration, int* stage = nullptr,

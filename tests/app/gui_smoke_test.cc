@@ -375,9 +375,9 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_EQ(window.localizer_controller()->iterations().back().stage, expected_stage);
   }
   ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
-  // Far guesses: with "wide stage first" checked the wide model runs first, with the
-  // panel's candidates and iterations, then the model with the same, then the rest; the
-  // stages are renumbered and the wide one's rows named.
+  // Far guesses: with "wide stage first" checked the wide model takes the model's place,
+  // with the far-guess chain's settings (1 candidate, 3 refine and 2 translation
+  // iterations), and its rows are named; unchecked, the earlier settings come back.
   ASSERT_FALSE(window.localizer_controller()->wide_model_loaded());
   const QString models = QString(CAMLOC_SOURCE_DIR) + "/resources/models/";
   window.localizer_controller()->OpenWideModel(models + "enforcenet-wide.pt");
@@ -385,28 +385,28 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   ASSERT_TRUE(window.localizer_controller()->wide_model_loaded());
   window.localizer_panel()->SetMaxIterations(2);
   window.localizer_panel()->SetWide(true);
+  EXPECT_EQ(window.localizer_panel()->values().candidates, 1);
+  EXPECT_EQ(window.localizer_panel()->values().refine_iterations, 3);
+  EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 2);
   window.localizer_controller()->Run();
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
   {
     const auto& its = window.localizer_controller()->iterations();
-    ASSERT_GE(its.size(), 6u);
+    ASSERT_GE(its.size(), 7u);
     EXPECT_EQ(its.front().stage, 0);
-    EXPECT_EQ(its.front().candidates.size(), 8u);
+    EXPECT_EQ(its.front().candidates.size(), 1u);
     EXPECT_EQ(row_stage(1), "wide");
-    size_t model_first = 0;
-    while (model_first < its.size() && its[model_first].stage == 0) ++model_first;
-    ASSERT_LT(model_first, its.size());
-    EXPECT_LE(model_first, 2u);
-    EXPECT_EQ(its[model_first].stage, 1);
-    EXPECT_EQ(its[model_first].candidates.size(), 8u);  // the model with the panel's candidates
-    EXPECT_EQ(its[model_first].pose_before.translation(), its[model_first - 1].pose_after.translation());
-    EXPECT_EQ(its.back().stage, 5);  // wide, model, refine, refine 2, manhattan, translation
-    EXPECT_EQ(row_stage(static_cast<int>(its.size())), "translation");
-    for (size_t k = 1; k < its.size(); ++k) EXPECT_GE(its[k].stage, its[k - 1].stage);
+    EXPECT_EQ(its.back().stage, 5);  // wide, refine, refine 2, manhattan, translation, translation 2
+    EXPECT_EQ(row_stage(static_cast<int>(its.size())), "translation 2");
+    EXPECT_EQ(row_stage(static_cast<int>(its.size()) - 1), "translation");
+    for (size_t k = 1; k < its.size(); ++k) {
+      EXPECT_GE(its[k].stage, its[k - 1].stage);
+      EXPECT_EQ(its[k].pose_before.translation(), its[k - 1].pose_after.translation());
+    }
   }
   window.localizer_controller()->Reset();
-  for (int expected_stage : {0, 0, 1, 1, 2, 3, 4, 4, 5}) {
+  for (int expected_stage : {0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 4, 5, 5}) {
     window.localizer_controller()->Step();
     ASSERT_TRUE(jobs.WaitForIdle(60000));
     EXPECT_EQ(window.localizer_controller()->iterations().back().stage, expected_stage);
@@ -419,10 +419,11 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   {
     const std::string out = root + "/cli-wide/est.tum", m = models.toStdString();
     const std::string cmd = std::string(CAMLOC_CLI_PATH) + " localize --quiet --data " + root + "/G0/T0_J0_K0" +
-                            " --model " + m + "enforcenet-wide.pt --candidates 8 --fusion mean --iterations 2" +
+                            " --model " + m + "enforcenet-wide.pt --candidates 1 --fusion mean --iterations 2" +
                             " --refine-model " + m + "enforcenet.pt --refine-model " + m + "enforcenet.pt" +
-                            " --refine-model " + m + "enforcenet.pt --refine-iterations 2 1 1 --refine-candidates 8 1 1" +
-                            " --manhattan --translation-model " + m + "enforcenet-translate320.pt --seed 1 --out " + out;
+                            " --refine-iterations 3 3 --refine-candidates 1 1 --manhattan" +
+                            " --translation-model " + m + "enforcenet-translate320.pt --translation-model " + m +
+                            "enforcenet-translate320.pt --seed 1 --out " + out;
     ASSERT_EQ(testing::RunCommand(cmd), 0) << cmd;
     auto cli = io::ReadTrajectory(out);
     ASSERT_TRUE(cli.ok()) << cli.message();
@@ -437,6 +438,9 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   }
 #endif
   window.localizer_panel()->SetWide(false);
+  EXPECT_EQ(window.localizer_panel()->values().candidates, 8);
+  EXPECT_EQ(window.localizer_panel()->values().refine_iterations, 1);
+  EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 1);
   window.localizer_panel()->SetMaxIterations(1);
   // A bad file is logged; the stage open stays.
   window.localizer_controller()->OpenTranslationModel("/nonexistent/translate.pt");

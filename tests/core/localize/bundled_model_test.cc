@@ -174,17 +174,25 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
 // axis on the same unseen garage: 16 frames, three perturbation seeds, pooled.
 TEST_F(BundledModel, WideStageBringsFarGuessesIn) {
   const auto wide_net = Predictor("enforcenet-wide.pt"), first = Predictor("enforcenet.pt");
-  ASSERT_TRUE(wide_net && first);
+  const auto refine = Predictor("enforcenet-refine.pt"), refine2 = Predictor("enforcenet-refine2.pt");
+  ASSERT_TRUE(wide_net && first && refine && refine2);
   const auto& renderer = *renderer_;
   const dataset::Sequence* seq = seq_;
-  const LearnedLocalizer wide(renderer, wide_net, LearnedLocalizerOptions());
+  // The far-guess chain's learned stages (README, "A first stage for far guesses"):
+  // camloc-cli localize --model enforcenet-wide.pt --candidates 1 --refine-model
+  // enforcenet-refine.pt --refine-model enforcenet-refine2.pt --refine-iterations 3 3.
+  LearnedLocalizerOptions wide_options;
+  wide_options.num_candidates = 1;
+  const LearnedLocalizer wide(renderer, wide_net, wide_options);
+  const LearnedLocalizer refine1(renderer, refine, wide_options.RefineStage(3, 1, /*stage=*/0, /*last=*/false));
+  const LearnedLocalizer refine2_stage(renderer, refine2, wide_options.RefineStage(3, 1, /*stage=*/1));
+  // Against: the first stage alone, and the first stage as it was handed the wide stage's
+  // estimate before (--refine-model enforcenet.pt --refine-iterations 3 --refine-candidates 4).
   const LearnedLocalizer alone(renderer, first, LearnedLocalizerOptions());
-  // camloc-cli localize --model enforcenet-wide.pt --refine-model enforcenet.pt
-  // --refine-iterations 3 --refine-candidates 4: the first stage as it runs alone.
-  const LearnedLocalizer after_wide(renderer, first, LearnedLocalizerOptions().RefineStage(3, 4, /*stage=*/0));
+  const LearnedLocalizer first_after_wide(renderer, first, LearnedLocalizerOptions().RefineStage(3, 4, /*stage=*/0));
 
   const Trajectory& gt = seq->world_from_camera();
-  std::vector<double> guess_m, alone_m, wide_m, chain_m, guess_deg, chain_deg;
+  std::vector<double> guess_m, alone_m, wide_m, first_m, chain_m, guess_deg, chain_deg;
   for (const uint64_t seed : {5, 6, 7}) {
     for (int i = 0; i < seq->size(); ++i) {
       auto image = seq->LoadImage(i);
@@ -197,7 +205,11 @@ TEST_F(BundledModel, WideStageBringsFarGuessesIn) {
       ASSERT_TRUE(a.ok()) << a.message();
       auto w = wide.Localize(frame, guess);
       ASSERT_TRUE(w.ok()) << w.message();
-      auto c = after_wide.Localize(frame, w->world_from_camera);
+      auto f = first_after_wide.Localize(frame, w->world_from_camera);
+      ASSERT_TRUE(f.ok()) << f.message();
+      auto r = refine1.Localize(frame, w->world_from_camera);
+      ASSERT_TRUE(r.ok()) << r.message();
+      auto c = refine2_stage.Localize(frame, r->world_from_camera);
       ASSERT_TRUE(c.ok()) << c.message();
       double t, deg;
       PoseStep(truth, guess, &t, &deg);
@@ -207,23 +219,29 @@ TEST_F(BundledModel, WideStageBringsFarGuessesIn) {
       alone_m.push_back(t);
       PoseStep(truth, w->world_from_camera, &t, &deg);
       wide_m.push_back(t);
+      PoseStep(truth, f->world_from_camera, &t, &deg);
+      first_m.push_back(t);
       PoseStep(truth, c->world_from_camera, &t, &deg);
       chain_m.push_back(t);
       chain_deg.push_back(deg);
     }
   }
   using eval::Median;
-  const double g = Median(guess_m), a = Median(alone_m), w = Median(wide_m), c = Median(chain_m);
+  const double g = Median(guess_m), a = Median(alone_m), w = Median(wide_m), f = Median(first_m),
+               c = Median(chain_m);
   std::printf("from +-2 m / +-10 deg, %zu guesses: median E_trans %.3f m; first stage alone %.3f m; wide stage %.3f m, "
-              "then the first stage %.3f m (E_rot %.2f -> %.2f deg)\n",
-              guess_m.size(), g, a, w, c, Median(guess_deg), Median(chain_deg));
-  // On the paper garages (README, "A first stage for far guesses") the wide chain takes
-  // SPDT-mix from 0.998 to 0.396 m mean. Here, over seeds 5-7, 1-3 and 8-10 (changed by
-  // hand): the wide stage 0.56-0.66x of the guesses' median, the chain 0.67-0.71x of the
-  // first stage alone, rotation 0.24-0.29x of the guesses'. So: below 0.80x, 0.80x, 0.40x.
+              "then the first stage %.3f m, or the two refine stages %.3f m (E_rot %.2f -> %.2f deg)\n",
+              guess_m.size(), g, a, w, f, c, Median(guess_deg), Median(chain_deg));
+  // On the paper garages the far-guess chain takes SPDT-mix from 0.998 to 0.322 m mean.
+  // Here, over seeds 5-7, 1-3 and 8-10 (changed by hand): the wide stage 0.56-0.62x of the
+  // guesses' median; the refine stages after it 0.20-0.29x of the first stage alone and
+  // 0.30-0.38x of the first stage after the wide one (which hardly moves it: 1.03-1.15x of
+  // the wide stage's); rotation 0.15-0.21x of the guesses'. So: below 0.80x, 0.45x, 0.55x,
+  // 0.35x.
   EXPECT_LT(w, 0.80 * g);
-  EXPECT_LT(c, 0.80 * a);
-  EXPECT_LT(Median(chain_deg), 0.40 * Median(guess_deg));
+  EXPECT_LT(c, 0.45 * a);
+  EXPECT_LT(c, 0.55 * f);
+  EXPECT_LT(Median(chain_deg), 0.35 * Median(guess_deg));
 }
 
 }  // namespace

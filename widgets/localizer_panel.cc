@@ -12,6 +12,7 @@
 #include <QSignalBlocker>
 #include <QSpinBox>
 #include <QTableWidget>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <cmath>
 #include <initializer_list>
@@ -279,9 +280,19 @@ void LocalizerPanel::SetIterations(const std::vector<IterationRow>& rows) {
 void LocalizerPanel::SelectIteration(int row) {
   QSignalBlocker b(table_);
   table_->selectRow(row + 1);
+  // The selected iteration in sight (after a Run: the last one), once the table has laid
+  // out its new rows.
+  QTimer::singleShot(0, table_, [t = table_, r = row + 1] {
+    if (QTableWidgetItem* item = t->item(r, 0)) t->scrollToItem(item);
+  });
 }
 
 int LocalizerPanel::iteration_rows() const { return table_->rowCount(); }
+
+int LocalizerPanel::selected_row() const {
+  const QModelIndexList rows = table_->selectionModel()->selectedRows();
+  return rows.isEmpty() ? -1 : rows.front().row();
+}
 
 QString LocalizerPanel::iteration_step_text(int row) const {
   const QTableWidgetItem* item = table_->item(row, 2);

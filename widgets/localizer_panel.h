@@ -71,6 +71,7 @@ class LocalizerPanel : public QWidget {
   void SetBusy(bool busy);
   void SetStatus(const QString& text);
   int iteration_rows() const;
+  int selected_row() const;  // the table's selected row (0 = the guess), -1 when none
   QString iteration_step_text(int row) const;  // the "step" column of a row (0 = the guess)
 
  Q_SIGNALS:

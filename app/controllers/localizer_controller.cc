@@ -501,7 +501,7 @@ void LocalizerController::SelectIteration(int k) {
   for (size_t c = 0; c < it.candidates.size(); ++c)
     session_->SetFramePose("candidate " + std::to_string(c), it.candidates[c].world_from_camera);
   view_options_->SelectPose("iteration " + std::to_string(k + 1));
-  panel_->SelectIteration(k + 1);
+  panel_->SelectIteration(k);  // its row: k + 1 (row 0 is the guess)
 }
 
 void LocalizerController::Save() {

@@ -347,6 +347,8 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   {
     const auto& its = window.localizer_controller()->iterations();
     ASSERT_EQ(its.size(), 6u);
+    // After a Run the last iteration's row is selected (row 0 is the guess).
+    EXPECT_EQ(window.localizer_panel()->selected_row(), 6);
     EXPECT_EQ(its[5].stage, 4);
     EXPECT_EQ(its[5].candidates.size(), 1u);
     EXPECT_LT(its[5].pose_after.rotation().angularDistance(its[4].pose_after.rotation()), 1e-9);

@@ -8,7 +8,8 @@
 // --refine-model may be repeated (a cascade: each stage from the one before's estimate);
 // --refine-iterations then takes one value for all of them or one per stage. --manhattan
 // adds a last stage that turns the estimate to the image's lines along the world's axes
-// (core/localize/manhattan.h); --method manhattan runs that stage alone from --init.
+// (core/localize/manhattan.h); --method manhattan runs that stage alone from --init;
+// --manhattan-early runs it also between the first stage and the refine stages.
 // --translation-model adds, after everything, a translation-only iteration of a network
 // trained on guesses with little rotation error (what the Manhattan stage leaves).
 //
@@ -82,7 +83,7 @@ struct LocalizeArgs {
   double refine_spread_trans_m = -1, refine_spread_rot_deg = -1;  // < 0: as the first stage
   bool refine_translation_only = false;
   bool quiet = false;
-  bool manhattan = false, translation_only = false;
+  bool manhattan = false, manhattan_early = false, translation_only = false;
   std::string translation_mirror;  // "" = not given: on
   // Manhattan stage options; NaN / -1 / empty = not given (ManhattanOptions' defaults).
   std::string manhattan_yaw = "auto";
@@ -371,7 +372,21 @@ int Run(const LocalizeArgs& a) {
     if (a.manhattan_width != -1) mo.max_width = a.manhattan_width;
     if (std::isfinite(a.manhattan_max_correction_deg)) mo.max_correction_deg = a.manhattan_max_correction_deg;
     if (const Status st = mo.Check(); !st.ok()) return Fail("--manhattan-*: " + st.message());
-    append_stage(std::make_shared<const localize::ManhattanLocalizer>(mo));
+    auto manhattan = std::make_shared<const localize::ManhattanLocalizer>(mo);
+    if (a.manhattan_early) {
+      // Also right after the first stage: the refine stages start from its rotation.
+      auto* chain = dynamic_cast<localize::ChainedLocalizer*>(localizer.get());
+      if (!a.manhattan || !chain || a.refine_models.empty())
+        return Fail("--manhattan-early needs --manhattan and --refine-model (it runs between the first stage and "
+                    "the refine stages)");
+      std::vector<std::shared_ptr<const localize::Localizer>> stages = chain->stages();
+      stages.insert(stages.begin() + 1, manhattan);
+      localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
+    }
+    append_stage(std::move(manhattan));
+  } else if (a.manhattan_early) {
+    return Fail("--manhattan-early needs --manhattan and --refine-model (it runs between the first stage and the "
+                "refine stages)");
   }
   if (!a.translation_mirror.empty() && a.translation_models.empty())
     return Fail("--translation-mirror needs --translation-model");
@@ -567,6 +582,9 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
   app.add_flag("--manhattan", a->manhattan,
                "After the other stages, turn the estimate to the orientations of the image's edges along the "
                "world's three axes (rotation only; no map, no learning)");
+  app.add_flag("--manhattan-early", a->manhattan_early,
+               "With --manhattan and --refine-model: the Manhattan stage also runs right after the first stage, "
+               "so the refine stages start from its rotation");
   app.add_option("--manhattan-yaw", a->manhattan_yaw,
                  "Manhattan stage: the map's horizontal axes are x and y turned by this angle about z, degrees, "
                  "or auto: found from the map's walls (camloc-cli info MAP shows them)")

@@ -243,6 +243,43 @@ TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
     EXPECT_TRUE(std::isfinite(f.result.value));  // the refine stage's value head
   }
 
+  // --manhattan-early: the Manhattan stage also between the first stage and the refine
+  // stage, which starts from its pose; the first stage's own iterations as before.
+  ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --refine-model " + refine + " --manhattan "
+                "--manhattan-early --frames 0:2 --threads 1 --quiet --out " + *root_ + "/early.tum --trace " + trace),
+            0)
+      << err_;
+  {
+    auto early = localize::ReadTraceJson(trace);
+    ASSERT_TRUE(early.ok()) << early.message();
+    ASSERT_EQ(early->size(), 2u);
+    for (size_t k = 0; k < 2; ++k) {
+      const auto& r = (*early)[k].result;
+      EXPECT_EQ(r.method, "enforcenet+manhattan+enforcenet+manhattan");
+      std::vector<int> stages;
+      for (const auto& it : r.iterations) stages.push_back(it.stage);
+      size_t first_iterations = 0;
+      while (first_iterations < stages.size() && stages[first_iterations] == 0) ++first_iterations;
+      ASSERT_GE(stages.size(), first_iterations + 5);  // + 2 levels, >= 1 refine iteration, 2 levels
+      EXPECT_EQ(stages[first_iterations], 1);      // the early Manhattan stage's two levels
+      EXPECT_EQ(stages[first_iterations + 1], 1);
+      EXPECT_EQ(stages[first_iterations + 2], 2);  // the refine stage, from the early stage's pose
+      EXPECT_EQ(r.iterations[first_iterations + 2].pose_before.translation(),
+                r.iterations[first_iterations + 1].pose_after.translation());
+      EXPECT_EQ(stages.back(), 3);
+      // The first stage ran as without the early stage.
+      const auto& plain = (*frames)[k].result;
+      ASSERT_GE(plain.iterations.size(), first_iterations);
+      for (size_t i = 0; i < first_iterations; ++i)
+        EXPECT_EQ(plain.iterations[i].pose_after.translation(), r.iterations[i].pose_after.translation());
+    }
+  }
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan --manhattan-early --out " + out), 0);
+  EXPECT_THAT(err_, HasSubstr("--manhattan-early needs --manhattan and --refine-model"));
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --refine-model " + refine +
+                " --manhattan-early --out " + out), 0);
+  EXPECT_THAT(err_, HasSubstr("--manhattan-early needs --manhattan and --refine-model"));
+
   // A translation-only stage after the Manhattan stage: it moves the estimate, never turns it.
   ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --refine-model " + refine + " --manhattan "
                 "--translation-model " + refine + " --frames 0:2 --threads 1 --quiet --out " + *root_ +

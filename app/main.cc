@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
   QCommandLineOption translation_opt("translation-model",
                                      "Model of the translation-only stage after the Manhattan stage.", "model");
   QCommandLineOption wide_opt("wide-model",
-                              "First stage for far guesses (Far guesses: wide stage first), run before the model.",
+                              "First stage for far guesses, in the model's place when Far guesses: wide stage first is checked.",
                               "model");
   QCommandLineOption frame_opt("frame", "Frame to show first.", "n", "0");
   QCommandLineOption localize_opt("localize", "Localize the shown frame before the screenshot.");

@@ -117,39 +117,35 @@ void LocalizerController::LoadRefineModel() {
   });
 }
 
-void LocalizerController::OpenTranslationModel(const QString& path) {
+void LocalizerController::OpenStageModel(const QString& what, const QString& path,
+                                         std::function<void(std::shared_ptr<const model::PoseNet>)> keep) {
   if (!QFileInfo::exists(path)) {
-    Q_EMIT session_->Log(2, tr("translation model %1 does not exist").arg(path));
+    Q_EMIT session_->Log(2, tr("%1 %2 does not exist").arg(what, path));
     return;
   }
-  jobs_->Start(tr("load translation model %1").arg(QFileInfo(path).fileName()),
-               [this, path](Progress&) -> JobRunner::Continuation {
+  jobs_->Start(tr("load %1 %2").arg(what, QFileInfo(path).fileName()),
+               [this, what, path, keep = std::move(keep)](Progress&) -> JobRunner::Continuation {
     auto net = model::PoseNet::Load(path.toStdString());
     if (!net.ok()) throw std::runtime_error(net.message());
     auto shared = std::make_shared<const model::PoseNet>(std::move(*net));
-    return [this, shared, path] {
-      translation_net_ = shared;
-      panel_->SetTranslationModel(QFileInfo(path).fileName());
-      Q_EMIT session_->Log(0, tr("translation model %1: %2 parameters").arg(path).arg(shared->parameter_count()));
+    return [this, shared, what, path, keep] {
+      keep(shared);
+      Q_EMIT session_->Log(0, tr("%1 %2: %3 parameters").arg(what, path).arg(shared->parameter_count()));
     };
   });
 }
 
+void LocalizerController::OpenTranslationModel(const QString& path) {
+  OpenStageModel(tr("translation model"), path, [this, name = QFileInfo(path).fileName()](auto net) {
+    translation_net_ = std::move(net);
+    panel_->SetTranslationModel(name);
+  });
+}
+
 void LocalizerController::OpenWideModel(const QString& path) {
-  if (!QFileInfo::exists(path)) {
-    Q_EMIT session_->Log(2, tr("wide model %1 does not exist").arg(path));
-    return;
-  }
-  jobs_->Start(tr("load wide model %1").arg(QFileInfo(path).fileName()),
-               [this, path](Progress&) -> JobRunner::Continuation {
-    auto net = model::PoseNet::Load(path.toStdString());
-    if (!net.ok()) throw std::runtime_error(net.message());
-    auto shared = std::make_shared<const model::PoseNet>(std::move(*net));
-    return [this, shared, path] {
-      wide_net_ = shared;
-      panel_->SetWideModel(QFileInfo(path).fileName());
-      Q_EMIT session_->Log(0, tr("wide model %1: %2 parameters").arg(path).arg(shared->parameter_count()));
-    };
+  OpenStageModel(tr("wide model"), path, [this, name = QFileInfo(path).fileName()](auto net) {
+    wide_net_ = std::move(net);
+    panel_->SetWideModel(name);
   });
 }
 

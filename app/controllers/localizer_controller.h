@@ -3,6 +3,7 @@
 #pragma once
 
 #include <QObject>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -47,8 +48,8 @@ class LocalizerController : public QObject {
   void OpenTranslationModel(const QString& path);
   bool translation_model_loaded() const { return static_cast<bool>(translation_net_); }
   // The first stage for far guesses (a network trained on guesses up to +-2 m / +-10 deg),
-  // run before the model when the panel's "wide stage first" is checked; read off the GUI
-  // thread, a bad file logged and the stage already open kept.
+  // run in the model's place when the panel's "wide stage first" is checked; read off the
+  // GUI thread, a bad file logged and the stage already open kept.
   void OpenWideModel(const QString& path);
   bool wide_model_loaded() const { return static_cast<bool>(wide_net_); }
 
@@ -71,6 +72,10 @@ class LocalizerController : public QObject {
   Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(int single_iteration, int* stage = nullptr,
                                                                    std::vector<QString>* stage_names = nullptr,
                                                                    bool one_thread = false) const;
+  // Reads a stage's model off the GUI thread and hands it to `keep` on the GUI thread; a
+  // missing or bad file is logged ("translation model ...") and `keep` not called.
+  void OpenStageModel(const QString& what, const QString& path,
+                      std::function<void(std::shared_ptr<const model::PoseNet>)> keep);
   // One iteration from the current estimate (Step) or a full run from the initial guess.
   void LocalizeCurrentFrame(bool single_step);
   static Result<localize::Frame> LoadFrame(const SequenceData* seq, int frame);

@@ -340,6 +340,8 @@ int Run(const LocalizeArgs& a) {
     stages.push_back(std::move(stage));
     localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
   };
+  const char* const kEarlyNeeds =
+      "--manhattan-early needs --manhattan and --refine-model (it runs between the first stage and the refine stages)";
   const bool manhattan_stage = a.method == "manhattan" || a.manhattan;
   const bool manhattan_options = a.manhattan_yaw != "auto" || !a.manhattan_sigma_deg.empty() ||
                                  std::isfinite(a.manhattan_min_length_px) || a.manhattan_width != -1 ||
@@ -376,17 +378,14 @@ int Run(const LocalizeArgs& a) {
     if (a.manhattan_early) {
       // Also right after the first stage: the refine stages start from its rotation.
       auto* chain = dynamic_cast<localize::ChainedLocalizer*>(localizer.get());
-      if (!a.manhattan || !chain || a.refine_models.empty())
-        return Fail("--manhattan-early needs --manhattan and --refine-model (it runs between the first stage and "
-                    "the refine stages)");
+      if (!a.manhattan || !chain || a.refine_models.empty()) return Fail(kEarlyNeeds);
       std::vector<std::shared_ptr<const localize::Localizer>> stages = chain->stages();
       stages.insert(stages.begin() + 1, manhattan);
       localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
     }
     append_stage(std::move(manhattan));
   } else if (a.manhattan_early) {
-    return Fail("--manhattan-early needs --manhattan and --refine-model (it runs between the first stage and the "
-                "refine stages)");
+    return Fail(kEarlyNeeds);
   }
   if (!a.translation_mirror.empty() && a.translation_models.empty())
     return Fail("--translation-mirror needs --translation-model");

@@ -12,7 +12,6 @@
 #include <QSignalBlocker>
 #include <QSpinBox>
 #include <QTableWidget>
-#include <QTimer>
 #include <QVBoxLayout>
 #include <cmath>
 #include <initializer_list>
@@ -238,8 +237,6 @@ void LocalizerPanel::SetWideModel(const QString& name) {
 
 void LocalizerPanel::SetWide(bool on) { wide_->setChecked(on); }
 
-void LocalizerPanel::SetTranslationIterations(int n) { translation_iterations_->setValue(n); }
-
 void LocalizerPanel::SetNmiChannel(const QString& channel) {
   const int i = nmi_channel_->findText(channel);
   if (i >= 0) nmi_channel_->setCurrentIndex(i);
@@ -280,11 +277,8 @@ void LocalizerPanel::SetIterations(const std::vector<IterationRow>& rows) {
 void LocalizerPanel::SelectIteration(int row) {
   QSignalBlocker b(table_);
   table_->selectRow(row + 1);
-  // The selected iteration in sight (after a Run: the last one), once the table has laid
-  // out its new rows.
-  QTimer::singleShot(0, table_, [t = table_, r = row + 1] {
-    if (QTableWidgetItem* item = t->item(r, 0)) t->scrollToItem(item);
-  });
+  // The selected iteration in sight (after a Run: the last one).
+  if (QTableWidgetItem* item = table_->item(row + 1, 0)) table_->scrollToItem(item);
 }
 
 int LocalizerPanel::iteration_rows() const { return table_->rowCount(); }

@@ -63,7 +63,6 @@ class LocalizerPanel : public QWidget {
   // (its box is disabled then).
   void SetWideModel(const QString& name);
   void SetWide(bool on);
-  void SetTranslationIterations(int n);
   void SetNmiChannel(const QString& channel);
   void SetManualPose(const std::array<double, 6>& xyz_rpy_deg);
   void SetIterations(const std::vector<IterationRow>& rows);

@@ -32,6 +32,16 @@ QString PoseText(const Pose& p) {
       .arg(t.x(), 0, 'f', 3).arg(t.y(), 0, 'f', 3).arg(t.z(), 0, 'f', 3)
       .arg(rpy[0], 0, 'f', 2).arg(rpy[1], 0, 'f', 2).arg(rpy[2], 0, 'f', 2);
 }
+
+// LibTorch's thread count is the process's: one while a localization built for one thread
+// runs, all again after (the localizer runs one job at a time: busy_).
+struct OneComputeThread {
+  explicit OneComputeThread(bool one) : one_(one) { if (one_) model::SetComputeThreads(1); }
+  ~OneComputeThread() { if (one_) model::SetComputeThreads(0); }
+  OneComputeThread(const OneComputeThread&) = delete;
+  OneComputeThread& operator=(const OneComputeThread&) = delete;
+  bool one_;
+};
 }  // namespace
 
 LocalizerController::LocalizerController(Session* session, JobRunner* jobs, widgets::LocalizerPanel* panel,
@@ -334,7 +344,10 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
   if (!initial_) return;
   int stage = 0;
   std::vector<QString> stage_names;
-  auto loc = MakeLocalizer(single_step ? static_cast<int>(iterations_.size()) : -1, &stage, &stage_names);
+  // On one thread, as camloc-cli localize computes a frame: a Run gives the CLI's estimate
+  // of this frame for the same settings and seed.
+  auto loc = MakeLocalizer(single_step ? static_cast<int>(iterations_.size()) : -1, &stage, &stage_names,
+                           /*one_thread=*/true);
   if (!loc.ok()) {
     Q_EMIT session_->Log(2, QString::fromStdString(loc.message()));
     return;
@@ -353,6 +366,7 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
   auto f = *frame;
   const QString name = single_step ? tr("localizer step") : tr("localize frame %1").arg(at_frame);
   jobs_->Start(name, [this, localizer, f, start, at_frame, single_step, stage, stage_names](Progress& p) -> JobRunner::Continuation {
+    const OneComputeThread compute_threads(true);
     auto r = localizer->Localize(f, start, &p);
     return [this, r, at_frame, single_step, stage, stage_names] {
       busy_ = false;
@@ -414,13 +428,7 @@ void LocalizerController::RunSequence() {
     localize::SequenceOptions so;
     so.from_previous = previous;
     so.workers = previous ? 1 : HardwareThreads();
-    // LibTorch's thread count is the process's: one while the frames run, all again after
-    // (interactive steps wait while this runs).
-    struct ComputeThreads {
-      explicit ComputeThreads(bool one) : one_(one) { if (one_) model::SetComputeThreads(1); }
-      ~ComputeThreads() { if (one_) model::SetComputeThreads(0); }
-      bool one_;
-    } compute_threads(!previous);
+    const OneComputeThread compute_threads(!previous);
     so.label = "localizing";
     so.frame_name = [&seq](int i) { return seq->image_paths[static_cast<size_t>(i)]; };
     const auto load = [&seq](int i) { return LoadFrame(seq.get(), i); };

@@ -219,18 +219,24 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     ASSERT_EQ(cli->size(), gui.size());
     for (size_t i = 0; i < gui.size(); ++i) {
       const PoseError e = ComputePoseError(*gui[i], cli->poses[i]);
-      EXPECT_LT(e.trans_m, 1e-6) << "frame " << i;
+      EXPECT_LT(e.trans_m, 1e-9) << "frame " << i;
       EXPECT_LT(e.rot_deg(), 1e-5) << "frame " << i;
     }
     window.localizer_controller()->Reset();
     ASSERT_TRUE(window.localizer_controller()->initial().has_value());
     const PoseError e = ComputePoseError(*window.localizer_controller()->initial(),
                                          cli_init->poses[static_cast<size_t>(session.frame())]);
-    EXPECT_LT(e.trans_m, 1e-6);
+    EXPECT_LT(e.trans_m, 1e-9);
     EXPECT_LT(e.rot_deg(), 1e-5);
-    // Back to the run's iterations, as the views below expect them.
+    // A Run of this frame ends where the CLI's ended (on one thread, as the CLI computes a
+    // frame); the views below expect the run's iterations anyway.
     window.localizer_controller()->Run();
     ASSERT_TRUE(jobs.WaitForIdle(60000));
+    ASSERT_FALSE(window.localizer_controller()->iterations().empty());
+    const PoseError run = ComputePoseError(window.localizer_controller()->iterations().back().pose_after,
+                                           cli->poses[static_cast<size_t>(session.frame())]);
+    EXPECT_LT(run.trans_m, 1e-9);
+    EXPECT_LT(run.rot_deg(), 1e-5);
   }
 #endif
   {
@@ -434,7 +440,7 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     for (size_t i = 0; i < gui.size(); ++i) {
       ASSERT_TRUE(gui[i].has_value()) << i;
       const PoseError e = ComputePoseError(*gui[i], cli->poses[i]);
-      EXPECT_LT(e.trans_m, 1e-6) << "frame " << i;
+      EXPECT_LT(e.trans_m, 1e-9) << "frame " << i;
       EXPECT_LT(e.rot_deg(), 1e-5) << "frame " << i;
     }
   }

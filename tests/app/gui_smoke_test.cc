@@ -2,7 +2,10 @@
 // that every view updated.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
+#include <vector>
 
 #include <QApplication>
 #include <QDragEnterEvent>
@@ -83,6 +86,32 @@ std::string MakeDataset() {
   EXPECT_TRUE(io::WriteTrajectory((seq / "poses.tum").string(), gt, io::TrajectoryFormat::kTum).ok());
   return root.string();
 }
+
+#ifdef CAMLOC_CLI_PATH
+// Runs camloc-cli localize on the data set's sequence with `args` and expects the estimate
+// `gui` (the GUI's, frame by frame) to equal its output, which holds every digit (17).
+// Returns the CLI's trajectory (empty when it could not run).
+Trajectory ExpectCliGives(const std::string& root, const std::string& args, const std::string& out,
+                          const std::vector<std::optional<Pose>>& gui) {
+  const std::string cmd = std::string(CAMLOC_CLI_PATH) + " localize --quiet --data " + root + "/G0/T0_J0_K0 " +
+                          args + " --out " + out;
+  EXPECT_EQ(testing::RunCommand(cmd), 0) << cmd;
+  auto cli = io::ReadTrajectory(out);
+  EXPECT_TRUE(cli.ok()) << cli.message();
+  if (!cli.ok()) return {};
+  EXPECT_EQ(cli->size(), gui.size());
+  for (size_t i = 0; i < std::min(gui.size(), cli->size()); ++i) {
+    if (!gui[i]) {
+      ADD_FAILURE() << "the GUI has no estimate of frame " << i;
+      continue;
+    }
+    const PoseError e = ComputePoseError(*gui[i], cli->poses[i]);
+    EXPECT_LT(e.trans_m, 1e-9) << "frame " << i;
+    EXPECT_LT(e.rot_deg(), 1e-5) << "frame " << i;
+  }
+  return *cli;
+}
+#endif
 
 double ImageStdDev(const QImage& img) {
   if (img.isNull()) return 0;
@@ -205,23 +234,13 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   // seed (frames several at once, each on one thread, in both), and a Reset's guess is the
   // CLI's gt-noise guess of that frame.
   {
-    const std::string out = root + "/cli/est.tum";
-    const std::string cmd = std::string(CAMLOC_CLI_PATH) + " localize --quiet --data " + root +
-                            "/G0/T0_J0_K0 --model " + CAMLOC_SOURCE_DIR +
-                            "/resources/models/enforcenet.pt --candidates 8 --fusion mean --iterations 1 --seed 1 "
-                            "--out " + out;
-    ASSERT_EQ(testing::RunCommand(cmd), 0) << cmd;
-    auto cli = io::ReadTrajectory(out);
+    const std::string models = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/";
+    const Trajectory cli = ExpectCliGives(root, "--model " + models + "enforcenet.pt --candidates 8 --fusion mean "
+                                          "--iterations 1 --seed 1", root + "/cli/est.tum",
+                                          session.estimates().at("enforcenet").world_from_camera);
+    ASSERT_EQ(cli.size(), 5u);
     auto cli_init = io::ReadTrajectory(root + "/cli/est.init.txt");
-    ASSERT_TRUE(cli.ok()) << cli.message();
     ASSERT_TRUE(cli_init.ok()) << cli_init.message();
-    const auto& gui = session.estimates().at("enforcenet").world_from_camera;
-    ASSERT_EQ(cli->size(), gui.size());
-    for (size_t i = 0; i < gui.size(); ++i) {
-      const PoseError e = ComputePoseError(*gui[i], cli->poses[i]);
-      EXPECT_LT(e.trans_m, 1e-9) << "frame " << i;
-      EXPECT_LT(e.rot_deg(), 1e-5) << "frame " << i;
-    }
     window.localizer_controller()->Reset();
     ASSERT_TRUE(window.localizer_controller()->initial().has_value());
     const PoseError e = ComputePoseError(*window.localizer_controller()->initial(),
@@ -234,7 +253,7 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     ASSERT_TRUE(jobs.WaitForIdle(60000));
     ASSERT_FALSE(window.localizer_controller()->iterations().empty());
     const PoseError run = ComputePoseError(window.localizer_controller()->iterations().back().pose_after,
-                                           cli->poses[static_cast<size_t>(session.frame())]);
+                                           cli.poses[static_cast<size_t>(session.frame())]);
     EXPECT_LT(run.trans_m, 1e-9);
     EXPECT_LT(run.rot_deg(), 1e-5);
   }
@@ -420,29 +439,19 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_EQ(window.localizer_controller()->iterations().back().stage, expected_stage);
   }
 #ifdef CAMLOC_CLI_PATH
-  // Run sequence with the whole chain gives what camloc-cli localize's far-guess chain gives.
+  // Run sequence with the whole chain gives what camloc-cli localize gives for the same
+  // chain (the far-guess chain's shape, with the test's refine stages).
   window.localizer_controller()->RunSequence();
   ASSERT_TRUE(jobs.WaitForIdle(120000));
   ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
   {
-    const std::string out = root + "/cli-wide/est.tum", m = models.toStdString();
-    const std::string cmd = std::string(CAMLOC_CLI_PATH) + " localize --quiet --data " + root + "/G0/T0_J0_K0" +
-                            " --model " + m + "enforcenet-wide.pt --candidates 1 --fusion mean --iterations 2" +
-                            " --refine-model " + m + "enforcenet.pt --refine-model " + m + "enforcenet.pt" +
-                            " --refine-iterations 3 3 --refine-candidates 1 1 --manhattan" +
-                            " --translation-model " + m + "enforcenet-translate320.pt --translation-model " + m +
-                            "enforcenet-translate320.pt --seed 1 --out " + out;
-    ASSERT_EQ(testing::RunCommand(cmd), 0) << cmd;
-    auto cli = io::ReadTrajectory(out);
-    ASSERT_TRUE(cli.ok()) << cli.message();
-    const auto& gui = session.estimates().at("enforcenet").world_from_camera;
-    ASSERT_EQ(cli->size(), gui.size());
-    for (size_t i = 0; i < gui.size(); ++i) {
-      ASSERT_TRUE(gui[i].has_value()) << i;
-      const PoseError e = ComputePoseError(*gui[i], cli->poses[i]);
-      EXPECT_LT(e.trans_m, 1e-9) << "frame " << i;
-      EXPECT_LT(e.rot_deg(), 1e-5) << "frame " << i;
-    }
+    const std::string m = models.toStdString();
+    ExpectCliGives(root,
+                   "--model " + m + "enforcenet-wide.pt --candidates 1 --fusion mean --iterations 2 --refine-model " + m +
+                       "enforcenet.pt --refine-model " + m + "enforcenet.pt --refine-iterations 3 3 "
+                       "--refine-candidates 1 1 --manhattan --translation-model " + m +
+                       "enforcenet-translate320.pt --translation-model " + m + "enforcenet-translate320.pt --seed 1",
+                   root + "/cli-wide/est.tum", session.estimates().at("enforcenet").world_from_camera);
   }
 #endif
   window.localizer_panel()->SetWide(false);

@@ -169,9 +169,10 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
 }
 
 // The bundled wide first stage (resources/models/enforcenet-wide.pt, trained on guesses
-// within +-2 m / +-10 deg) before the bundled first stage, as the README's wide chain runs
-// them, against the bundled first stage alone, from guesses within +-2 m / +-10 deg per
-// axis on the same unseen garage: 16 frames, three perturbation seeds, pooled.
+// within +-2 m / +-10 deg) followed by the two bundled refine stages, as the README's
+// far-guess chain runs them, against the bundled first stage alone and against the bundled
+// first stage run after the wide one, from guesses within +-2 m / +-10 deg per axis on the
+// same unseen garage: 16 frames, three perturbation seeds, pooled.
 TEST_F(BundledModel, WideStageBringsFarGuessesIn) {
   const auto wide_net = Predictor("enforcenet-wide.pt"), first = Predictor("enforcenet.pt");
   const auto refine = Predictor("enforcenet-refine.pt"), refine2 = Predictor("enforcenet-refine2.pt");

@@ -159,8 +159,7 @@ void LocalizerController::OpenWideModel(const QString& path) {
   });
 }
 
-Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLocalizer(int single_iteration,
-                                                                                     int* stage,
+Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLocalizer(StepPlan* step, int* stage,
                                                                                      std::vector<QString>* stage_names,
                                                                                      bool one_thread) const {
   using R = Result<std::shared_ptr<const localize::Localizer>>;
@@ -176,10 +175,15 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     if (!channel.ok()) return channel.status();
     o.channel = *channel;
     if (one_thread) o.render.threads = 1;
-    if (single_iteration >= 0) {
-      o.step_trans_m *= std::pow(o.level_shrink, single_iteration);
-      o.step_rot_deg *= std::pow(o.level_shrink, single_iteration);
+    if (step) {
+      // A step: one level from the last estimate, its simplex as small as the level after
+      // the rows so far (NMI's trace has a row per simplex update, not per level).
+      const int done = static_cast<int>(iterations_.size());
+      o.step_trans_m *= std::pow(o.level_shrink, done);
+      o.step_rot_deg *= std::pow(o.level_shrink, done);
       o.levels = 1;
+      step->start = iterations_.empty() ? *initial_ : iterations_.back().pose_after;
+      step->iterations = 1;
     }
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::NmiLocalizer>(renderer, o));
   }
@@ -223,26 +227,20 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     for (size_t s = 0; s < refine_nets_.size(); ++s)
       learned.push_back({s == 0 ? tr("refine") : tr("refine %1").arg(s + 1), refine_nets_[s], values.refine_iterations, 1});
   const int num_learned = static_cast<int>(learned.size());
-  // Stage i's options; `step` >= 0: its iteration `step` alone (spread shrunk as that
-  // iteration's, other candidates than the iterations before).
-  auto options_of = [&o, &learned](int i, int step, bool last) {
+  // Stage i's options as a Run has them; `iterations` > 0: only its first `iterations`
+  // iterations (a Step's, which are a Run's first ones: same candidates, same spreads).
+  auto options_of = [&o, &learned](int i, int iterations, bool last) {
     const LearnedStage& l = learned[static_cast<size_t>(i)];
     localize::LearnedLocalizerOptions r =
         i == 0 ? o : o.RefineStage(l.iterations, l.candidates, i - 1, last);
     r.score_final = last;
-    if (step >= 0) {
-      r.spread_trans_m *= std::pow(r.spread_shrink, step);
-      r.spread_rot_deg *= std::pow(r.spread_shrink, step);
-      r.max_iterations = 1;
-      r.seed += static_cast<uint64_t>(step) * 7919;
-      r.score_final = true;
-    }
+    if (iterations > 0) r.max_iterations = std::min(r.max_iterations, iterations);
     return r;
   };
-  auto make_learned = [&renderer, &learned, &options_of](int i, int step, bool last) {
+  auto make_learned = [&renderer, &learned, &options_of](int i, int iterations, bool last) {
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
         renderer, std::make_shared<const localize::PoseNetPredictor>(learned[static_cast<size_t>(i)].net),
-        options_of(i, step, last)));
+        options_of(i, iterations, last)));
   };
   // The translation stage's k-th iteration (as camloc-cli localize --translation-model
   // given k + 1 times).
@@ -262,29 +260,45 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     names.push_back(k == 0 ? tr("translation") : tr("translation %1").arg(k + 1));
   if (stage_names) *stage_names = names;
 
-  if (single_iteration >= 0) {
-    // A step: the iteration of the learned stage it falls in, then the Manhattan stage's
-    // levels (one a step), then the translation stage; beyond the end, the last stage again.
-    int offset = 0;
-    for (int i = 0; i < num_learned; ++i) {
-      const int its = learned[static_cast<size_t>(i)].iterations;
-      const bool last_learned = i + 1 == num_learned;
-      if (single_iteration < offset + its || (last_learned && !manhattan)) {
-        if (stage) *stage = i;
-        return make_learned(i, single_iteration - offset, true);
+  const int manhattan_levels = static_cast<int>(manhattan_options.sigma_deg.size());
+  if (step) {
+    // A step is the next iteration a Run would make after the rows so far: the stage of
+    // the last row goes on unless it has made all its iterations (levels) or, a learned
+    // stage, converged; then the next stage begins; beyond the last, the last stage again.
+    // The step re-runs its stage from where the stage began for as many iterations as it
+    // has made, plus one, and keeps the last: a Run's iterations exactly, since a stage's
+    // iterations draw their candidates from one sequence (frame seeded).
+    const int num_stages = static_cast<int>(names.size());
+    auto iterations_of = [&](int s) {
+      if (s < num_learned) return learned[static_cast<size_t>(s)].iterations;
+      return s == manhattan_stage && manhattan ? manhattan_levels : 1;
+    };
+    int s = 0, made = 0;
+    step->start = *initial_;
+    if (!iterations_.empty()) {
+      const localize::IterationTrace& last = iterations_.back();
+      size_t first = iterations_.size() - 1;
+      while (first > 0 && iterations_[first - 1].stage == last.stage) --first;
+      const int ran = static_cast<int>(iterations_.size() - first);
+      const bool converged = last.stage < num_learned && last.step_trans_m < o.stop_trans_m &&
+                             last.step_rot_deg < o.stop_rot_deg;
+      if (last.stage >= 0 && last.stage < num_stages && ran < iterations_of(last.stage) && !converged) {
+        s = last.stage;
+        made = ran;
+        step->start = iterations_[first].pose_before;
+      } else {
+        s = std::min(last.stage + 1, num_stages - 1);
+        if (last.stage < 0 || last.stage >= num_stages) s = num_stages - 1;
+        step->start = last.pose_after;
       }
-      offset += its;
     }
-    const int manhattan_levels = static_cast<int>(manhattan_options.sigma_deg.size());
-    if (translation && single_iteration >= offset + manhattan_levels) {
-      const int k = std::min(single_iteration - offset - manhattan_levels, num_translation - 1);
-      if (stage) *stage = translation_stage + k;
-      return make_translation(k);
-    }
-    const int level = std::min(single_iteration - offset, manhattan_levels - 1);
-    if (stage) *stage = manhattan_stage;
-    return std::shared_ptr<const localize::Localizer>(
-        std::make_shared<localize::ManhattanLocalizer>(manhattan_options.Level(level)));
+    step->iterations = made + 1;
+    if (stage) *stage = s;
+    if (s < num_learned) return make_learned(s, made + 1, s + 1 == num_learned && !translation);
+    if (s >= translation_stage) return make_translation(s - translation_stage);
+    localize::ManhattanOptions levels = manhattan_options;
+    levels.sigma_deg.resize(static_cast<size_t>(std::min(made + 1, manhattan_levels)));
+    return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ManhattanLocalizer>(levels));
   }
   std::vector<std::shared_ptr<const localize::Localizer>> stages;
   for (int i = 0; i < num_learned; ++i) stages.push_back(make_learned(i, -1, i + 1 == num_learned && !translation));
@@ -346,8 +360,8 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
   std::vector<QString> stage_names;
   // On one thread, as camloc-cli localize computes a frame: a Run gives the CLI's estimate
   // of this frame for the same settings and seed.
-  auto loc = MakeLocalizer(single_step ? static_cast<int>(iterations_.size()) : -1, &stage, &stage_names,
-                           /*one_thread=*/true);
+  StepPlan plan;
+  auto loc = MakeLocalizer(single_step ? &plan : nullptr, &stage, &stage_names, /*one_thread=*/true);
   if (!loc.ok()) {
     Q_EMIT session_->Log(2, QString::fromStdString(loc.message()));
     return;
@@ -357,18 +371,21 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
     Q_EMIT session_->Log(2, QString::fromStdString(frame.message()));
     return;
   }
-  // A step goes on from the last iteration; a run starts again from the initial guess.
-  const Pose start = single_step && !iterations_.empty() ? iterations_.back().pose_after : *initial_;
+  // A step goes on from where its stage began (plan); a run starts again from the guess.
+  const Pose start = single_step ? plan.start : *initial_;
+  const std::optional<Pose> last_pose =
+      single_step && !iterations_.empty() ? std::optional<Pose>(iterations_.back().pose_after) : std::nullopt;
   busy_ = true;
   panel_->SetBusy(true);
   const int at_frame = session_->frame();
   auto localizer = *loc;
   auto f = *frame;
   const QString name = single_step ? tr("localizer step") : tr("localize frame %1").arg(at_frame);
-  jobs_->Start(name, [this, localizer, f, start, at_frame, single_step, stage, stage_names](Progress& p) -> JobRunner::Continuation {
+  jobs_->Start(name, [this, localizer, f, start, at_frame, single_step, stage, stage_names,
+                      last_pose](Progress& p) -> JobRunner::Continuation {
     const OneComputeThread compute_threads(true);
     auto r = localizer->Localize(f, start, &p);
-    return [this, r, at_frame, single_step, stage, stage_names] {
+    return [this, r, at_frame, single_step, stage, stage_names, last_pose] {
       busy_ = false;
       panel_->SetBusy(false);
       if (!r.ok()) {
@@ -381,7 +398,18 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
       };
       if (single_step) {
         if (!r->iterations.empty()) {
-          iterations_.push_back(r->iterations.front());
+          // The stage's earlier iterations are the rows before; if the settings changed
+          // since the stage began they are not, and the step is the current settings'.
+          if (last_pose) {
+            double moved_m = 0, turned_deg = 0;
+            localize::PoseStep(*last_pose, r->iterations.back().pose_before, &moved_m, &turned_deg);
+            if (moved_m > 1e-6 || turned_deg > 1e-4)
+              Q_EMIT session_->Log(1, tr("step: with the current settings this stage's iterations so far end %1 cm, "
+                                         "%2° from the last row's estimate; this step goes on from there "
+                                         "(Reset starts the frame again)")
+                                          .arg(moved_m * 100, 0, 'f', 1).arg(turned_deg, 0, 'f', 2));
+          }
+          iterations_.push_back(r->iterations.back());
           iterations_.back().stage = stage;
           iteration_stage_names_.resize(iterations_.size() - 1);
           iteration_stage_names_.push_back(name_of(stage));
@@ -412,7 +440,7 @@ void LocalizerController::RunSequence() {
   // results then depend neither on the core count nor on how many run at once. From the
   // previous frame's estimate, one at a time on every thread.
   const bool previous = values.init_mode == 1;
-  auto loc = MakeLocalizer(-1, nullptr, nullptr, /*one_thread=*/!previous);
+  auto loc = MakeLocalizer(nullptr, nullptr, nullptr, /*one_thread=*/!previous);
   if (!loc.ok()) {
     Q_EMIT session_->Log(2, QString::fromStdString(loc.message()));
     return;

@@ -57,26 +57,34 @@ class LocalizerController : public QObject {
   void Updated();
 
  private:
-  // A localizer for the panel's method; `iteration` scales the learned localizer's spread
-  // and the NMI step for a single Step; -1 = the full schedule. The full schedule chains,
-  // as camloc-cli localize does: the model (or in its place the wide model, when checked
-  // and open), the refine stages (each the refine iterations), the Manhattan stage's two
+  // What a Step runs: `iterations` iterations (levels) of one stage from `start`, where
+  // that stage began; the last of them is the step, the ones before are the rows shown.
+  struct StepPlan {
+    Pose start;
+    int iterations = 1;
+  };
+  // A localizer for the panel's method. `step` null: the full schedule, which chains, as
+  // camloc-cli localize does, the model (or in its place the wide model, when checked and
+  // open), the refine stages (each the refine iterations), the Manhattan stage's two
   // levels (when checked), the translation stage's iterations (when a translation model is
-  // open; one stage each). A Step is one iteration (one level) of the stage it falls in,
-  // the last stage beyond them all; *stage receives that stage's number
+  // open; one stage each). `step` non-null: the next iteration a Run would make after
+  // iterations_ (the iteration of the stage it falls in, or a level of the Manhattan
+  // stage; the last stage again beyond them all; for NMI one level from the last
+  // estimate), with *step filled in. *stage receives the step's stage number
   // (IterationTrace::stage). `stage_names` receives the rows' name of each stage number of
   // what is built: "" for the model ("wide" for the wide one), "refine", "refine 2", ...,
   // "manhattan", "translation", "translation 2", ...
   // `one_thread`: every stage computes on one thread (frames run at once, each on its own;
   // localize::LocalizeSequence).
-  Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(int single_iteration, int* stage = nullptr,
+  Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(StepPlan* step, int* stage = nullptr,
                                                                    std::vector<QString>* stage_names = nullptr,
                                                                    bool one_thread = false) const;
   // Reads a stage's model off the GUI thread and hands it to `keep` on the GUI thread; a
   // missing or bad file is logged ("translation model ...") and `keep` not called.
   void OpenStageModel(const QString& what, const QString& path,
                       std::function<void(std::shared_ptr<const model::PoseNet>)> keep);
-  // One iteration from the current estimate (Step) or a full run from the initial guess.
+  // The next iteration of a Run (Step; the same iterations as a Run, one at a time) or a
+  // full run from the initial guess.
   void LocalizeCurrentFrame(bool single_step);
   static Result<localize::Frame> LoadFrame(const SequenceData* seq, int frame);
   std::optional<Pose> MakeInitialGuess(int frame) const;

@@ -129,10 +129,35 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   MainWindow window(&session, &jobs);
   window.resize(1200, 900);
   window.show();
-  std::vector<QString> errors;
+  std::vector<QString> errors, warnings;
   QObject::connect(&session, &Session::Log, [&](int level, const QString& m) {
     if (level >= 2) errors.push_back(m);
+    if (level == 1) warnings.push_back(m);
   });
+  // Steps make a Run's iterations one at a time: the same stages and poses, then, past the
+  // end, the last stage again.
+  const auto expect_steps_give_the_run = [&] {
+    warnings.clear();
+    window.localizer_controller()->Run();
+    ASSERT_TRUE(jobs.WaitForIdle(60000));
+    const std::vector<localize::IterationTrace> run = window.localizer_controller()->iterations();
+    ASSERT_FALSE(run.empty());
+    window.localizer_controller()->Reset();
+    for (size_t k = 0; k <= run.size(); ++k) {
+      window.localizer_controller()->Step();
+      ASSERT_TRUE(jobs.WaitForIdle(60000));
+      const auto& its = window.localizer_controller()->iterations();
+      ASSERT_EQ(its.size(), k + 1);
+      const localize::IterationTrace& want = k < run.size() ? run[k] : run.back();
+      EXPECT_EQ(its[k].stage, want.stage) << k;
+      if (k == run.size()) break;
+      EXPECT_EQ(its[k].candidates.size(), want.candidates.size()) << k;
+      EXPECT_LT((its[k].pose_after.translation() - want.pose_after.translation()).norm(), 1e-9) << k;
+      EXPECT_LT(its[k].pose_after.rotation().angularDistance(want.pose_after.rotation()), 1e-9) << k;
+    }
+    EXPECT_TRUE(warnings.empty()) << warnings.front().toStdString();
+    ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  };
   window.open_controller()->Open(QString::fromStdString(root));
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
@@ -330,13 +355,29 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_EQ(its[2].stage, 2);
     EXPECT_EQ(its[2].pose_before.translation(), its[1].pose_after.translation());
   }
-  window.localizer_controller()->Reset();
-  for (int expected_stage : {0, 1, 2, 2}) {
+  // Steps through the stages, three first-stage iterations of eight candidates each, are
+  // the Run's iterations (they drew other candidates, so a Step was not a Run).
+  window.localizer_panel()->SetMaxIterations(3);
+  window.localizer_panel()->SetCandidates(8, "best");
+  expect_steps_give_the_run();
+  {
+    // A setting changed inside a stage: the step is the new settings' and the log says so.
+    warnings.clear();
+    window.localizer_controller()->Reset();
     window.localizer_controller()->Step();
     ASSERT_TRUE(jobs.WaitForIdle(60000));
-    EXPECT_EQ(window.localizer_controller()->iterations().back().stage, expected_stage);
+    window.localizer_panel()->SetCandidates(8, "mean");
+    window.localizer_controller()->Step();
+    ASSERT_TRUE(jobs.WaitForIdle(60000));
+    ASSERT_EQ(window.localizer_controller()->iterations().size(), 2u);
+    EXPECT_EQ(window.localizer_controller()->iterations()[1].stage, 0);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].indexOf("current settings"), -1) << warnings[0].toStdString();
+    warnings.clear();
   }
-  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  window.localizer_panel()->SetCandidates(8, "mean");
+  window.localizer_panel()->SetMaxIterations(1);
+  expect_steps_give_the_run();
   // The Manhattan stage runs last: its two levels after the learned iterations, turning
   // the estimate and keeping its position; Steps past the learned ones run its levels.
   window.localizer_panel()->SetManhattan(true);
@@ -352,13 +393,7 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_EQ(its[4].pose_after.translation(), its[2].pose_after.translation());
     EXPECT_EQ(window.localizer_panel()->iteration_rows(), 6);
   }
-  window.localizer_controller()->Reset();
-  for (int expected_stage : {0, 1, 2, 3, 3}) {
-    window.localizer_controller()->Step();
-    ASSERT_TRUE(jobs.WaitForIdle(60000));
-    EXPECT_EQ(window.localizer_controller()->iterations().back().stage, expected_stage);
-  }
-  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  expect_steps_give_the_run();
   // A translation model: one more stage after the Manhattan stage, which moves the estimate
   // and keeps the Manhattan stage's rotation; a Step past the Manhattan levels runs it.
   ASSERT_FALSE(window.localizer_controller()->translation_model_loaded());
@@ -395,13 +430,7 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   EXPECT_EQ(row_stage(3), "refine 2");
   EXPECT_EQ(row_stage(7), "translation");
   window.localizer_panel()->SetRefineIterations(1);
-  window.localizer_controller()->Reset();
-  for (int expected_stage : {0, 1, 2, 3, 3, 4}) {
-    window.localizer_controller()->Step();
-    ASSERT_TRUE(jobs.WaitForIdle(60000));
-    EXPECT_EQ(window.localizer_controller()->iterations().back().stage, expected_stage);
-  }
-  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  expect_steps_give_the_run();
   // Far guesses: with "wide stage first" checked the wide model takes the model's place,
   // with the far-guess chain's settings (1 candidate, 3 refine and 2 translation
   // iterations), and its rows are named; unchecked, the earlier settings come back.
@@ -432,12 +461,7 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
       EXPECT_EQ(its[k].pose_before.translation(), its[k - 1].pose_after.translation());
     }
   }
-  window.localizer_controller()->Reset();
-  for (int expected_stage : {0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 4, 5, 5}) {
-    window.localizer_controller()->Step();
-    ASSERT_TRUE(jobs.WaitForIdle(60000));
-    EXPECT_EQ(window.localizer_controller()->iterations().back().stage, expected_stage);
-  }
+  expect_steps_give_the_run();
 #ifdef CAMLOC_CLI_PATH
   // Run sequence with the whole chain gives what camloc-cli localize gives for the same
   // chain (the far-guess chain's shape, with the test's refine stages).

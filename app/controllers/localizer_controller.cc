@@ -2,6 +2,8 @@
 
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QInputDialog>
+#include <QRegularExpression>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -477,12 +479,21 @@ void LocalizerController::RunSequence() {
       est.value[static_cast<size_t>(f.frame)] = f.result.value;
     }
     const int kept = static_cast<int>(run.done.size());
-    return [this, est, kept, n, failure = run.failure] {
+    return [this, est, kept, n, failure = run.failure, cancelled = run.cancelled]() mutable {
+      // A run that stopped early does not replace a whole estimate of the same name: it is
+      // added beside it, as "<method> (stopped)".
+      const std::string whole = est.name;
+      const bool replaced = kept < n && session_->estimates().count(whole) > 0;
+      if (replaced) est.name += " (stopped)";
       session_->SetEstimate(est);
+      last_estimate_ = QString::fromStdString(est.name);
       Q_EMIT session_->Log(0, tr("estimate '%1' added").arg(QString::fromStdString(est.name)));
+      const QString keeps = replaced ? tr("; '%1' is kept as it was").arg(QString::fromStdString(whole)) : QString();
       if (!failure.empty())
-        Q_EMIT session_->Log(2, tr("localization stopped: %1 (the %2 of %3 frames localized before are kept)")
-                                    .arg(QString::fromStdString(failure)).arg(kept).arg(n));
+        Q_EMIT session_->Log(2, tr("localization stopped: %1 (the %2 of %3 frames localized before are kept%4)")
+                                    .arg(QString::fromStdString(failure)).arg(kept).arg(n).arg(keeps));
+      else if (cancelled)
+        Q_EMIT session_->Log(1, tr("localization cancelled: %1 of %2 frames localized%3").arg(kept).arg(n).arg(keeps));
     };
   });
 }
@@ -541,19 +552,44 @@ void LocalizerController::Save() {
     Q_EMIT session_->Log(1, tr("no estimated trajectory to save: run the sequence first"));
     return;
   }
-  const QString path = QFileDialog::getSaveFileName(nullptr, tr("Save estimated trajectory"), "estimate.tum",
-                                                    tr("TUM (*.tum *.txt);;KITTI (*.kitti)"));
+  QStringList names;
+  for (const auto& [name, est] : session_->estimates()) names << QString::fromStdString(name);
+  QString name = names.front();
+  if (names.size() > 1) {
+    // The estimate of the latest Run sequence first.
+    bool ok = false;
+    name = QInputDialog::getItem(nullptr, tr("Save estimated trajectory"), tr("Estimate:"), names,
+                                 std::max(0, static_cast<int>(names.indexOf(last_estimate_))), false, &ok);
+    if (!ok) return;
+  }
+  QString file = name;
+  file.replace(QRegularExpression(QStringLiteral("[^A-Za-z0-9._-]+")), QStringLiteral("-"));
+  const QString path = QFileDialog::getSaveFileName(nullptr, tr("Save estimated trajectory '%1'").arg(name),
+                                                    file + ".tum", tr("TUM (*.tum *.txt);;KITTI (*.kitti)"));
   if (path.isEmpty()) return;
+  SaveEstimate(name, path);
+}
+
+bool LocalizerController::SaveEstimate(const QString& name, const QString& path) {
+  const auto found = session_->estimates().find(name.toStdString());
   auto seq = session_->sequence();
-  const Estimate& est = session_->estimates().begin()->second;
+  if (found == session_->estimates().end() || !seq) {
+    Q_EMIT session_->Log(2, tr("no estimate '%1' to save").arg(name));
+    return false;
+  }
+  const Estimate& est = found->second;
   Trajectory t;
   for (size_t i = 0; i < est.world_from_camera.size(); ++i)
     if (est.world_from_camera[i])
       t.Add(i < seq->gt.stamps.size() ? seq->gt.stamps[i] : static_cast<double>(i), *est.world_from_camera[i]);
   const auto fmt = path.endsWith(".kitti") ? io::TrajectoryFormat::kKitti : io::TrajectoryFormat::kTum;
   const Status s = io::WriteTrajectory(path.toStdString(), t, fmt);
-  if (!s.ok()) Q_EMIT session_->Log(2, QString::fromStdString(s.message()));
-  else Q_EMIT session_->Log(0, tr("saved %1 poses to %2").arg(t.size()).arg(path));
+  if (!s.ok()) {
+    Q_EMIT session_->Log(2, QString::fromStdString(s.message()));
+    return false;
+  }
+  Q_EMIT session_->Log(0, tr("saved %1 poses of '%2' to %3").arg(t.size()).arg(name, path));
+  return true;
 }
 
 }  // namespace camloc::app

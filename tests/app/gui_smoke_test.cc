@@ -292,11 +292,25 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     ASSERT_EQ(errors.size(), 1u);
     EXPECT_NE(errors[0].indexOf("localization stopped"), -1) << errors[0].toStdString();
     EXPECT_NE(errors[0].indexOf(QString::fromStdString(image3)), -1) << errors[0].toStdString();
+    // The whole estimate of the run before is kept; the stopped run's is added beside it.
+    EXPECT_NE(errors[0].indexOf("'enforcenet' is kept"), -1) << errors[0].toStdString();
+    for (const auto& p : session.estimates().at("enforcenet").world_from_camera) EXPECT_TRUE(p.has_value());
+    ASSERT_EQ(session.estimates().count("enforcenet (stopped)"), 1u);
     // Frames run several at once, so frame 4 may have been under way when frame 3 failed.
-    const auto& kept = session.estimates().at("enforcenet").world_from_camera;
+    const auto& kept = session.estimates().at("enforcenet (stopped)").world_from_camera;
     ASSERT_EQ(kept.size(), 5u);
     for (int i = 0; i < 4; ++i) EXPECT_EQ(kept[static_cast<size_t>(i)].has_value(), i < 3) << i;
     const int kept_count = 3 + (kept[4].has_value() ? 1 : 0);
+    // Save trajectory writes the estimate asked for, not another one.
+    ASSERT_TRUE(window.localizer_controller()->SaveEstimate("enforcenet (stopped)",
+                                                            QString::fromStdString(root + "/stopped.tum")));
+    auto saved = io::ReadTrajectory(root + "/stopped.tum");
+    ASSERT_TRUE(saved.ok()) << saved.message();
+    ASSERT_EQ(saved->size(), static_cast<size_t>(kept_count));
+    EXPECT_LT((saved->poses[0].translation() - kept[0]->translation()).norm(), 1e-9);
+    EXPECT_FALSE(window.localizer_controller()->SaveEstimate("no such estimate", QString::fromStdString(root + "/x.tum")));
+    ASSERT_EQ(errors.size(), 2u);
+    EXPECT_NE(errors[1].indexOf("no estimate 'no such estimate'"), -1) << errors[1].toStdString();
     EXPECT_NE(errors[0].indexOf(QStringLiteral("%1 of 5 frames").arg(kept_count)), -1) << errors[0].toStdString();
     errors.clear();
   }

@@ -38,6 +38,7 @@ struct EvalArgs {
   bool centimetres = false;
   int precision = 3;
   double failure_m = 0.2, value_threshold = std::numeric_limits<double>::quiet_NaN();  // NaN: none
+  double spread_threshold_m = 0.1;  // start_agreement.csv: a spread above this flags a frame
   bool value_is_cost = false;
 };
 
@@ -193,7 +194,7 @@ int RunTables(const EvalArgs& a) {
   progress.Finish();
   if (!results.ok()) return Fail(results.message());
   const std::string out = a.out.empty() ? a.results + "/tables" : a.out;
-  auto written = eval::WriteTables(out, *results, t, v);
+  auto written = eval::WriteTables(out, *results, t, v, eval::StartSpreadOptions(a.failure_m, a.spread_threshold_m));
   if (!written.ok()) return Fail(written.message());
   std::printf("%s", eval::FormatMarkdown(eval::BuildPaperTable(eval::ToTableEntries(*results), t), t).c_str());
   for (const auto& p : *written) std::fprintf(stderr, "wrote %s\n", p.c_str());
@@ -241,6 +242,10 @@ CommandRegistrar registrar("eval", 60, [](CLI::App& app) {
   app.add_option("--value-threshold", a->value_threshold,
                  "value head: flag frames whose value is below this (above it with --value-is-cost); "
                  "default none: only the rank correlation and the ROC area");
+  app.add_option("--spread-threshold", a->spread_threshold_m,
+                 "start_agreement.csv (runs of camloc-cli localize --starts): flag frames whose start spread "
+                 "exceeds this (m)")
+      ->capture_default_str();
   app.add_flag("--value-is-cost", a->value_is_cost,
                "value head: larger values mean a worse frame (camloc-cli localize writes scores where "
                "larger is better)");

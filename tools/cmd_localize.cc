@@ -20,6 +20,8 @@
 //   STEM.values.txt    "stamp value" per frame (the value head, or the NMI score)
 //   STEM.iter<n>.tum   the estimates after iteration n (learned methods)
 //   STEM.errors.csv    per-frame errors against poses.tum (when it exists)
+//   STEM.spread.txt    "stamp metres" per frame with --starts N: how far the other starts'
+//                      ends lie from the estimate (median)
 // --threads N localizes N frames at once, each on one thread (--parallel frames, the
 // default), so the results do not depend on N; --parallel within (and --init previous,
 // whose frames depend on each other) runs one frame at a time on N threads.
@@ -51,6 +53,7 @@
 #include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/manhattan.h"
+#include "core/localize/multi_start.h"
 #include "core/map/manhattan_axes.h"
 #include "core/localize/nmi_localizer.h"
 #include "core/localize/sequence.h"
@@ -92,6 +95,9 @@ struct LocalizeArgs {
   std::vector<double> manhattan_sigma_deg;
   std::vector<std::string> translation_models;
   int manhattan_width = -1;
+  int starts = 1;                   // runs from the guess and around it (MultiStartLocalizer)
+  std::string start_spread = "0.5,5";
+  double start_radius_m = 0.1;
 };
 
 Result<std::pair<int, int>> ParseFrames(const std::string& text, int n) {
@@ -404,6 +410,23 @@ int Run(const LocalizeArgs& a) {
     }
   }
   map_cloud.reset();
+  if (a.starts != 1 || a.start_spread != "0.5,5" || a.start_radius_m != 0.1) {
+    if (a.starts == 1) return Fail("--start-spread and --start-radius need --starts N (N > 1)");
+    if (!localizer) return Fail("--starts: no localizer was built to run");
+    localize::MultiStartOptions mo;
+    mo.starts = a.starts;
+    mo.radius_m = a.start_radius_m;
+    mo.seed = a.seed;
+    char* end = nullptr;
+    const char* text = a.start_spread.c_str();
+    mo.spread_trans_m = std::strtod(text, &end);
+    const bool comma = end != text && *end == ',';
+    if (comma) mo.spread_rot_deg = std::strtod(end + 1, &end);
+    if (!comma || *end != '\0')
+      return Fail("--start-spread: expected T,R (+- metres per axis, +- degrees per angle), got '" + a.start_spread + "'");
+    if (const Status st = mo.Check(); !st.ok()) return Fail("--starts/--start-spread/--start-radius: " + st.message());
+    localizer = std::make_unique<localize::MultiStartLocalizer>(std::shared_ptr<const localize::Localizer>(std::move(localizer)), mo);
+  }
 
   // The frames.
   g_cancel.Reset();
@@ -456,6 +479,13 @@ int Run(const LocalizeArgs& a) {
          << ")\n";
   for (const auto& f : done) values << Num(f.stamp_s, 17) << " " << Num(f.result.value) << "\n";
   ok &= write(stem + ".values.txt", WriteText(stem + ".values.txt", values.str()));
+  if (a.starts > 1) {
+    std::ostringstream spread;
+    spread << "# stamp start_spread_m (median distance of the other " << a.starts - 1
+           << " starts' ends from the estimate; larger: the starts agree less)\n";
+    for (const auto& f : done) spread << Num(f.stamp_s, 17) << " " << Num(f.result.start_spread_m) << "\n";
+    ok &= write(stem + ".spread.txt", WriteText(stem + ".spread.txt", spread.str()));
+  }
   if (learned) {
     for (size_t it = 0; it < max_iter; ++it) {
       Trajectory t;
@@ -482,7 +512,7 @@ int Run(const LocalizeArgs& a) {
     const auto init_errors = eval::ComputeFrameErrors(i0, g);
     std::ostringstream csv;
     csv << "frame,stamp,E_trans_m,E_rot_deg,E_x_m,E_y_m,E_z_m,E_roll_deg,E_pitch_deg,E_yaw_deg,value,"
-           "init_E_trans_m,init_E_rot_deg,iterations,evaluations,stop_reason,time_ms\n";
+           "init_E_trans_m,init_E_rot_deg,iterations,evaluations,stop_reason,time_ms,agreeing_starts,start_spread_m\n";
     for (size_t k = 0; k < done.size(); ++k) {
       const PoseError& x = errors[k];
       const auto& r = done[k].result;
@@ -491,7 +521,7 @@ int Run(const LocalizeArgs& a) {
           << Num(RadToDeg(x.rpy_rad.x())) << "," << Num(RadToDeg(x.rpy_rad.y())) << "," << Num(RadToDeg(x.rpy_rad.z()))
           << "," << Num(r.value) << "," << Num(init_errors[k].trans_m) << "," << Num(init_errors[k].rot_deg()) << ","
           << r.iterations.size() << "," << r.evaluations << "," << localize::ToString(r.stop_reason) << ","
-          << Num(r.total_ms) << "\n";
+          << Num(r.total_ms) << "," << r.agreeing_starts << "," << Num(r.start_spread_m) << "\n";
     }
     ok &= write(stem + ".errors.csv", WriteText(stem + ".errors.csv", csv.str()));
   }
@@ -605,6 +635,12 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "The --translation-model stage averages its prediction over the image and its mirror image "
                  "(core/localize/pose_predictor.h): on (default) or off")
       ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--starts", a->starts,
+                 "Run the whole localizer from N starts, the guess and N-1 around it, and keep the end most of "
+                 "them agree on (errors.csv: agreeing_starts, start_spread_m)")->capture_default_str();
+  app.add_option("--start-spread", a->start_spread, "--starts: +-T m per axis, +-R deg per angle around the guess")
+      ->capture_default_str();
+  app.add_option("--start-radius", a->start_radius_m, "--starts: ends closer than this (m) agree")->capture_default_str();
   app.add_flag("--quiet", a->quiet, "No progress line");
   return [a]() { return Run(*a); };
 });

@@ -23,6 +23,7 @@ struct Found {
   fs::path estimate;
   std::vector<fs::path> iterations;  // index n-1 holds .iter<n>.tum
   fs::path values;                   // empty when absent
+  fs::path spread;                   // empty when absent
 };
 
 // Reads "t value" lines; '#' starts a comment.
@@ -113,6 +114,7 @@ Result<std::vector<SequenceResult>> LoadResults(const std::string& dataset_root,
   // <source>/<training>/<method>/<G>/<name>.tum, .iter<n>.tum, .values.txt
   static const std::regex kIter(R"((.+)\.iter([0-9]+)\.tum)");
   static const std::regex kValues(R"((.+)\.values\.txt)");
+  static const std::regex kSpread(R"((.+)\.spread\.txt)");
   static const std::regex kFinal(R"((.+)\.tum)");
   std::map<std::string, Found> found;  // keyed by the relative path without suffix
   for (auto it = fs::recursive_directory_iterator(results_dir, ec); !ec && it != fs::recursive_directory_iterator();
@@ -126,7 +128,7 @@ Result<std::vector<SequenceResult>> LoadResults(const std::string& dataset_root,
     std::smatch m;
     std::string stem;
     int iteration = 0;
-    bool is_values = false;
+    bool is_values = false, is_spread = false;
     if (std::regex_match(name, m, kIter)) {
       stem = m[1];
       iteration = std::stoi(m[2]);
@@ -134,6 +136,9 @@ Result<std::vector<SequenceResult>> LoadResults(const std::string& dataset_root,
     } else if (std::regex_match(name, m, kValues)) {
       stem = m[1];
       is_values = true;
+    } else if (std::regex_match(name, m, kSpread)) {
+      stem = m[1];
+      is_spread = true;
     } else if (std::regex_match(name, m, kFinal)) {
       stem = m[1];
     } else {
@@ -150,6 +155,8 @@ Result<std::vector<SequenceResult>> LoadResults(const std::string& dataset_root,
       f.iterations[iteration - 1] = it->path();
     } else if (is_values) {
       f.values = it->path();
+    } else if (is_spread) {
+      f.spread = it->path();
     } else {
       f.estimate = it->path();
     }
@@ -195,18 +202,22 @@ Result<std::vector<SequenceResult>> LoadResults(const std::string& dataset_root,
       if (!it_errors.ok()) return it_errors.status();
       r.iterations.push_back(std::move(*it_errors));
     }
-    if (!f.values.empty()) {
-      auto values = ReadValues(f.values.string());
+    // Each evaluated frame takes the value (spread) with the nearest stamp within t_max_diff.
+    const auto read_per_frame = [&](const fs::path& path, std::vector<double>* v, std::vector<double>* e) -> Status {
+      if (path.empty()) return Status::Ok();
+      auto values = ReadValues(path.string());
       if (!values.ok()) return values.status();
       std::vector<double> vt;
       for (const auto& tv : *values) vt.push_back(tv.first);
-      // Each evaluated frame takes the value with the nearest stamp within t_max_diff.
       const auto m = MatchingTimeIndices(r.stamps, vt, options.t_max_diff_s);
       for (size_t k = 0; k < m.first.size(); ++k) {
-        r.values.push_back((*values)[m.second[k]].second);
-        r.value_errors_m.push_back(r.errors[m.first[k]].trans_m);
+        v->push_back((*values)[m.second[k]].second);
+        e->push_back(r.errors[m.first[k]].trans_m);
       }
-    }
+      return Status::Ok();
+    };
+    CAMLOC_RETURN_IF_ERROR(read_per_frame(f.values, &r.values, &r.value_errors_m));
+    CAMLOC_RETURN_IF_ERROR(read_per_frame(f.spread, &r.spreads, &r.spread_errors_m));
     out.push_back(std::move(r));
   }
   if (progress) progress->Report(done, static_cast<int64_t>(found.size()), "evaluated");
@@ -230,14 +241,17 @@ std::vector<TableEntry> ToTableEntries(const std::vector<SequenceResult>& result
   return entries;
 }
 
-std::vector<ValueHeadRow> AnalyzeValueHeads(const std::vector<SequenceResult>& results,
-                                            const ValueHeadOptions& options) {
+namespace {
+// Pools a per-frame score and the frames' E_trans per (source, training, method).
+std::vector<ValueHeadRow> AnalyzePooled(const std::vector<SequenceResult>& results, const ValueHeadOptions& options,
+                                        std::vector<double> SequenceResult::*score,
+                                        std::vector<double> SequenceResult::*errors) {
   std::map<std::tuple<std::string, std::string, std::string>, std::pair<std::vector<double>, std::vector<double>>> pooled;
   for (const SequenceResult& r : results) {
-    if (r.values.empty()) continue;
+    if ((r.*score).empty()) continue;
     auto& p = pooled[{r.source, r.training, r.method}];
-    p.first.insert(p.first.end(), r.values.begin(), r.values.end());
-    p.second.insert(p.second.end(), r.value_errors_m.begin(), r.value_errors_m.end());
+    p.first.insert(p.first.end(), (r.*score).begin(), (r.*score).end());
+    p.second.insert(p.second.end(), (r.*errors).begin(), (r.*errors).end());
   }
   std::vector<ValueHeadRow> rows;
   for (const auto& [key, p] : pooled) {
@@ -247,6 +261,25 @@ std::vector<ValueHeadRow> AnalyzeValueHeads(const std::vector<SequenceResult>& r
     rows.push_back(std::move(row));
   }
   return rows;
+}
+}  // namespace
+
+std::vector<ValueHeadRow> AnalyzeValueHeads(const std::vector<SequenceResult>& results,
+                                            const ValueHeadOptions& options) {
+  return AnalyzePooled(results, options, &SequenceResult::values, &SequenceResult::value_errors_m);
+}
+
+ValueHeadOptions StartSpreadOptions(double failure_trans_m, double spread_threshold_m) {
+  ValueHeadOptions o;
+  o.failure_trans_m = failure_trans_m;
+  o.value_threshold = spread_threshold_m;
+  o.higher_value_means_worse = true;
+  return o;
+}
+
+std::vector<ValueHeadRow> AnalyzeStartSpreads(const std::vector<SequenceResult>& results,
+                                              const ValueHeadOptions& options) {
+  return AnalyzePooled(results, options, &SequenceResult::spreads, &SequenceResult::spread_errors_m);
 }
 
 std::string FormatValueHeadCsv(const std::vector<ValueHeadRow>& rows) {
@@ -265,7 +298,8 @@ std::string FormatValueHeadCsv(const std::vector<ValueHeadRow>& rows) {
 
 Result<std::vector<std::string>> WriteTables(const std::string& out_dir, const std::vector<SequenceResult>& results,
                                              const TableOptions& table_options,
-                                             const ValueHeadOptions& value_options) {
+                                             const ValueHeadOptions& value_options,
+                                             const ValueHeadOptions& spread_options) {
   using Out = std::vector<std::string>;
   std::error_code ec;
   fs::create_directories(out_dir, ec);
@@ -284,6 +318,8 @@ Result<std::vector<std::string>> WriteTables(const std::string& out_dir, const s
   }
   const auto heads = AnalyzeValueHeads(results, value_options);
   if (!heads.empty()) files.emplace_back("value_head.csv", FormatValueHeadCsv(heads));
+  const auto spreads = AnalyzeStartSpreads(results, spread_options);
+  if (!spreads.empty()) files.emplace_back("start_agreement.csv", FormatValueHeadCsv(spreads));
   Out written;
   for (const auto& [name, text] : files) {
     const fs::path p = fs::path(out_dir) / name;

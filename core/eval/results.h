@@ -9,6 +9,9 @@
 //       the estimates after iteration n (1, 2, ...) of an iterative method.
 //   DIR/<source>/<training>/<method>/G<i>/T<t>_J<j>_K<k>.values.txt       (optional)
 //       the value head's output, one "t value" line per frame ('#' comments).
+//   DIR/<source>/<training>/<method>/G<i>/T<t>_J<j>_K<k>.spread.txt       (optional)
+//       a multi-start run's spread (camloc-cli localize --starts): one "t metres" line per
+//       frame, the median distance of the other starts' ends from the estimate.
 //
 // <source> is a setting (SPST, SPDT, SPDTDC, DPDT, ALL), <training> the training set
 // ("pure", "mix", or "-" / any name), <method> enforcenet, poseregression, nmi or another.
@@ -45,6 +48,8 @@ struct SequenceResult {
   std::vector<std::vector<PoseError>> iterations;   // per iteration file, in order 1, 2, ...
   std::vector<double> values;  // value head output per evaluated frame; empty when absent
   std::vector<double> value_errors_m;  // E_trans of the frames that have a value
+  std::vector<double> spreads;          // start spread per evaluated frame (m); empty when absent
+  std::vector<double> spread_errors_m;  // E_trans of the frames that have a spread
 };
 
 // Evaluates every estimate found under `results_dir` against the ground truth under
@@ -65,10 +70,18 @@ std::vector<ValueHeadRow> AnalyzeValueHeads(const std::vector<SequenceResult>& r
                                             const ValueHeadOptions& options = {});
 std::string FormatValueHeadCsv(const std::vector<ValueHeadRow>& rows);
 
-// Writes paper_table.md / .csv, iterations.md / .csv (when any iterations exist) and
-// value_head.csv (when any values exist) into `out_dir` (created). Returns the paths written.
+// The same analysis of the multi-start spread, a score that grows with the expected error:
+// flagged when the spread exceeds `spread_threshold_m`.
+ValueHeadOptions StartSpreadOptions(double failure_trans_m = 0.20, double spread_threshold_m = 0.10);
+std::vector<ValueHeadRow> AnalyzeStartSpreads(const std::vector<SequenceResult>& results,
+                                              const ValueHeadOptions& options = StartSpreadOptions());
+
+// Writes paper_table.md / .csv, iterations.md / .csv (when any iterations exist),
+// value_head.csv (when any values exist) and start_agreement.csv (when any spreads exist)
+// into `out_dir` (created). Returns the paths written.
 Result<std::vector<std::string>> WriteTables(const std::string& out_dir, const std::vector<SequenceResult>& results,
                                              const TableOptions& table_options = {},
-                                             const ValueHeadOptions& value_options = {});
+                                             const ValueHeadOptions& value_options = {},
+                                             const ValueHeadOptions& spread_options = StartSpreadOptions());
 
 }  // namespace camloc::eval

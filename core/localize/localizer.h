@@ -71,6 +71,11 @@ struct LocalizationResult {
   StopReason stop_reason = StopReason::kMaxIterations;
   int evaluations = 0;                    // poses rendered and scored in all
   double total_ms = 0;
+  // MultiStartLocalizer: the starts whose end lies within its radius of the estimate (the
+  // estimate's own included), and the median distance (m) of the other ends from it.
+  // 0 and NaN from the other localizers.
+  int agreeing_starts = 0;
+  double start_spread_m = kNoValue;
   bool has_value() const { return value == value; }
 };
 

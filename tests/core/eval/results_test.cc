@@ -109,6 +109,52 @@ TEST_F(ResultsTest, EvaluatesTheConventionIntoTables) {
   EXPECT_EQ(line1.substr(line1.size() - 8), ",,0.5,0,") << line1;
 }
 
+TEST_F(ResultsTest, StartSpreadsAreAnalysedAsAScoreThatGrowsWithTheError) {
+  // Frames 0-6 are 5 cm off, frames 7-9 are 60 cm off (failures); the start spread is small
+  // for the good frames but one (0.15 m: a false alarm at 0.1 m) and large for two failures.
+  const std::string m = results_ + "/SPDT/mix/enforcenet/G1/";
+  Trajectory est = gt_;
+  for (int i = 0; i < 10; ++i)
+    est.poses[i] = gt_.poses[i] * Pose(Eigen::Quaterniond::Identity(), Eigen::Vector3d(i < 7 ? 0.05 : 0.6, 0, 0));
+  Write(m + "T1_J1_K1.tum", est);
+  const double spread[10] = {0.01, 0.02, 0.0, 0.15, 0.03, 0.01, 0.02, 0.5, 0.08, 0.9};
+  {
+    std::ofstream v(m + "T1_J1_K1.spread.txt");
+    v << "# stamp start_spread_m\n";
+    for (int i = 0; i < 10; ++i) v << 100.0 + 0.1 * i << " " << spread[i] << "\n";
+  }
+  auto r = LoadResults(root_, results_);
+  ASSERT_TRUE(r.ok()) << r.message();
+  ASSERT_EQ(r->size(), 1u);
+  EXPECT_EQ((*r)[0].spreads.size(), 10u);
+  EXPECT_TRUE((*r)[0].values.empty());
+  const auto rows = AnalyzeStartSpreads(*r);
+  ASSERT_EQ(rows.size(), 1u);
+  const ValueHeadReport& a = rows[0].report;
+  EXPECT_EQ(a.num_failures, 3u);
+  EXPECT_EQ(a.num_flagged, 3u);  // 0.15, 0.5, 0.9
+  EXPECT_EQ(a.num_detected, 2u);
+  EXPECT_EQ(a.num_false_alarms, 1u);
+  // ROC area: of 3 x 7 (failure, good) pairs the failure's spread is larger in all but
+  // (0.08 against 0.15): 20 / 21.
+  EXPECT_NEAR(a.auc, 20.0 / 21.0, 1e-12);
+  EXPECT_GT(a.spearman, 0.5);
+  auto written = WriteTables(dir_ + "/tables", *r);
+  ASSERT_TRUE(written.ok()) << written.message();
+  ASSERT_EQ(written->size(), 3u);  // md + csv, start_agreement.csv
+  EXPECT_EQ(fs::path(written->back()).filename(), "start_agreement.csv");
+  std::ifstream csv(written->back());
+  std::string header, line;
+  std::getline(csv, header);
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("SPDT,mix,enforcenet,10,3,3,2,1,", 0), 0u) << line;
+  // A malformed line names the file and the line.
+  std::ofstream(m + "T1_J1_K1.spread.txt", std::ios::app) << "100.5 wide\n";
+  r = LoadResults(root_, results_);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("T1_J1_K1.spread.txt:12"), std::string::npos) << r.message();
+}
+
 TEST_F(ResultsTest, ErrorsNameTheFile) {
   Write(results_ + "/SPST/-/enforcenet/G2/T1_J1_K1.tum", gt_);  // no G2 in the dataset
   auto r = LoadResults(root_, results_);

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <opencv2/core.hpp>
 
 #include "core/geometry/pose.h"
@@ -48,6 +50,28 @@ class TrainCliTest : public ::testing::Test {
     int n = 0;
     while (std::getline(in, line)) n += !line.empty() && line[0] != '#';  // data lines
     return n;
+  }
+  // The rows of a CSV file with a header line, as column -> text.
+  static std::vector<std::map<std::string, std::string>> ReadCsv(const std::string& path) {
+    std::ifstream in(path);
+    std::string line;
+    std::vector<std::string> header;
+    std::vector<std::map<std::string, std::string>> rows;
+    auto split = [](const std::string& l) {
+      std::vector<std::string> out;
+      std::stringstream ss(l);
+      std::string cell;
+      while (std::getline(ss, cell, ',')) out.push_back(cell);
+      return out;
+    };
+    if (std::getline(in, line)) header = split(line);
+    while (std::getline(in, line)) {
+      const auto cells = split(line);
+      std::map<std::string, std::string> row;
+      for (size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
+      rows.push_back(std::move(row));
+    }
+    return rows;
   }
   static std::string Train(const std::string& out, const std::string& extra) {
     return "train --data " + *root_ + "/data --setting SPDT-mix --out " + out +
@@ -477,6 +501,51 @@ TEST_F(TrainCliTest, FramesInParallelGiveWhatOneThreadGives) {
   EXPECT_THAT(err_, HasSubstr("--init previous"));
   EXPECT_NE(Run(chain + "--parallel sometimes --out " + *root_ + "/x.tum"), 0);
   EXPECT_THAT(err_, HasSubstr("--parallel: expected auto, frames or within, got 'sometimes'"));
+}
+
+TEST_F(TrainCliTest, StartsRunTheChainFromSeveralGuessesAndWriteTheirSpread) {
+  const std::string seq = *root_ + "/data/G0/T1_J0_K0";
+  const std::string models = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/";
+  const std::string chain = "localize --data " + seq + " --model " + models + "enforcenet.pt --refine-model " + models +
+                            "enforcenet-refine.pt --quiet --seed 4 --frames 0:3 ";
+  const std::string one = *root_ + "/st-1", three = *root_ + "/st-3", again = *root_ + "/st-3b";
+  ASSERT_EQ(Run(chain + "--out " + one + ".tum"), 0) << err_;
+  ASSERT_EQ(Run(chain + "--starts 3 --start-spread 0.3,3 --out " + three + ".tum"), 0) << err_;
+  ASSERT_EQ(Run(chain + "--starts 3 --start-spread 0.3,3 --threads 1 --out " + again + ".tum"), 0) << err_;
+  // Seeded: the same files on another thread count.
+  for (const std::string ext : {".tum", ".spread.txt"})
+    EXPECT_EQ(testing::ReadTextFile(three + ext), testing::ReadTextFile(again + ext)) << ext;
+  EXPECT_FALSE(fs::exists(one + ".spread.txt"));
+  EXPECT_EQ(Lines(three + ".spread.txt"), 3);  // the frames, after the comment line
+  // errors.csv: the guess is the same as without --starts, three runs' evaluations, and
+  // every frame's spread is that of .spread.txt.
+  const auto single = ReadCsv(one + ".errors.csv"), multi = ReadCsv(three + ".errors.csv");
+  ASSERT_EQ(single.size(), 3u);
+  ASSERT_EQ(multi.size(), 3u);
+  std::ifstream spread_file(three + ".spread.txt");
+  std::string comment;
+  std::getline(spread_file, comment);
+  EXPECT_THAT(comment, HasSubstr("other 2 starts"));
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(multi[i].at("init_E_trans_m"), single[i].at("init_E_trans_m")) << i;
+    EXPECT_EQ(single[i].at("agreeing_starts"), "0") << i;
+    EXPECT_EQ(single[i].at("start_spread_m"), "nan") << i;
+    const int agreeing = std::stoi(multi[i].at("agreeing_starts"));
+    EXPECT_GE(agreeing, 1);
+    EXPECT_LE(agreeing, 3);
+    EXPECT_GE(std::stoi(multi[i].at("evaluations")), 3 * std::stoi(single[i].at("evaluations")) / 2) << i;
+    double stamp = 0, spread = -1;
+    spread_file >> stamp >> spread;
+    EXPECT_NEAR(std::stod(multi[i].at("start_spread_m")), spread, 1e-5 * (1 + spread)) << i;
+    EXPECT_GE(spread, 0.0);
+  }
+  // Bad values are named.
+  EXPECT_NE(Run(chain + "--start-spread 0.3,3 --out " + *root_ + "/x.tum"), 0);
+  EXPECT_THAT(err_, HasSubstr("need --starts N"));
+  EXPECT_NE(Run(chain + "--starts 3 --start-spread 0.3 --out " + *root_ + "/x.tum"), 0);
+  EXPECT_THAT(err_, HasSubstr("--start-spread: expected T,R"));
+  EXPECT_NE(Run(chain + "--starts 99 --out " + *root_ + "/x.tum"), 0);
+  EXPECT_THAT(err_, HasSubstr("starts must be in 1..64"));
 }
 
 TEST_F(TrainCliTest, BadLossWeightsAreRefused) {

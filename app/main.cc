@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
                                 "for more stages, each from the estimate of the one before.",
                                 "model");
   QCommandLineOption translation_opt("translation-model",
-                                     "Model of the translation-only stage after the Manhattan stage.", "model");
+                                     "Model of a translation-only stage after the Manhattan stage (repeat the option for more stages, in order).", "model");
   QCommandLineOption wide_opt("wide-model",
                               "First stage for far guesses, in the model's place when Far guesses: wide stage first is checked.",
                               "model");
@@ -176,10 +176,16 @@ int main(int argc, char** argv) {
     window.open_controller()->OpenRefineModels(bundled);
   }
   if (cli.isSet(translation_opt)) {
-    window.localizer_controller()->OpenTranslationModel(cli.value(translation_opt));
+    window.localizer_controller()->OpenTranslationModels(cli.values(translation_opt));
   } else if (!cli.isSet(model_opt)) {
-    const QString path = QString::fromStdString(camloc::ResourcePath("models/enforcenet-translate320.pt"));
-    if (QFileInfo::exists(path)) window.localizer_controller()->OpenTranslationModel(path);
+    // The bundled translation stages (those present, in order).
+    QStringList bundled;
+    for (const char* name : {"models/enforcenet-translate320.pt", "models/enforcenet-translate320-fine.pt"}) {
+      const QString path = QString::fromStdString(camloc::ResourcePath(name));
+      if (!QFileInfo::exists(path)) break;
+      bundled << path;
+    }
+    window.localizer_controller()->OpenTranslationModels(bundled);
   }
   if (cli.isSet(wide_opt)) {
     window.localizer_controller()->OpenWideModel(cli.value(wide_opt));

@@ -218,6 +218,10 @@ void MainWindow::BuildMenus() {
     const QString f = QFileDialog::getOpenFileName(this, tr("Open translation model"), {}, tr("Models (*.pt)"));
     if (!f.isEmpty()) localizer_controller()->OpenTranslationModel(f);
   });
+  file->addAction(tr("Add translation sta&ge..."), this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, tr("Add translation stage"), {}, tr("Models (*.pt)"));
+    if (!f.isEmpty()) localizer_controller()->AddTranslationModel(f);
+  });
   file->addAction(tr("Open &wide model (far guesses)..."), this, [this] {
     const QString f = QFileDialog::getOpenFileName(this, tr("Open wide model"), {}, tr("Models (*.pt)"));
     if (!f.isEmpty()) localizer_controller()->OpenWideModel(f);

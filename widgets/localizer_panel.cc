@@ -73,12 +73,13 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
                             "lines along the garage's three axes (vertical, and the two horizontal ones); the "
                             "position is kept. No map rendering, no learning"));
   translation_model_ = new QLabel(this);
-  translation_model_->setToolTip(tr("After the Manhattan stage: one iteration of this network, its translation alone"));
+  translation_model_->setToolTip(tr("After the Manhattan stage: one iteration of each of these networks in order, "
+                                    "their translation alone"));
   translation_iterations_ = new QSpinBox(this);
   translation_iterations_->setRange(1, 5);
   translation_iterations_->setValue(1);
   translation_iterations_->setPrefix(QString::fromUtf8("× "));
-  translation_iterations_->setToolTip(tr("Iterations of the translation stage"));
+  translation_iterations_->setToolTip(tr("Translation stages: the translation models in order, the last repeated"));
   auto* manhattan_row = new QHBoxLayout();
   manhattan_row->addWidget(manhattan_);
   manhattan_row->addWidget(translation_model_, 1);
@@ -222,6 +223,8 @@ void LocalizerPanel::SetManhattan(bool on) { manhattan_->setChecked(on); }
 void LocalizerPanel::SetTranslationModel(const QString& name) {
   translation_model_->setText(name.isEmpty() ? QString() : tr("then %1").arg(name));
 }
+
+void LocalizerPanel::SetTranslationIterations(int n) { translation_iterations_->setValue(n); }
 
 void LocalizerPanel::SetRefineModel(const QString& name) {
   has_refine_model_ = !name.isEmpty();

@@ -27,7 +27,7 @@ struct LocalizerPanelValues {
   // guesses). Checking it sets 1 candidate, 3 refine iterations and 2 translation iterations
   // (the far-guess chain); unchecking it puts back what was set before.
   bool wide = false;
-  int translation_iterations = 1;  // learned, with a translation model open: its iterations
+  int translation_iterations = 1;  // learned, with translation models open: the translation stages
   QString nmi_channel = "auto";  // nmi: "auto", "intensity", "depth-edges" or "both"
   int init_mode = 0;        // 0 ground truth + noise, 1 previous estimate, 2 by hand
   double trans_noise_m = 0.5;
@@ -55,8 +55,10 @@ class LocalizerPanel : public QWidget {
   void SetMaxIterations(int n);
   void SetRefineIterations(int n);
   void SetManhattan(bool on);
-  // The translation stage's file name (run after the Manhattan stage), empty when none.
+  // The translation stages' file names (run after the Manhattan stage), empty when none.
   void SetTranslationModel(const QString& name);
+  // How many translation stages run (the models open in order, the last repeated).
+  void SetTranslationIterations(int n);
   // The refine model's file name, or empty when none is open (its options are disabled then).
   void SetRefineModel(const QString& name);
   // The wide model's file name (the first stage for far guesses), empty when none is open

@@ -147,10 +147,39 @@ void LocalizerController::OpenStageModel(const QString& what, const QString& pat
   });
 }
 
-void LocalizerController::OpenTranslationModel(const QString& path) {
-  OpenStageModel(tr("translation model"), path, [this, name = QFileInfo(path).fileName()](auto net) {
-    translation_net_ = std::move(net);
-    panel_->SetTranslationModel(name);
+void LocalizerController::OpenTranslationModel(const QString& path) { OpenTranslationModels({path}); }
+
+void LocalizerController::AddTranslationModel(const QString& path) {
+  OpenTranslationModels(translation_paths_ + QStringList{path});
+}
+
+void LocalizerController::OpenTranslationModels(const QStringList& paths) {
+  if (paths.isEmpty()) return;
+  for (const QString& p : paths)
+    if (!QFileInfo::exists(p)) {
+      Q_EMIT session_->Log(2, tr("translation model %1 does not exist").arg(p));
+      return;
+    }
+  const int generation = ++translation_load_generation_;
+  jobs_->Start(tr("load translation models"), [this, paths, generation](Progress&) -> JobRunner::Continuation {
+    std::vector<std::shared_ptr<const model::PoseNet>> nets;
+    for (const QString& p : paths) {
+      auto net = model::PoseNet::Load(p.toStdString());
+      if (!net.ok()) throw std::runtime_error(net.message());
+      nets.push_back(std::make_shared<const model::PoseNet>(std::move(*net)));
+    }
+    return [this, nets, paths, generation] {
+      if (generation != translation_load_generation_) return;  // a later load is on its way
+      translation_nets_ = nets;
+      translation_paths_ = paths;
+      QStringList names;
+      for (const QString& p : paths) names << QFileInfo(p).fileName();
+      panel_->SetTranslationModel(names.join(QStringLiteral(" \u2192 ")));
+      panel_->SetTranslationIterations(static_cast<int>(nets.size()));
+      for (size_t i = 0; i < nets.size(); ++i)
+        Q_EMIT session_->Log(0, tr("translation model %1: %2 parameters").arg(paths[static_cast<int>(i)])
+                                    .arg(nets[i]->parameter_count()));
+    };
   });
 }
 
@@ -208,7 +237,7 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   const bool manhattan = values.manhattan && axes_yaw.has_value();
   localize::ManhattanOptions manhattan_options;
   manhattan_options.axes_yaw_rad = axes_yaw.value_or(0.0);
-  const bool translation = manhattan && translation_net_;
+  const bool translation = manhattan && !translation_nets_.empty();
 
   // The learned stages in order, as camloc-cli localize chains them: the model (in its
   // place the wide model when far guesses are asked for) with the panel's candidates and
@@ -244,12 +273,13 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
         renderer, std::make_shared<const localize::PoseNetPredictor>(learned[static_cast<size_t>(i)].net),
         options_of(i, iterations, last)));
   };
-  // The translation stage's k-th iteration (as camloc-cli localize --translation-model
-  // given k + 1 times).
+  // The k-th translation stage: the k-th translation model open, the last one for those
+  // beyond (as camloc-cli localize given --translation-model for each stage).
   const int num_translation = translation ? std::max(1, values.translation_iterations) : 0;
   auto make_translation = [this, &renderer, &o, num_learned, num_translation](int k) {
+    const auto& net = translation_nets_[std::min(static_cast<size_t>(k), translation_nets_.size() - 1)];
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
-        renderer, localize::MakeTranslationPredictor(translation_net_),
+        renderer, localize::MakeTranslationPredictor(net),
         o.TranslationStage(num_learned - 1 + k, /*last=*/k + 1 == num_translation)));
   };
   // The stages in order, numbered as IterationTrace::stage numbers them.

@@ -4,6 +4,7 @@
 
 #include <QObject>
 #include <QString>
+#include <QStringList>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -43,11 +44,16 @@ class LocalizerController : public QObject {
   bool refine_model_loaded() const { return !refine_nets_.empty(); }
   int refine_stage_count() const { return static_cast<int>(refine_nets_.size()); }
   const model::PoseNet* refine_net(int stage) const { return refine_nets_.at(static_cast<size_t>(stage)).get(); }
-  // The translation-only stage run after the Manhattan stage (a network trained on guesses
-  // with little rotation error), read off the GUI thread; a bad file is logged and the
-  // stage already open kept.
+  // The translation-only stages run after the Manhattan stage (networks trained on guesses
+  // with little rotation error), in order, read off the GUI thread in one job; a missing or
+  // bad file is logged and the stages already open kept. Opening sets the panel's count of
+  // translation stages to the models' (more stages repeat the last model). Open replaces
+  // the stages with one model, Add appends one.
+  void OpenTranslationModels(const QStringList& paths);
   void OpenTranslationModel(const QString& path);
-  bool translation_model_loaded() const { return static_cast<bool>(translation_net_); }
+  void AddTranslationModel(const QString& path);
+  bool translation_model_loaded() const { return !translation_nets_.empty(); }
+  int translation_model_count() const { return static_cast<int>(translation_nets_.size()); }
   // The first stage for far guesses (a network trained on guesses up to +-2 m / +-10 deg),
   // run in the model's place when the panel's "wide stage first" is checked; read off the
   // GUI thread, a bad file logged and the stage already open kept.
@@ -72,7 +78,8 @@ class LocalizerController : public QObject {
   // camloc-cli localize does, the model (or in its place the wide model, when checked and
   // open), the refine stages (each the refine iterations), the Manhattan stage's two
   // levels (when checked), the translation stage's iterations (when a translation model is
-  // open; one stage each). `step` non-null: the next iteration a Run would make after
+  // open: that many stages, the open translation models in order, the last repeated).
+  // `step` non-null: the next iteration a Run would make after
   // iterations_ (the iteration of the stage it falls in, or a level of the Manhattan
   // stage; the last stage again beyond them all; for NMI one level from the last
   // estimate), with *step filled in. *stage receives the step's stage number
@@ -107,7 +114,9 @@ class LocalizerController : public QObject {
   std::vector<std::shared_ptr<const model::PoseNet>> refine_nets_;  // the refine stages, in order
   QStringList refine_paths_;  // the files refine_nets_ were loaded from (reused by a reload)
   int refine_load_generation_ = 0;  // the latest LoadRefineModel's; older loads are dropped
-  std::shared_ptr<const model::PoseNet> translation_net_;
+  std::vector<std::shared_ptr<const model::PoseNet>> translation_nets_;  // the translation stages, in order
+  QStringList translation_paths_;      // the files translation_nets_ were loaded from
+  int translation_load_generation_ = 0;  // the latest OpenTranslationModels'; older loads are dropped
   std::shared_ptr<const model::PoseNet> wide_net_;
   // The stage name of each of iterations_, fixed when it ran (the panel may change since).
   std::vector<QString> iteration_stage_names_;

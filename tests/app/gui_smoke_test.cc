@@ -497,11 +497,41 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   EXPECT_EQ(window.localizer_panel()->values().refine_iterations, 1);
   EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 1);
   window.localizer_panel()->SetMaxIterations(1);
-  // A bad file is logged; the stage open stays.
+  // File > Add translation stage: a second translation model after the first, the count
+  // set to both; Run, Steps and Run sequence run them in order, as camloc-cli localize given
+  // --translation-model twice does.
+  window.localizer_controller()->AddTranslationModel(models + "enforcenet-translate320-fine.pt");
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_EQ(window.localizer_controller()->translation_model_count(), 2);
+  EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 2);
+  expect_steps_give_the_run();
+  window.localizer_controller()->Run();
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  {
+    const auto& its = window.localizer_controller()->iterations();
+    ASSERT_GE(its.size(), 2u);
+    EXPECT_EQ(its[its.size() - 2].stage + 1, its.back().stage);
+    EXPECT_EQ(row_stage(static_cast<int>(its.size())), "translation 2");
+  }
+#ifdef CAMLOC_CLI_PATH
+  window.localizer_controller()->RunSequence();
+  ASSERT_TRUE(jobs.WaitForIdle(120000));
+  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+  {
+    const std::string m = models.toStdString();
+    ExpectCliGives(root,
+                   "--model " + m + "enforcenet.pt --candidates 8 --fusion mean --iterations 1 --refine-model " + m +
+                       "enforcenet.pt --refine-model " + m + "enforcenet.pt --refine-iterations 1 --manhattan "
+                       "--translation-model " + m + "enforcenet-translate320.pt --translation-model " + m +
+                       "enforcenet-translate320-fine.pt --seed 1",
+                   root + "/cli-two/est.tum", session.estimates().at("enforcenet").world_from_camera);
+  }
+#endif
+  // A bad file is logged; the stages open stay.
   window.localizer_controller()->OpenTranslationModel("/nonexistent/translate.pt");
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_FALSE(errors.empty());
-  EXPECT_TRUE(window.localizer_controller()->translation_model_loaded());
+  EXPECT_EQ(window.localizer_controller()->translation_model_count(), 2);
   errors.clear();
   window.localizer_panel()->SetManhattan(false);
   // A cascade with a missing file opens nothing (the stages stay); Open refine model

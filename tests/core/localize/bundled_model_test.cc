@@ -1,7 +1,8 @@
 // The learned localizer with the bundled model (resources/models/enforcenet.pt) and then its
 // two bundled refine stages (resources/models/enforcenet-refine.pt, then enforcenet-refine2.pt,
-// one plain-regression iteration each), the Manhattan stage and the bundled translation stage
-// (enforcenet-translate320.pt, its translation alone), as the GUI runs them, on a garage the
+// one plain-regression iteration each), the Manhattan stage and the bundled translation stages
+// (enforcenet-translate320.pt, then enforcenet-translate320-fine.pt, their translation alone),
+// as the GUI runs them, on a garage the
 // models never saw: a demo-size one
 // generated here with another seed, imaged by the paper preset's forward camera at half
 // resolution (the same field of view). Seeded and bounded: 16 frames, initial guesses
@@ -76,6 +77,8 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   ASSERT_TRUE(predictor && refine_net && refine2_net);
   auto translate_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-translate320.pt");
   ASSERT_TRUE(translate_net.ok()) << translate_net.message();
+  auto fine_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-translate320-fine.pt");
+  ASSERT_TRUE(fine_net.ok()) << fine_net.message();
   const auto& renderer = *renderer_;
   const dataset::Sequence* seq = seq_;
 
@@ -89,12 +92,16 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   // (averaged over the image and its mirror image, the default).
   const LearnedLocalizer translate(renderer,
                                    MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*translate_net))),
-                                   LearnedLocalizerOptions().TranslationStage(/*stage=*/2));
+                                   LearnedLocalizerOptions().TranslationStage(/*stage=*/2, /*last=*/false));
+  // The fine translation stage after it (trained on guesses within +-0.12 m / +-0.2 deg).
+  const LearnedLocalizer fine(renderer,
+                              MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*fine_net))),
+                              LearnedLocalizerOptions().TranslationStage(/*stage=*/3));
 
   const Trajectory& gt = seq->world_from_camera();
   // Each stage from the estimate of the one before; errors [0] of the guess, [k] after stage k.
-  const Localizer* stages[] = {&localizer, &refine, &refine2, &manhattan, &translate};
-  constexpr int kStages = 5;
+  const Localizer* stages[] = {&localizer, &refine, &refine2, &manhattan, &translate, &fine};
+  constexpr int kStages = 6;
   std::vector<double> trans[kStages + 1], rot[kStages + 1];
   for (int i = 0; i < seq->size(); ++i) {
     auto image = seq->LoadImage(i);
@@ -120,10 +127,11 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   const double mt0 = Median(trans[0]), mr0 = Median(rot[0]), mt1 = Median(trans[1]), mr1 = Median(rot[1]);
   const double mt2 = Median(trans[2]), mr2 = Median(rot[2]), mt3 = Median(trans[3]), mr3 = Median(rot[3]);
   const double mt4 = Median(trans[4]), mr4 = Median(rot[4]), mt5 = Median(trans[5]), mr5 = Median(rot[5]);
+  const double mt6 = Median(trans[6]), mr6 = Median(rot[6]);
   std::printf("bundled model, unseen demo-size garage, %zu frames: median E_trans %.3f m -> %.3f m, E_rot %.2f -> %.2f deg; "
               "refined %.3f m, %.2f deg; second refine stage %.3f m, %.2f deg; Manhattan stage %.3f m, %.2f deg; "
-              "translation stage %.3f m, %.2f deg\n",
-              trans[0].size(), mt0, mt1, mr0, mr1, mt2, mr2, mt3, mr3, mt4, mr4, mt5, mr5);
+              "translation stage %.3f m, %.2f deg; fine translation stage %.3f m, %.2f deg\n",
+              trans[0].size(), mt0, mt1, mr0, mr1, mt2, mr2, mt3, mr3, mt4, mr4, mt5, mr5, mt6, mr6);
   RecordProperty("median_trans_before_m", std::to_string(mt0));
   RecordProperty("median_trans_after_m", std::to_string(mt1));
   RecordProperty("median_rot_before_deg", std::to_string(mr0));
@@ -166,6 +174,12 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   // mirror). So: translation below 0.97x, rotation exactly the same.
   EXPECT_LT(mt5, 0.97 * mt4);
   EXPECT_DOUBLE_EQ(mr5, mr4);
+  // The fine translation stage after it: over seeds 1-5 translation 0.89-0.99x of the
+  // 320x240 stage's (0.99x with this test's seed 5; on the paper garages it takes the
+  // three-seed medians from 0.084 to 0.073 m and 0.141 to 0.127 m: README). So this guards
+  // against it breaking: translation below 1.02x, rotation exactly the same.
+  EXPECT_LT(mt6, 1.02 * mt5);
+  EXPECT_DOUBLE_EQ(mr6, mr5);
 }
 
 // The bundled wide first stage (resources/models/enforcenet-wide.pt, trained on guesses

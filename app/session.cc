@@ -32,8 +32,14 @@ void Session::SetSequence(std::shared_ptr<const SequenceData> sequence) {
 
 void Session::SetEstimate(const Estimate& estimate) {
   estimates_[estimate.name] = estimate;
+  latest_estimate_ = estimate.name;
   ResetFramePoses();
   Q_EMIT EstimatesChanged();
+}
+
+const Estimate* Session::latest_estimate() const {
+  const auto it = estimates_.find(latest_estimate_);
+  return it == estimates_.end() ? nullptr : &it->second;
 }
 
 void Session::RemoveEstimate(const std::string& name) {

@@ -37,6 +37,9 @@ struct Estimate {
   std::string name;                 // "enforcenet", "file:est.tum"
   std::vector<std::optional<Pose>> world_from_camera;  // per frame; empty where not run
   std::vector<double> value;        // value head per frame (NaN when none)
+  // Multi-start runs (localizer dock's Starts > 1): how far the other starts' ends lie
+  // from the estimate, metres, per frame (NaN when none; empty for single-start runs).
+  std::vector<double> start_spread_m;
 };
 
 class Session : public QObject {
@@ -69,6 +72,8 @@ class Session : public QObject {
   std::shared_ptr<const render::DepthRenderer> renderer() const { return renderer_; }
   std::shared_ptr<const SequenceData> sequence() const { return sequence_; }
   const std::map<std::string, Estimate>& estimates() const { return estimates_; }
+  // The estimate set last (SetEstimate), or null when it was removed or none is set.
+  const Estimate* latest_estimate() const;
   int frame() const { return frame_; }
   int frame_count() const { return sequence_ ? static_cast<int>(sequence_->size()) : 0; }
   const QString& map_path() const { return map_path_; }
@@ -105,6 +110,7 @@ class Session : public QObject {
   std::shared_ptr<const render::DepthRenderer> renderer_;
   std::shared_ptr<const SequenceData> sequence_;
   std::map<std::string, Estimate> estimates_;
+  std::string latest_estimate_;
   QString map_path_, dataset_root_, model_path_;
   std::optional<double> manhattan_yaw_rad_;
   QString manhattan_error_;

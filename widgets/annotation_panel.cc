@@ -112,6 +112,16 @@ AnnotationPanel::AnnotationPanel(QWidget* parent) : QWidget(parent) {
   conf_thr_->setToolTip(tr("Without ground truth: frames whose value-head output is below this"));
   thr->addRow(tr("Error above"), trans_thr_);
   thr->addRow(tr("or rotation above"), rot_thr_);
+  spread_thr_ = new QDoubleSpinBox(sug);
+  spread_thr_->setRange(0.01, 100);
+  spread_thr_->setDecimals(2);
+  spread_thr_->setSingleStep(0.05);
+  spread_thr_->setValue(0.1);
+  spread_thr_->setSuffix(" m");
+  spread_thr_->setToolTip(tr("Without ground truth, for an estimate run from several starts (localizer dock, "
+                             "Sequence starts): frames whose starts ended farther apart than this. The value "
+                             "head is used only when there are no start spreads"));
+  thr->addRow(tr("No ground truth: starts apart by"), spread_thr_);
   thr->addRow(tr("No ground truth: value below"), conf_thr_);
   sl->addLayout(thr);
   suggest_ = new QPushButton(tr("Suggest from the estimate"), sug);
@@ -283,7 +293,7 @@ void AnnotationPanel::SetStatus(const QString& text) { status_->setText(text); }
 QString AnnotationPanel::filter_tag() const { return filter_->currentData().toString(); }
 
 SuggestionThresholds AnnotationPanel::thresholds() const {
-  return {trans_thr_->value(), rot_thr_->value(), conf_thr_->value()};
+  return {trans_thr_->value(), rot_thr_->value(), conf_thr_->value(), spread_thr_->value()};
 }
 
 int AnnotationPanel::rows() const { return table_->rowCount(); }

@@ -36,6 +36,7 @@ struct SuggestionThresholds {
   double trans_m = 0.2;      // frames with a larger translation error are candidates
   double rot_deg = 2.0;      // ... or a larger rotation error
   double confidence = -1.0;  // without ground truth: value head below this
+  double spread_m = 0.1;     // without ground truth, a multi-start estimate: starts apart by more
 };
 
 class AnnotationPanel : public QWidget {
@@ -98,7 +99,7 @@ class AnnotationPanel : public QWidget {
   QLabel* banner_;
   QPushButton* overwrite_;
   QToolButton *undo_, *redo_;
-  QDoubleSpinBox *trans_thr_, *rot_thr_, *conf_thr_;
+  QDoubleSpinBox *trans_thr_, *rot_thr_, *conf_thr_, *spread_thr_;
   QPushButton *suggest_, *accept_, *dismiss_, *skip_, *back_;
   QLabel* suggestion_;
   QLabel* status_;

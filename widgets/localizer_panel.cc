@@ -123,11 +123,35 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
     manual->addWidget(manual_[i], i / 3, i % 3);
   }
   form->addRow(tr("By hand"), manual);
+  auto* starts = new QHBoxLayout();
+  starts_ = new QSpinBox(this);
+  starts_->setRange(1, 16);
+  starts_->setValue(1);
+  starts_->setPrefix(QString::fromUtf8("× "));
+  starts_->setToolTip(tr("Run sequence: localize each frame from the guess and from this many minus one starts "
+                         "around it, and keep the end most of them agree on. How far the others end from it "
+                         "(the start spread) tells a failure without ground truth: the Annotations dock "
+                         "suggests such frames (camloc-cli localize --starts)"));
+  start_spread_m_ = new QDoubleSpinBox(this);
+  start_spread_m_->setRange(0, 5);
+  start_spread_m_->setSingleStep(0.05);
+  start_spread_m_->setValue(0.25);
+  start_spread_m_->setPrefix(QString::fromUtf8("± "));
+  start_spread_m_->setSuffix(" m");
+  start_spread_deg_ = new QDoubleSpinBox(this);
+  start_spread_deg_->setRange(0, 45);
+  start_spread_deg_->setValue(2.5);
+  start_spread_deg_->setPrefix(QString::fromUtf8("± "));
+  start_spread_deg_->setSuffix(QString::fromUtf8(" °"));
+  starts->addWidget(starts_);
+  starts->addWidget(start_spread_m_);
+  starts->addWidget(start_spread_deg_);
+  form->addRow(tr("Sequence starts"), starts);
   v->addLayout(form);
 
   auto* buttons = new QHBoxLayout();
   step_ = new QPushButton(tr("Step"), this);
-  step_->setToolTip(tr("One iteration from the current estimate"));
+  step_->setToolTip(tr("The next iteration a Run would make (Steps from a Reset are the Run's iterations)"));
   run_ = new QPushButton(tr("Run"), this);
   run_->setToolTip(tr("Iterate from the initial guess until it converges"));
   reset_ = new QPushButton(tr("Reset"), this);
@@ -194,6 +218,9 @@ LocalizerPanelValues LocalizerPanel::values() const {
   v.manhattan = manhattan_->isChecked();
   v.wide = wide_->isChecked();
   v.translation_iterations = translation_iterations_->value();
+  v.starts = starts_->value();
+  v.start_spread_m = start_spread_m_->value();
+  v.start_spread_deg = start_spread_deg_->value();
   v.nmi_channel = nmi_channel_->currentText();
   v.init_mode = init_->currentIndex();
   v.trans_noise_m = trans_noise_->value();
@@ -225,6 +252,12 @@ void LocalizerPanel::SetTranslationModel(const QString& name) {
 }
 
 void LocalizerPanel::SetTranslationIterations(int n) { translation_iterations_->setValue(n); }
+
+void LocalizerPanel::SetStarts(int n, double spread_m, double spread_deg) {
+  starts_->setValue(n);
+  start_spread_m_->setValue(spread_m);
+  start_spread_deg_->setValue(spread_deg);
+}
 
 void LocalizerPanel::SetRefineModel(const QString& name) {
   has_refine_model_ = !name.isEmpty();

@@ -28,6 +28,10 @@ struct LocalizerPanelValues {
   // (the far-guess chain); unchecking it puts back what was set before.
   bool wide = false;
   int translation_iterations = 1;  // learned, with translation models open: the translation stages
+  // Run sequence: starts per frame (1: the guess alone; more: MultiStartLocalizer, the
+  // others drawn within +-start_spread_m per axis, +-start_spread_deg per angle).
+  int starts = 1;
+  double start_spread_m = 0.25, start_spread_deg = 2.5;
   QString nmi_channel = "auto";  // nmi: "auto", "intensity", "depth-edges" or "both"
   int init_mode = 0;        // 0 ground truth + noise, 1 previous estimate, 2 by hand
   double trans_noise_m = 0.5;
@@ -59,6 +63,7 @@ class LocalizerPanel : public QWidget {
   void SetTranslationModel(const QString& name);
   // How many translation stages run (the models open in order, the last repeated).
   void SetTranslationIterations(int n);
+  void SetStarts(int n, double spread_m, double spread_deg);
   // The refine model's file name, or empty when none is open (its options are disabled then).
   void SetRefineModel(const QString& name);
   // The wide model's file name (the first stage for far guesses), empty when none is open
@@ -98,6 +103,8 @@ class LocalizerPanel : public QWidget {
   QLabel* translation_model_;
   QCheckBox* wide_;
   QSpinBox* translation_iterations_;
+  QSpinBox* starts_;
+  QDoubleSpinBox *start_spread_m_, *start_spread_deg_;
   // What "wide stage first" replaced: candidates, refine and translation iterations.
   std::array<int, 3> before_wide_{4, 1, 1};
   QLabel* wide_model_;

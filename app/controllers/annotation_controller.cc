@@ -1,5 +1,6 @@
 #include "app/controllers/annotation_controller.h"
 
+#include <algorithm>
 #include <QStringList>
 #include <cmath>
 
@@ -200,12 +201,16 @@ int AnnotationController::Suggest() {
     panel_->SetSuggestion(tr("no estimate yet: run the localizer over the sequence or open a trajectory"), false);
     return 0;
   }
-  const auto& [name, est] = *session_->estimates().begin();
+  // The estimate set last (the latest Run sequence's, or a trajectory opened).
+  const Estimate* latest = session_->latest_estimate();
+  const Estimate& est = latest ? *latest : session_->estimates().begin()->second;
+  const std::string& name = est.name;
   const widgets::SuggestionThresholds thr = panel_->thresholds();
   annotate::SuggestOptions opt;
   opt.trans_threshold_m = thr.trans_m;
   opt.rot_threshold_deg = thr.rot_deg;
   opt.confidence_threshold = thr.confidence;
+  opt.spread_threshold_m = thr.spread_m;
   std::vector<annotate::Suggestion> found;
   QString source;
   if (!seq->gt.empty()) {
@@ -217,6 +222,13 @@ int AnnotationController::Suggest() {
     }
     found = annotate::SuggestFromErrors(samples, opt, &store_->set());
     source = tr("error of %1 against the ground truth").arg(Q(name));
+  } else if (std::any_of(est.start_spread_m.begin(), est.start_spread_m.end(),
+                         [](double v) { return std::isfinite(v); })) {
+    std::vector<annotate::SpreadSample> samples;
+    for (size_t i = 0; i < est.start_spread_m.size(); ++i)
+      if (std::isfinite(est.start_spread_m[i])) samples.push_back({static_cast<int64_t>(i), est.start_spread_m[i]});
+    found = annotate::SuggestFromSpreads(samples, opt, &store_->set());
+    source = tr("start spread of %1 (no ground truth)").arg(Q(name));
   } else {
     std::vector<annotate::ConfidenceSample> samples;
     for (size_t i = 0; i < est.value.size(); ++i)

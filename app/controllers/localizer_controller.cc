@@ -17,6 +17,7 @@
 #include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/manhattan.h"
+#include "core/localize/multi_start.h"
 #include "core/localize/sequence.h"
 #include "core/localize/nmi_localizer.h"
 #include "core/localize/pose_predictor.h"
@@ -477,9 +478,22 @@ void LocalizerController::RunSequence() {
     Q_EMIT session_->Log(2, QString::fromStdString(loc.message()));
     return;
   }
+  std::shared_ptr<const localize::Localizer> localizer = *loc;
+  if (values.starts > 1) {
+    // From several starts around each guess, as camloc-cli localize --starts.
+    localize::MultiStartOptions mo;
+    mo.starts = values.starts;
+    mo.spread_trans_m = values.start_spread_m;
+    mo.spread_rot_deg = values.start_spread_deg;
+    mo.seed = static_cast<uint64_t>(values.seed);
+    if (Status st = mo.Check(); !st.ok()) {
+      Q_EMIT session_->Log(2, QString::fromStdString(st.message()));
+      return;
+    }
+    localizer = std::make_shared<localize::MultiStartLocalizer>(localizer, mo);
+  }
   busy_ = true;
   panel_->SetBusy(true);
-  auto localizer = *loc;
   sequence_job_ = jobs_->Start(tr("localize %1 (%2)").arg(QString::fromStdString(seq->name), values.method),
       [this, localizer, seq, values, previous](Progress& p) -> JobRunner::Continuation {
     // Each frame from its seeded guess, or from the previous frame's estimate; frames
@@ -504,9 +518,11 @@ void LocalizerController::RunSequence() {
     est.name = values.method.toStdString();
     est.world_from_camera.resize(seq->size());
     est.value.assign(seq->size(), std::numeric_limits<double>::quiet_NaN());
+    if (values.starts > 1) est.start_spread_m.assign(seq->size(), std::numeric_limits<double>::quiet_NaN());
     for (const auto& f : run.done) {
       est.world_from_camera[static_cast<size_t>(f.frame)] = f.result.world_from_camera;
       est.value[static_cast<size_t>(f.frame)] = f.result.value;
+      if (values.starts > 1) est.start_spread_m[static_cast<size_t>(f.frame)] = f.result.start_spread_m;
     }
     const int kept = static_cast<int>(run.done.size());
     return [this, est, kept, n, failure = run.failure, cancelled = run.cancelled]() mutable {
@@ -516,7 +532,6 @@ void LocalizerController::RunSequence() {
       const bool replaced = kept < n && session_->estimates().count(whole) > 0;
       if (replaced) est.name += " (stopped)";
       session_->SetEstimate(est);
-      last_estimate_ = QString::fromStdString(est.name);
       Q_EMIT session_->Log(0, tr("estimate '%1' added").arg(QString::fromStdString(est.name)));
       const QString keeps = replaced ? tr("; '%1' is kept as it was").arg(QString::fromStdString(whole)) : QString();
       if (!failure.empty())
@@ -586,10 +601,12 @@ void LocalizerController::Save() {
   for (const auto& [name, est] : session_->estimates()) names << QString::fromStdString(name);
   QString name = names.front();
   if (names.size() > 1) {
-    // The estimate of the latest Run sequence first.
+    // The estimate set last (the latest Run sequence's or opened trajectory) first.
     bool ok = false;
-    name = QInputDialog::getItem(nullptr, tr("Save estimated trajectory"), tr("Estimate:"), names,
-                                 std::max(0, static_cast<int>(names.indexOf(last_estimate_))), false, &ok);
+    const Estimate* latest = session_->latest_estimate();
+    const int at = latest ? static_cast<int>(names.indexOf(QString::fromStdString(latest->name))) : 0;
+    name = QInputDialog::getItem(nullptr, tr("Save estimated trajectory"), tr("Estimate:"), names, std::max(0, at),
+                                 false, &ok);
     if (!ok) return;
   }
   QString file = name;

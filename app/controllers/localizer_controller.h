@@ -61,7 +61,7 @@ class LocalizerController : public QObject {
   bool wide_model_loaded() const { return static_cast<bool>(wide_net_); }
   // Writes the estimate `name` as TUM (KITTI when `path` ends in .kitti; frames without an
   // estimate left out); false, logged, when there is none of that name or the write fails.
-  // Save trajectory asks which estimate (the latest Run sequence's first) and where.
+  // Save trajectory asks which estimate (the one set last first) and where.
   bool SaveEstimate(const QString& name, const QString& path);
 
  Q_SIGNALS:
@@ -124,7 +124,6 @@ class LocalizerController : public QObject {
   std::vector<localize::IterationTrace> iterations_;
   bool busy_ = false;
   int sequence_job_ = -1;
-  QString last_estimate_;  // the name of the latest Run sequence's estimate
 };
 
 }  // namespace camloc::app

@@ -71,6 +71,8 @@ Status SuggestOptions::Check() const {
                          " m, rot " + std::to_string(rot_threshold_deg) + " deg)");
   if (!std::isfinite(confidence_threshold))
     return Status::Error("suggestions: confidence threshold must be finite");
+  if (!(spread_threshold_m > 0) || !std::isfinite(spread_threshold_m))
+    return Status::Error("suggestions: the spread threshold must be finite and positive");
   if (merge_gap < 0) return Status::Error("suggestions: merge_gap must be >= 0");
   return Status::Ok();
 }
@@ -111,6 +113,20 @@ std::vector<Suggestion> SuggestFromConfidences(const std::vector<ConfidenceSampl
     else b = std::min(1.0 - s.confidence, 1e6);
     c.push_back({s.frame, s.confidence, b,
                  Format("confidence %.3f < %.3f", s.confidence, o.confidence_threshold)});
+  }
+  return Group(std::move(c), o, set);
+}
+
+std::vector<Suggestion> SuggestFromSpreads(const std::vector<SpreadSample>& samples, const SuggestOptions& o,
+                                           const AnnotationSet* set) {
+  const Status st = o.Check();
+  CAMLOC_CHECK(st.ok(), st.message());
+  std::vector<Candidate> c;
+  for (const auto& s : samples) {
+    CAMLOC_CHECK(s.frame >= 0, "frame ", s.frame);
+    if (!std::isfinite(s.spread_m) || s.spread_m <= o.spread_threshold_m) continue;
+    c.push_back({s.frame, s.spread_m, s.spread_m / o.spread_threshold_m,
+                 Format("starts disagree by %.3f m > %.3f m", s.spread_m, o.spread_threshold_m)});
   }
   return Group(std::move(c), o, set);
 }

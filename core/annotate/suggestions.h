@@ -1,8 +1,8 @@
 // Failure candidates proposed from per-frame signals, and a one-key-per-decision review.
 //
 // With ground truth, the signal is the localization error of each frame (E_trans in metres,
-// E_rotation in degrees, as core/eval reports them); without it, the value head's
-// confidence. Frames beyond the threshold are candidates; a run of consecutive candidate
+// E_rotation in degrees, as core/eval reports them); without it, the spread of a
+// multi-start run or the value head's confidence. Frames beyond the threshold are candidates; a run of consecutive candidate
 // frames (gaps of at most `merge_gap` frames) gives one suggestion at its worst frame.
 #pragma once
 
@@ -26,11 +26,20 @@ struct ConfidenceSample {
   double confidence = 0;  // value-head output; higher = more trustworthy
 };
 
+// From a multi-start run (camloc-cli localize --starts, the GUI's Starts): how far the other
+// starts' ends lie from the estimate. Larger = the starts agree less: a sign of failure
+// that, unlike the value head's, holds on the paper garages (README).
+struct SpreadSample {
+  int64_t frame = 0;
+  double spread_m = 0;
+};
+
 struct SuggestOptions {
   double trans_threshold_m = 0.5;   // errors: a frame fails when trans_m > this ...
   double rot_threshold_deg = 5.0;   // ... or rot_deg > this
   double confidence_threshold = 0.5;  // confidences: a frame fails when confidence < this
                                       // (any finite value; EnforceNet's value is <= 0)
+  double spread_threshold_m = 0.1;  // spreads: a frame fails when spread_m > this
   int merge_gap = 1;                // frames between candidates still joined into one run (>= 0)
   bool skip_annotated = true;       // no suggestion for runs already holding an annotation
   bool skip_dismissed = true;       // ... or whose worst frame was dismissed before
@@ -54,6 +63,9 @@ std::vector<Suggestion> SuggestFromErrors(const std::vector<ErrorSample>& sample
 std::vector<Suggestion> SuggestFromConfidences(const std::vector<ConfidenceSample>& samples,
                                                const SuggestOptions& options,
                                                const AnnotationSet* set = nullptr);
+std::vector<Suggestion> SuggestFromSpreads(const std::vector<SpreadSample>& samples,
+                                           const SuggestOptions& options,
+                                           const AnnotationSet* set = nullptr);
 
 // Walks the suggestions one at a time. Accept annotates the frame through the store (one
 // undoable edit: bookmark, the proposed severity unless the frame has a higher one, the

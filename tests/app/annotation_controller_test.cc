@@ -160,6 +160,34 @@ TEST_F(AnnotationControllerTest, SuggestionsAreReviewedOneKeyAtATime) {
   EXPECT_EQ(ctl_->Suggest(), 0);
 }
 
+TEST_F(AnnotationControllerTest, WithoutGroundTruthTheStartSpreadOfTheLatestEstimateIsUsed) {
+  // A sequence without ground truth.
+  auto seq = std::make_shared<SequenceData>();
+  seq->dir = dir_;
+  seq->name = "T0_J0_K0";
+  for (int i = 0; i < 10; ++i) seq->image_paths.push_back(dir_ + "/images/" + std::to_string(i) + ".png");
+  session_.SetSequence(seq);
+  // An estimate from one start (values only; every value above the threshold) ...
+  Estimate single;
+  single.name = "a single start";
+  for (int i = 0; i < 10; ++i) {
+    single.world_from_camera.push_back(Pose());
+    single.value.push_back(-0.5);
+  }
+  // ... and, set after it, one from three starts whose ends disagree at frames 3 and 7.
+  Estimate multi = single;
+  multi.name = "enforcenet";
+  multi.start_spread_m.assign(10, 0.02);
+  multi.start_spread_m[3] = 0.3;
+  multi.start_spread_m[7] = 0.8;
+  session_.SetEstimate(single);
+  EXPECT_EQ(ctl_->Suggest(), 0);  // its values cross no threshold
+  session_.SetEstimate(multi);
+  ASSERT_EQ(ctl_->Suggest(), 2);  // the latest estimate's spreads, not the first by name
+  EXPECT_EQ(session_.frame(), 3);
+  EXPECT_NE(panel_->suggestion_text().indexOf("starts disagree by 0.300 m"), -1) << panel_->suggestion_text().toStdString();
+}
+
 TEST_F(AnnotationControllerTest, NothingOpenMeansNothingToEdit) {
   EXPECT_EQ(ctl_->store(), nullptr);
   Q_EMIT panel_->BookmarkToggled(true);  // ignored, no crash

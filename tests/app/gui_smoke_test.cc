@@ -281,6 +281,18 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
                                            cli.poses[static_cast<size_t>(session.frame())]);
     EXPECT_LT(run.trans_m, 1e-9);
     EXPECT_LT(run.rot_deg(), 1e-5);
+    // Run sequence from three starts a frame gives camloc-cli localize --starts 3's
+    // estimates, and the estimate keeps every frame's start spread.
+    window.localizer_panel()->SetStarts(3, 0.3, 3.0);
+    window.localizer_controller()->RunSequence();
+    ASSERT_TRUE(jobs.WaitForIdle(120000));
+    ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+    const Estimate& multi = session.estimates().at("enforcenet");
+    ExpectCliGives(root, "--model " + models + "enforcenet.pt --candidates 8 --fusion mean --iterations 1 --seed 1 "
+                   "--starts 3 --start-spread 0.3,3", root + "/cli-starts/est.tum", multi.world_from_camera);
+    ASSERT_EQ(multi.start_spread_m.size(), 5u);
+    for (double v : multi.start_spread_m) EXPECT_TRUE(std::isfinite(v) && v >= 0) << v;
+    window.localizer_panel()->SetStarts(1, 0.25, 2.5);
   }
 #endif
   {

@@ -87,6 +87,32 @@ TEST(Suggestions, NegativeValueHeadThresholds) {
   EXPECT_FALSE(o.Check().ok());
 }
 
+TEST(Suggestions, FromStartSpreads) {
+  // Frames 4-5 disagree (a run, its worst frame 5), frame 9 a little; NaN (a frame of a
+  // single-start run) is no signal.
+  std::vector<SpreadSample> c;
+  for (int i = 0; i < 10; ++i) c.push_back({i, 0.02});
+  c[4].spread_m = 0.25;
+  c[5].spread_m = 0.45;
+  c[9].spread_m = 0.12;
+  c[7].spread_m = NAN;
+  SuggestOptions o;  // 0.1 m
+  const auto s = SuggestFromSpreads(c, o);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].frame, 5);
+  EXPECT_EQ(s[0].first_frame, 4);
+  EXPECT_EQ(s[0].last_frame, 5);
+  EXPECT_EQ(s[0].severity, kSeverityHigh);  // 0.45 / 0.1 = 4.5
+  EXPECT_THAT(s[0].reason, HasSubstr("starts disagree by 0.450 m > 0.100 m"));
+  EXPECT_EQ(s[1].frame, 9);
+  EXPECT_EQ(s[1].severity, kSeverityLow);   // 1.2
+  o.spread_threshold_m = 0.5;
+  EXPECT_TRUE(SuggestFromSpreads(c, o).empty());
+  o.spread_threshold_m = 0;
+  EXPECT_FALSE(o.Check().ok());
+  EXPECT_THROW(SuggestFromSpreads(c, o), CheckError);
+}
+
 TEST(Suggestions, BadOptionsAreCheckErrors) {
   SuggestOptions o;
   o.trans_threshold_m = 0;

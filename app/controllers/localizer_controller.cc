@@ -97,19 +97,27 @@ void LocalizerController::LoadModel() {
   });
 }
 
-void LocalizerController::LoadRefineModel() {
-  const QStringList paths = session_->refine_model_paths();
-  const int generation = ++refine_load_generation_;
+void LocalizerController::LoadStageModels(const QString& what, const QStringList& paths, int* generation,
+                                          const QStringList& open_paths, const Nets& open_nets,
+                                          std::function<void(const Nets&, const QStringList&)> keep) {
+  if (paths.isEmpty()) return;
+  for (const QString& p : paths)
+    if (!QFileInfo::exists(p)) {
+      Q_EMIT session_->Log(2, tr("%1 %2 does not exist").arg(what, p));
+      return;
+    }
+  const int this_load = ++*generation;
   QStringList names;
   for (const QString& p : paths) names << QFileInfo(p).fileName();
-  // Stages already loaded from the same file are reused (Add refine stage reads only the new one).
-  std::vector<std::shared_ptr<const model::PoseNet>> loaded(static_cast<size_t>(paths.size()));
+  // Stages already open from the same file are reused (an added stage reads only the new one).
+  Nets loaded(static_cast<size_t>(paths.size()));
   for (int i = 0; i < paths.size(); ++i) {
-    const int k = refine_paths_.indexOf(paths[i]);
-    if (k >= 0) loaded[static_cast<size_t>(i)] = refine_nets_[static_cast<size_t>(k)];
+    const int k = open_paths.indexOf(paths[i]);
+    if (k >= 0 && static_cast<size_t>(k) < open_nets.size()) loaded[static_cast<size_t>(i)] = open_nets[static_cast<size_t>(k)];
   }
-  jobs_->Start(tr("load refine model %1").arg(names.join(", ")),
-               [this, paths, names, generation, nets = std::move(loaded)](Progress&) mutable -> JobRunner::Continuation {
+  jobs_->Start(tr("load %1 %2").arg(what, names.join(", ")),
+               [this, what, paths, generation, this_load, keep = std::move(keep),
+                nets = std::move(loaded)](Progress&) mutable -> JobRunner::Continuation {
     for (int i = 0; i < paths.size(); ++i) {
       auto& slot = nets[static_cast<size_t>(i)];
       if (slot) continue;
@@ -117,34 +125,25 @@ void LocalizerController::LoadRefineModel() {
       if (!net.ok()) throw std::runtime_error(net.message());
       slot = std::make_shared<const model::PoseNet>(std::move(*net));
     }
-    return [this, nets, paths, names, generation] {
-      if (generation != refine_load_generation_) return;  // a later load is on its way
-      refine_nets_ = nets;
-      refine_paths_ = paths;
-      panel_->SetRefineModel(names.join(QStringLiteral(" \u2192 ")));
+    return [this, what, paths, generation, this_load, keep, nets] {
+      if (this_load != *generation) return;  // a later load is on its way
+      keep(nets, paths);
       for (size_t i = 0; i < nets.size(); ++i)
-        Q_EMIT session_->Log(0, tr("refine model %1: %2, %3 parameters").arg(paths[static_cast<int>(i)],
+        Q_EMIT session_->Log(0, tr("%1 %2: %3, %4 parameters").arg(what, paths[static_cast<int>(i)],
                                      QString::fromStdString(model::ArchitectureName(nets[i]->config().arch)))
                                      .arg(nets[i]->parameter_count()));
     };
   });
 }
 
-void LocalizerController::OpenStageModel(const QString& what, const QString& path,
-                                         std::function<void(std::shared_ptr<const model::PoseNet>)> keep) {
-  if (!QFileInfo::exists(path)) {
-    Q_EMIT session_->Log(2, tr("%1 %2 does not exist").arg(what, path));
-    return;
-  }
-  jobs_->Start(tr("load %1 %2").arg(what, QFileInfo(path).fileName()),
-               [this, what, path, keep = std::move(keep)](Progress&) -> JobRunner::Continuation {
-    auto net = model::PoseNet::Load(path.toStdString());
-    if (!net.ok()) throw std::runtime_error(net.message());
-    auto shared = std::make_shared<const model::PoseNet>(std::move(*net));
-    return [this, shared, what, path, keep] {
-      keep(shared);
-      Q_EMIT session_->Log(0, tr("%1 %2: %3 parameters").arg(what, path).arg(shared->parameter_count()));
-    };
+void LocalizerController::LoadRefineModel() {
+  LoadStageModels(tr("refine model"), session_->refine_model_paths(), &refine_load_generation_, refine_paths_,
+                  refine_nets_, [this](const Nets& nets, const QStringList& paths) {
+    refine_nets_ = nets;
+    refine_paths_ = paths;
+    QStringList names;
+    for (const QString& p : paths) names << QFileInfo(p).fileName();
+    panel_->SetRefineModel(names.join(QStringLiteral(" \u2192 ")));
   });
 }
 
@@ -155,39 +154,22 @@ void LocalizerController::AddTranslationModel(const QString& path) {
 }
 
 void LocalizerController::OpenTranslationModels(const QStringList& paths) {
-  if (paths.isEmpty()) return;
-  for (const QString& p : paths)
-    if (!QFileInfo::exists(p)) {
-      Q_EMIT session_->Log(2, tr("translation model %1 does not exist").arg(p));
-      return;
-    }
-  const int generation = ++translation_load_generation_;
-  jobs_->Start(tr("load translation models"), [this, paths, generation](Progress&) -> JobRunner::Continuation {
-    std::vector<std::shared_ptr<const model::PoseNet>> nets;
-    for (const QString& p : paths) {
-      auto net = model::PoseNet::Load(p.toStdString());
-      if (!net.ok()) throw std::runtime_error(net.message());
-      nets.push_back(std::make_shared<const model::PoseNet>(std::move(*net)));
-    }
-    return [this, nets, paths, generation] {
-      if (generation != translation_load_generation_) return;  // a later load is on its way
-      translation_nets_ = nets;
-      translation_paths_ = paths;
-      QStringList names;
-      for (const QString& p : paths) names << QFileInfo(p).fileName();
-      panel_->SetTranslationModel(names.join(QStringLiteral(" \u2192 ")));
-      panel_->SetTranslationIterations(static_cast<int>(nets.size()));
-      for (size_t i = 0; i < nets.size(); ++i)
-        Q_EMIT session_->Log(0, tr("translation model %1: %2 parameters").arg(paths[static_cast<int>(i)])
-                                    .arg(nets[i]->parameter_count()));
-    };
+  LoadStageModels(tr("translation model"), paths, &translation_load_generation_, translation_paths_,
+                  translation_nets_, [this](const Nets& nets, const QStringList& paths) {
+    translation_nets_ = nets;
+    translation_paths_ = paths;
+    QStringList names;
+    for (const QString& p : paths) names << QFileInfo(p).fileName();
+    panel_->SetTranslationModel(names.join(QStringLiteral(" \u2192 ")));
+    panel_->SetTranslationIterations(static_cast<int>(nets.size()));
   });
 }
 
 void LocalizerController::OpenWideModel(const QString& path) {
-  OpenStageModel(tr("wide model"), path, [this, name = QFileInfo(path).fileName()](auto net) {
-    wide_net_ = std::move(net);
-    panel_->SetWideModel(name);
+  LoadStageModels(tr("wide model"), {path}, &wide_load_generation_, {}, {},
+                  [this](const Nets& nets, const QStringList& paths) {
+    wide_net_ = nets.front();
+    panel_->SetWideModel(QFileInfo(paths.front()).fileName());
   });
 }
 
@@ -320,8 +302,7 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
         made = ran;
         step->start = iterations_[first].pose_before;
       } else {
-        s = std::min(last.stage + 1, num_stages - 1);
-        if (last.stage < 0 || last.stage >= num_stages) s = num_stages - 1;
+        s = last.stage >= 0 && last.stage + 1 < num_stages ? last.stage + 1 : num_stages - 1;
         step->start = last.pose_after;
       }
     }

@@ -91,10 +91,14 @@ class LocalizerController : public QObject {
   Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(StepPlan* step, int* stage = nullptr,
                                                                    std::vector<QString>* stage_names = nullptr,
                                                                    bool one_thread = false) const;
-  // Reads a stage's model off the GUI thread and hands it to `keep` on the GUI thread; a
-  // missing or bad file is logged ("translation model ...") and `keep` not called.
-  void OpenStageModel(const QString& what, const QString& path,
-                      std::function<void(std::shared_ptr<const model::PoseNet>)> keep);
+  using Nets = std::vector<std::shared_ptr<const model::PoseNet>>;
+  // Reads a stage's models (`paths`, in order) off the GUI thread, reusing those of
+  // `open_paths` already read (`open_nets`), and hands them to `keep` on the GUI thread
+  // unless a later load of the same kind (`*generation`) started since; each is logged
+  // ("refine model PATH: enforcenet, N parameters"). A missing or bad file is logged, `keep`
+  // not called and what was open stays.
+  void LoadStageModels(const QString& what, const QStringList& paths, int* generation, const QStringList& open_paths,
+                       const Nets& open_nets, std::function<void(const Nets&, const QStringList&)> keep);
   // The next iteration of a Run (Step; the same iterations as a Run, one at a time) or a
   // full run from the initial guess.
   void LocalizeCurrentFrame(bool single_step);
@@ -117,6 +121,7 @@ class LocalizerController : public QObject {
   std::vector<std::shared_ptr<const model::PoseNet>> translation_nets_;  // the translation stages, in order
   QStringList translation_paths_;      // the files translation_nets_ were loaded from
   int translation_load_generation_ = 0;  // the latest OpenTranslationModels'; older loads are dropped
+  int wide_load_generation_ = 0;
   std::shared_ptr<const model::PoseNet> wide_net_;
   // The stage name of each of iterations_, fixed when it ran (the panel may change since).
   std::vector<QString> iteration_stage_names_;

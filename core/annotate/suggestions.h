@@ -2,8 +2,9 @@
 //
 // With ground truth, the signal is the localization error of each frame (E_trans in metres,
 // E_rotation in degrees, as core/eval reports them); without it, the spread of a
-// multi-start run or the value head's confidence. Frames beyond the threshold are candidates; a run of consecutive candidate
-// frames (gaps of at most `merge_gap` frames) gives one suggestion at its worst frame.
+// multi-start run or the value head's confidence. Frames beyond the threshold are
+// candidates; a run of consecutive candidate frames (gaps of at most `merge_gap` frames)
+// gives one suggestion at its worst frame.
 #pragma once
 
 #include <cstdint>

@@ -64,17 +64,19 @@ Result<LocalizationResult> MultiStartLocalizer::Localize(const Frame& frame, con
       if (j != i) cost += std::min(distance(i, j), options_.radius_m);
     if (cost < best_cost) best_cost = cost, best = i;
   }
-  LocalizationResult out = std::move(runs[best]);
   std::vector<double> others;
-  int agreeing = 1;
+  int agreeing = 1, evaluations = 0;
+  double total_ms = 0;
   for (size_t j = 0; j < n; ++j) {
+    evaluations += runs[j].evaluations;
+    total_ms += runs[j].total_ms;
     if (j == best) continue;
-    const double d = (out.world_from_camera.translation() - runs[j].world_from_camera.translation()).norm();
-    others.push_back(d);
-    if (d < options_.radius_m) ++agreeing;
-    out.evaluations += runs[j].evaluations;
-    out.total_ms += runs[j].total_ms;
+    others.push_back(distance(best, j));
+    if (others.back() < options_.radius_m) ++agreeing;
   }
+  LocalizationResult out = std::move(runs[best]);
+  out.evaluations = evaluations;
+  out.total_ms = total_ms;
   out.initial = initial;
   out.agreeing_starts = agreeing;
   if (!others.empty()) {

@@ -180,7 +180,8 @@ int main(int argc, char** argv) {
   } else if (!cli.isSet(model_opt)) {
     // The bundled translation stages (those present, in order).
     QStringList bundled;
-    for (const char* name : {"models/enforcenet-translate320.pt", "models/enforcenet-translate320-fine.pt"}) {
+    for (const char* name : {"models/enforcenet-translate320.pt", "models/enforcenet-translate320-fine.pt",
+                             "models/enforcenet-translate320-finer.pt"}) {
       const QString path = QString::fromStdString(camloc::ResourcePath(name));
       if (!QFileInfo::exists(path)) break;
       bundled << path;

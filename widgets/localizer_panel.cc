@@ -248,7 +248,15 @@ void LocalizerPanel::SetRefineIterations(int n) { refine_iterations_->setValue(n
 void LocalizerPanel::SetManhattan(bool on) { manhattan_->setChecked(on); }
 
 void LocalizerPanel::SetTranslationModel(const QString& name) {
-  translation_model_->setText(name.isEmpty() ? QString() : tr("then %1").arg(name));
+  // The first model's name and how many follow (several names would widen the dock); all
+  // of them in the tooltip.
+  const QStringList names = name.split(QString::fromUtf8(" \u2192 "), Qt::SkipEmptyParts);
+  QString text;
+  if (names.size() == 1) text = tr("then %1").arg(names.front());
+  if (names.size() > 1) text = tr("then %1 + %2 more").arg(names.front()).arg(names.size() - 1);
+  translation_model_->setText(text);
+  translation_model_->setToolTip(tr("After the Manhattan stage: one iteration of each of these networks in order, "
+                                    "their translation alone: %1").arg(name.isEmpty() ? tr("none open") : name));
 }
 
 void LocalizerPanel::SetTranslationIterations(int n) { translation_iterations_->setValue(n); }

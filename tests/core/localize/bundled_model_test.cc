@@ -1,7 +1,8 @@
 // The learned localizer with the bundled model (resources/models/enforcenet.pt) and then its
 // two bundled refine stages (resources/models/enforcenet-refine.pt, then enforcenet-refine2.pt,
 // one plain-regression iteration each), the Manhattan stage and the bundled translation stages
-// (enforcenet-translate320.pt, then enforcenet-translate320-fine.pt, their translation alone),
+// (enforcenet-translate320.pt, then enforcenet-translate320-fine.pt and -finer.pt, their
+// translation alone),
 // as the GUI runs them, on a garage the
 // models never saw: a demo-size one
 // generated here with another seed, imaged by the paper preset's forward camera at half
@@ -79,6 +80,8 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   ASSERT_TRUE(translate_net.ok()) << translate_net.message();
   auto fine_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-translate320-fine.pt");
   ASSERT_TRUE(fine_net.ok()) << fine_net.message();
+  auto finer_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-translate320-finer.pt");
+  ASSERT_TRUE(finer_net.ok()) << finer_net.message();
   const auto& renderer = *renderer_;
   const dataset::Sequence* seq = seq_;
 
@@ -96,12 +99,16 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   // The fine translation stage after it (trained on guesses within +-0.12 m / +-0.2 deg).
   const LearnedLocalizer fine(renderer,
                               MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*fine_net))),
-                              LearnedLocalizerOptions().TranslationStage(/*stage=*/3));
+                              LearnedLocalizerOptions().TranslationStage(/*stage=*/3, /*last=*/false));
+  // And the finer one (guesses within +-0.06 m / +-0.1 deg).
+  const LearnedLocalizer finer(renderer,
+                               MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*finer_net))),
+                               LearnedLocalizerOptions().TranslationStage(/*stage=*/4));
 
   const Trajectory& gt = seq->world_from_camera();
   // Each stage from the estimate of the one before; errors [0] of the guess, [k] after stage k.
-  const Localizer* stages[] = {&localizer, &refine, &refine2, &manhattan, &translate, &fine};
-  constexpr int kStages = 6;
+  const Localizer* stages[] = {&localizer, &refine, &refine2, &manhattan, &translate, &fine, &finer};
+  constexpr int kStages = 7;
   std::vector<double> trans[kStages + 1], rot[kStages + 1];
   for (int i = 0; i < seq->size(); ++i) {
     auto image = seq->LoadImage(i);
@@ -127,11 +134,11 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   const double mt0 = Median(trans[0]), mr0 = Median(rot[0]), mt1 = Median(trans[1]), mr1 = Median(rot[1]);
   const double mt2 = Median(trans[2]), mr2 = Median(rot[2]), mt3 = Median(trans[3]), mr3 = Median(rot[3]);
   const double mt4 = Median(trans[4]), mr4 = Median(rot[4]), mt5 = Median(trans[5]), mr5 = Median(rot[5]);
-  const double mt6 = Median(trans[6]), mr6 = Median(rot[6]);
+  const double mt6 = Median(trans[6]), mr6 = Median(rot[6]), mt7 = Median(trans[7]), mr7 = Median(rot[7]);
   std::printf("bundled model, unseen demo-size garage, %zu frames: median E_trans %.3f m -> %.3f m, E_rot %.2f -> %.2f deg; "
               "refined %.3f m, %.2f deg; second refine stage %.3f m, %.2f deg; Manhattan stage %.3f m, %.2f deg; "
-              "translation stage %.3f m, %.2f deg; fine translation stage %.3f m, %.2f deg\n",
-              trans[0].size(), mt0, mt1, mr0, mr1, mt2, mr2, mt3, mr3, mt4, mr4, mt5, mr5, mt6, mr6);
+              "translation stage %.3f m, %.2f deg; fine translation stage %.3f m, %.2f deg; finer %.3f m, %.2f deg\n",
+              trans[0].size(), mt0, mt1, mr0, mr1, mt2, mr2, mt3, mr3, mt4, mr4, mt5, mr5, mt6, mr6, mt7, mr7);
   RecordProperty("median_trans_before_m", std::to_string(mt0));
   RecordProperty("median_trans_after_m", std::to_string(mt1));
   RecordProperty("median_rot_before_deg", std::to_string(mr0));
@@ -180,6 +187,10 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   // against it breaking: translation below 1.02x, rotation exactly the same.
   EXPECT_LT(mt6, 1.02 * mt5);
   EXPECT_DOUBLE_EQ(mr6, mr5);
+  // The finer translation stage after that: over seeds 1-5 translation 0.86-0.98x of the
+  // fine stage's (0.95x with seed 5). So: translation must fall, rotation exactly the same.
+  EXPECT_LT(mt7, 1.00 * mt6);
+  EXPECT_DOUBLE_EQ(mr7, mr6);
 }
 
 // The bundled wide first stage (resources/models/enforcenet-wide.pt, trained on guesses

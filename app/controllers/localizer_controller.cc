@@ -36,6 +36,13 @@ QString PoseText(const Pose& p) {
       .arg(rpy[0], 0, 'f', 2).arg(rpy[1], 0, 'f', 2).arg(rpy[2], 0, 'f', 2);
 }
 
+// The files' names, "a.pt → b.pt", as the dock shows a cascade.
+QString FileNames(const QStringList& paths) {
+  QStringList names;
+  for (const QString& p : paths) names << QFileInfo(p).fileName();
+  return names.join(QStringLiteral(" \u2192 "));
+}
+
 // LibTorch's thread count is the process's: one while a localization built for one thread
 // runs, all again after (the localizer runs one job at a time: busy_).
 struct OneComputeThread {
@@ -107,15 +114,13 @@ void LocalizerController::LoadStageModels(const QString& what, const QStringList
       return;
     }
   const int this_load = ++*generation;
-  QStringList names;
-  for (const QString& p : paths) names << QFileInfo(p).fileName();
   // Stages already open from the same file are reused (an added stage reads only the new one).
   Nets loaded(static_cast<size_t>(paths.size()));
   for (int i = 0; i < paths.size(); ++i) {
     const int k = open_paths.indexOf(paths[i]);
     if (k >= 0 && static_cast<size_t>(k) < open_nets.size()) loaded[static_cast<size_t>(i)] = open_nets[static_cast<size_t>(k)];
   }
-  jobs_->Start(tr("load %1 %2").arg(what, names.join(", ")),
+  jobs_->Start(tr("load %1 %2").arg(what, FileNames(paths)),
                [this, what, paths, generation, this_load, keep = std::move(keep),
                 nets = std::move(loaded)](Progress&) mutable -> JobRunner::Continuation {
     for (int i = 0; i < paths.size(); ++i) {
@@ -141,9 +146,7 @@ void LocalizerController::LoadRefineModel() {
                   refine_nets_, [this](const Nets& nets, const QStringList& paths) {
     refine_nets_ = nets;
     refine_paths_ = paths;
-    QStringList names;
-    for (const QString& p : paths) names << QFileInfo(p).fileName();
-    panel_->SetRefineModel(names.join(QStringLiteral(" \u2192 ")));
+    panel_->SetRefineModel(FileNames(paths));
   });
 }
 
@@ -158,9 +161,7 @@ void LocalizerController::OpenTranslationModels(const QStringList& paths) {
                   translation_nets_, [this](const Nets& nets, const QStringList& paths) {
     translation_nets_ = nets;
     translation_paths_ = paths;
-    QStringList names;
-    for (const QString& p : paths) names << QFileInfo(p).fileName();
-    panel_->SetTranslationModel(names.join(QStringLiteral(" \u2192 ")));
+    panel_->SetTranslationModel(FileNames(paths));
     panel_->SetTranslationIterations(static_cast<int>(nets.size()));
   });
 }

@@ -85,6 +85,10 @@ std::string TraceToJson(const std::vector<FrameTrace>& frames, bool with_candida
                   {"stop_reason", ToString(r.stop_reason)}, {"initial", PoseJson(r.initial)},
                   {"estimate", PoseJson(r.world_from_camera)}, {"value", Number(r.value)},
                   {"evaluations", r.evaluations}, {"total_ms", r.total_ms}, {"iterations", std::move(its)}});
+    if (r.agreeing_starts > 0) {  // a multi-start run's agreement
+      fr.back()["agreeing_starts"] = r.agreeing_starts;
+      fr.back()["start_spread_m"] = Number(r.start_spread_m);
+    }
   }
   out["frames"] = std::move(fr);
   return out.dump();
@@ -150,6 +154,11 @@ Result<std::vector<FrameTrace>> ReadTraceJson(const std::string& path) {
       r.value = rd.Num(fj, "value", w, true);
       r.evaluations = rd.Int<int>(fj, "evaluations", w);
       r.total_ms = rd.Num(fj, "total_ms", w);
+      if (fj.contains("agreeing_starts")) {  // multi-start runs only
+        r.agreeing_starts = rd.Int<int>(fj, "agreeing_starts", w);
+        if (r.agreeing_starts < 1) rd.Fail(w + ".agreeing_starts", "must be >= 1");
+        r.start_spread_m = rd.Num(fj, "start_spread_m", w, true);
+      }
       const json& its = rd.Get(fj, "iterations", w);
       if (!its.is_array()) rd.Fail(w + ".iterations", "expected an array");
       for (size_t k = 0; k < its.size(); ++k) {

@@ -57,6 +57,8 @@ TEST(TraceIo, RoundTrips) {
   const std::string path = dir + "/trace.json";
   std::vector<FrameTrace> frames{{3, 0.3, SampleResult()}, {4, 0.4, SampleResult()}};
   frames[1].result.value = kNoValue;
+  frames[1].result.agreeing_starts = 2;  // a multi-start run's frame
+  frames[1].result.start_spread_m = 0.125;
   ASSERT_TRUE(WriteTraceJson(path, frames).ok());
   auto back = ReadTraceJson(path);
   ASSERT_TRUE(back.ok()) << back.message();
@@ -72,6 +74,9 @@ TEST(TraceIo, RoundTrips) {
     EXPECT_THAT(b.initial, PoseNear(a.initial, 1e-9, 1e-12));
     EXPECT_THAT(b.world_from_camera, PoseNear(a.world_from_camera, 1e-9, 1e-12));
     EXPECT_EQ(std::isnan(b.value), std::isnan(a.value));
+    EXPECT_EQ(b.agreeing_starts, a.agreeing_starts);
+    EXPECT_EQ(std::isnan(b.start_spread_m), std::isnan(a.start_spread_m));
+    if (f == 1) EXPECT_DOUBLE_EQ(b.start_spread_m, 0.125);
     ASSERT_EQ(b.iterations.size(), a.iterations.size());
     for (size_t i = 0; i < a.iterations.size(); ++i) {
       EXPECT_EQ(b.iterations[i].chosen, 1);

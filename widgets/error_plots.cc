@@ -20,8 +20,8 @@ ErrorPlots::ErrorPlots(QWidget* parent) : QWidget(parent) {
   layout->addWidget(tabs);
   const char* titles[kNumCharts] = {"translation error (m)", "rotation error (deg)",
                                     "|x|, |y|, |z| error (m)", "|roll|, |pitch|, |yaw| error (deg)",
-                                    "value head V"};
-  const char* tab_names[kNumCharts] = {"E_trans", "E_rot", "x y z", "roll pitch yaw", "value"};
+                                    "value head V", "start spread (m): how far the other starts ended"};
+  const char* tab_names[kNumCharts] = {"E_trans", "E_rot", "x y z", "roll pitch yaw", "value", "starts"};
   for (int i = 0; i < kNumCharts; ++i) {
     auto& c = charts_[i];
     c.chart = new QChart();

@@ -1,5 +1,5 @@
-// Per-frame error plots (Qt Charts): translation, rotation, per-axis parts and the value
-// head's confidence. Clicking a point asks for that frame.
+// Per-frame error plots (Qt Charts): translation, rotation, per-axis parts, the value
+// head's confidence and the start spread. Clicking a point asks for that frame.
 #pragma once
 
 #include <QWidget>
@@ -22,7 +22,8 @@ class ErrorPlots : public QWidget {
 
  public:
   // One chart per quantity.
-  enum Chart { kTranslation = 0, kRotation = 1, kAxesTrans = 2, kAxesRot = 3, kValue = 4, kNumCharts };
+  // kSpread: the start spread of multi-start runs (how far the other starts ended, m).
+  enum Chart { kTranslation = 0, kRotation = 1, kAxesTrans = 2, kAxesRot = 3, kValue = 4, kSpread = 5, kNumCharts };
   explicit ErrorPlots(QWidget* parent = nullptr);
 
   // Replaces the series `name` of chart `chart`; frames and values have equal sizes.

@@ -20,12 +20,16 @@ void PlotsController::Update() {
   auto seq = session_->sequence();
   if (!seq) return;
   for (const auto& [name, est] : session_->estimates()) {
-    std::vector<int> frames, vframes;
-    std::vector<double> et, er, ex, ey, ez, eroll, epitch, eyaw, value;
+    std::vector<int> frames, vframes, sframes;
+    std::vector<double> et, er, ex, ey, ez, eroll, epitch, eyaw, value, spread;
     for (size_t i = 0; i < est.world_from_camera.size(); ++i) {
       if (i < est.value.size() && std::isfinite(est.value[i])) {
         vframes.push_back(static_cast<int>(i));
         value.push_back(est.value[i]);
+      }
+      if (i < est.start_spread_m.size() && std::isfinite(est.start_spread_m[i])) {
+        sframes.push_back(static_cast<int>(i));
+        spread.push_back(est.start_spread_m[i]);
       }
       if (!est.world_from_camera[i] || i >= seq->gt.size()) continue;
       // Errors in the ground-truth camera frame, as in the paper.
@@ -50,6 +54,7 @@ void PlotsController::Update() {
     plots_->SetSeries(P::kAxesRot, n + " pitch", frames, epitch);
     plots_->SetSeries(P::kAxesRot, n + " yaw", frames, eyaw);
     if (!value.empty()) plots_->SetSeries(P::kValue, n, vframes, value);
+    if (!spread.empty()) plots_->SetSeries(P::kSpread, n, sframes, spread);
   }
 }
 

@@ -223,6 +223,7 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
                    "--starts 3 --start-spread 0.3,3", root + "/cli-starts/est.tum", multi.world_from_camera);
     ASSERT_EQ(multi.start_spread_m.size(), 5u);
     for (double v : multi.start_spread_m) EXPECT_TRUE(std::isfinite(v) && v >= 0) << v;
+    EXPECT_EQ(window.plots()->series_count(widgets::ErrorPlots::kSpread), 1);  // plotted too
     window.localizer_panel()->SetStarts(1, 0.25, 2.5);
   }
 #endif

@@ -42,7 +42,7 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   wide_->setChecked(false);
   wide_->setToolTip(tr("Learned methods, for guesses off by up to 2 m / 10 degrees: a network trained on such "
                        "guesses (File > Open wide model) takes the model's place as the first stage. Checking it "
-                       "sets 1 candidate, 3 refine iterations and 2 translation iterations (the far-guess chain); "
+                       "sets 1 candidate and 3 refine iterations (the far-guess chain); "
                        "unchecking puts back the earlier values. From guesses within 0.5 m / 5 degrees it does "
                        "harm: leave it off"));
   wide_model_ = new QLabel(tr("no wide model"), this);
@@ -186,15 +186,14 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
 
   connect(method_, &QComboBox::currentTextChanged, this, [this] { UpdateEnabled(); });
   connect(wide_, &QCheckBox::toggled, this, [this](bool on) {
+    // The far-guess chain's translation stages are the default chain's: left as they are.
     if (on) {
-      before_wide_ = {candidates_->value(), refine_iterations_->value(), translation_iterations_->value()};
+      before_wide_ = {candidates_->value(), refine_iterations_->value()};
       candidates_->setValue(1);
       refine_iterations_->setValue(3);
-      translation_iterations_->setValue(2);
     } else {
       candidates_->setValue(before_wide_[0]);
       refine_iterations_->setValue(before_wide_[1]);
-      translation_iterations_->setValue(before_wide_[2]);
     }
   });
   UpdateEnabled();

@@ -24,8 +24,8 @@ struct LocalizerPanelValues {
   int refine_iterations = 1;  // learned, with a refine model open: its iterations after those (0: off)
   bool manhattan = true;    // learned: the Manhattan rotation stage last (core/localize/manhattan.h)
   // Learned, with a wide model open: it takes the model's place as the first stage (far
-  // guesses). Checking it sets 1 candidate, 3 refine iterations and 2 translation iterations
-  // (the far-guess chain); unchecking it puts back what was set before.
+  // guesses). Checking it sets 1 candidate and 3 refine iterations (the far-guess chain; its
+  // translation stages are the default chain's); unchecking it puts back what was set before.
   bool wide = false;
   int translation_iterations = 1;  // learned, with translation models open: the translation stages
   // Run sequence: starts per frame (1: the guess alone; more: MultiStartLocalizer, the
@@ -105,8 +105,8 @@ class LocalizerPanel : public QWidget {
   QSpinBox* translation_iterations_;
   QSpinBox* starts_;
   QDoubleSpinBox *start_spread_m_, *start_spread_deg_;
-  // What "wide stage first" replaced: candidates, refine and translation iterations.
-  std::array<int, 3> before_wide_{4, 1, 1};
+  // What "wide stage first" replaced: candidates and refine iterations.
+  std::array<int, 2> before_wide_{4, 1};
   QLabel* wide_model_;
   bool has_wide_model_ = false;
   bool has_refine_model_ = false;

@@ -390,18 +390,23 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   window.localizer_panel()->SetRefineIterations(1);
   expect_steps_give_the_run();
   // Far guesses: with "wide stage first" checked the wide model takes the model's place,
-  // with the far-guess chain's settings (1 candidate, 3 refine and 2 translation
-  // iterations), and its rows are named; unchecked, the earlier settings come back.
+  // with the far-guess chain's settings (1 candidate, 3 refine iterations; the translation
+  // stages as they are: here the bundled three), and its rows are named; unchecked, the
+  // earlier settings come back.
   ASSERT_FALSE(window.localizer_controller()->wide_model_loaded());
   const QString models = QString(CAMLOC_SOURCE_DIR) + "/resources/models/";
   window.localizer_controller()->OpenWideModel(models + "enforcenet-wide.pt");
+  window.localizer_controller()->OpenTranslationModels({models + "enforcenet-translate320.pt",
+                                                        models + "enforcenet-translate320-fine.pt",
+                                                        models + "enforcenet-translate320-finer.pt"});
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_TRUE(window.localizer_controller()->wide_model_loaded());
+  ASSERT_EQ(window.localizer_controller()->translation_model_count(), 3);
   window.localizer_panel()->SetMaxIterations(2);
   window.localizer_panel()->SetWide(true);
   EXPECT_EQ(window.localizer_panel()->values().candidates, 1);
   EXPECT_EQ(window.localizer_panel()->values().refine_iterations, 3);
-  EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 2);
+  EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 3);
   window.localizer_controller()->Run();
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
@@ -411,9 +416,9 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_EQ(its.front().stage, 0);
     EXPECT_EQ(its.front().candidates.size(), 1u);
     EXPECT_EQ(row_stage(1), "wide");
-    EXPECT_EQ(its.back().stage, 5);  // wide, refine, refine 2, manhattan, translation, translation 2
-    EXPECT_EQ(row_stage(static_cast<int>(its.size())), "translation 2");
-    EXPECT_EQ(row_stage(static_cast<int>(its.size()) - 1), "translation");
+    EXPECT_EQ(its.back().stage, 6);  // wide, refine, refine 2, manhattan, translation, translation 2, 3
+    EXPECT_EQ(row_stage(static_cast<int>(its.size())), "translation 3");
+    EXPECT_EQ(row_stage(static_cast<int>(its.size()) - 1), "translation 2");
     for (size_t k = 1; k < its.size(); ++k) {
       EXPECT_GE(its[k].stage, its[k - 1].stage);
       EXPECT_EQ(its[k].pose_before.translation(), its[k - 1].pose_after.translation());
@@ -432,13 +437,17 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
                    "--model " + m + "enforcenet-wide.pt --candidates 1 --fusion mean --iterations 2 --refine-model " + m +
                        "enforcenet.pt --refine-model " + m + "enforcenet.pt --refine-iterations 3 3 "
                        "--refine-candidates 1 1 --manhattan --translation-model " + m +
-                       "enforcenet-translate320.pt --translation-model " + m + "enforcenet-translate320.pt --seed 1",
+                       "enforcenet-translate320.pt --translation-model " + m + "enforcenet-translate320-fine.pt "
+                       "--translation-model " + m + "enforcenet-translate320-finer.pt --seed 1",
                    root + "/cli-wide/est.tum", session.estimates().at("enforcenet").world_from_camera);
   }
 #endif
   window.localizer_panel()->SetWide(false);
   EXPECT_EQ(window.localizer_panel()->values().candidates, 8);
   EXPECT_EQ(window.localizer_panel()->values().refine_iterations, 1);
+  EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 3);
+  window.localizer_controller()->OpenTranslationModel(models + "enforcenet-translate320.pt");
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
   EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 1);
   window.localizer_panel()->SetMaxIterations(1);
   // File > Add translation stage: a second translation model after the first, the count

@@ -98,6 +98,7 @@ struct LocalizeArgs {
   int starts = 1;                   // runs from the guess and around it (MultiStartLocalizer)
   std::string start_spread = "0.5,5";
   double start_radius_m = 0.1;
+  bool start_options_given = false;  // --start-spread or --start-radius on the command line
 };
 
 Result<std::pair<int, int>> ParseFrames(const std::string& text, int n) {
@@ -410,7 +411,7 @@ int Run(const LocalizeArgs& a) {
     }
   }
   map_cloud.reset();
-  if (a.starts != 1 || a.start_spread != "0.5,5" || a.start_radius_m != 0.1) {
+  if (a.starts != 1 || a.start_options_given) {
     if (a.starts == 1) return Fail("--start-spread and --start-radius need --starts N (N > 1)");
     if (!localizer) return Fail("--starts: no localizer was built to run");
     localize::MultiStartOptions mo;
@@ -638,11 +639,16 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
   app.add_option("--starts", a->starts,
                  "Run the whole localizer from N starts, the guess and N-1 around it, and keep the end most of "
                  "them agree on (errors.csv: agreeing_starts, start_spread_m)")->capture_default_str();
-  app.add_option("--start-spread", a->start_spread, "--starts: +-T m per axis, +-R deg per angle around the guess")
-      ->capture_default_str();
-  app.add_option("--start-radius", a->start_radius_m, "--starts: ends closer than this (m) agree")->capture_default_str();
+  auto* start_spread = app.add_option("--start-spread", a->start_spread,
+                                      "--starts: +-T m per axis, +-R deg per angle around the guess")
+                           ->capture_default_str();
+  auto* start_radius =
+      app.add_option("--start-radius", a->start_radius_m, "--starts: ends closer than this (m) agree")->capture_default_str();
   app.add_flag("--quiet", a->quiet, "No progress line");
-  return [a]() { return Run(*a); };
+  return [a, start_spread, start_radius]() {
+    a->start_options_given = start_spread->count() + start_radius->count() > 0;
+    return Run(*a);
+  };
 });
 
 }  // namespace

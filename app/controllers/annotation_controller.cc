@@ -1,6 +1,5 @@
 #include "app/controllers/annotation_controller.h"
 
-#include <algorithm>
 #include <QStringList>
 #include <cmath>
 
@@ -190,6 +189,16 @@ void AnnotationController::ShowCurrent() {
   panel_->SetCurrent(frame, tags, a.severity, Q(a.note), a.bookmark, true);
 }
 
+namespace {
+// The frames of a multi-start estimate that have a start spread.
+std::vector<annotate::SpreadSample> SpreadSamples(const Estimate& est) {
+  std::vector<annotate::SpreadSample> samples;
+  for (size_t i = 0; i < est.start_spread_m.size(); ++i)
+    if (std::isfinite(est.start_spread_m[i])) samples.push_back({static_cast<int64_t>(i), est.start_spread_m[i]});
+  return samples;
+}
+}  // namespace
+
 int AnnotationController::Suggest() {
   review_.reset();
   auto seq = session_->sequence();
@@ -222,12 +231,8 @@ int AnnotationController::Suggest() {
     }
     found = annotate::SuggestFromErrors(samples, opt, &store_->set());
     source = tr("error of %1 against the ground truth").arg(Q(name));
-  } else if (std::any_of(est.start_spread_m.begin(), est.start_spread_m.end(),
-                         [](double v) { return std::isfinite(v); })) {
-    std::vector<annotate::SpreadSample> samples;
-    for (size_t i = 0; i < est.start_spread_m.size(); ++i)
-      if (std::isfinite(est.start_spread_m[i])) samples.push_back({static_cast<int64_t>(i), est.start_spread_m[i]});
-    found = annotate::SuggestFromSpreads(samples, opt, &store_->set());
+  } else if (std::vector<annotate::SpreadSample> spreads = SpreadSamples(est); !spreads.empty()) {
+    found = annotate::SuggestFromSpreads(spreads, opt, &store_->set());
     source = tr("start spread of %1 (no ground truth)").arg(Q(name));
   } else {
     std::vector<annotate::ConfidenceSample> samples;

@@ -1,6 +1,7 @@
 #include "core/annotate/suggestions.h"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -77,32 +78,39 @@ Status SuggestOptions::Check() const {
   return Status::Ok();
 }
 
-std::vector<Suggestion> SuggestFromErrors(const std::vector<ErrorSample>& samples, const SuggestOptions& o,
-                                          const AnnotationSet* set) {
+namespace {
+// Checks the options and every sample's frame, keeps what `candidate` makes of each sample
+// (nullopt: not a candidate) and groups them into suggestions.
+template <typename Sample, typename MakeCandidate>
+std::vector<Suggestion> SuggestFrom(const std::vector<Sample>& samples, const SuggestOptions& o,
+                                    const AnnotationSet* set, MakeCandidate candidate) {
   const Status st = o.Check();
   CAMLOC_CHECK(st.ok(), st.message());
   std::vector<Candidate> c;
-  for (const auto& s : samples) {
+  for (const Sample& s : samples) {
     CAMLOC_CHECK(s.frame >= 0, "frame ", s.frame);
-    if (!std::isfinite(s.trans_m) || !std::isfinite(s.rot_deg)) continue;  // no estimate
-    const double bt = s.trans_m / o.trans_threshold_m, br = s.rot_deg / o.rot_threshold_deg;
-    if (bt <= 1 && br <= 1) continue;
-    if (bt >= br)
-      c.push_back({s.frame, s.trans_m, bt, Format("trans error %.3f m > %.3f m", s.trans_m, o.trans_threshold_m)});
-    else
-      c.push_back({s.frame, s.rot_deg, br, Format("rot error %.2f deg > %.2f deg", s.rot_deg, o.rot_threshold_deg)});
+    if (std::optional<Candidate> k = candidate(s)) c.push_back(std::move(*k));
   }
   return Group(std::move(c), o, set);
+}
+}  // namespace
+
+std::vector<Suggestion> SuggestFromErrors(const std::vector<ErrorSample>& samples, const SuggestOptions& o,
+                                          const AnnotationSet* set) {
+  return SuggestFrom(samples, o, set, [&o](const ErrorSample& s) -> std::optional<Candidate> {
+    if (!std::isfinite(s.trans_m) || !std::isfinite(s.rot_deg)) return std::nullopt;  // no estimate
+    const double bt = s.trans_m / o.trans_threshold_m, br = s.rot_deg / o.rot_threshold_deg;
+    if (bt <= 1 && br <= 1) return std::nullopt;
+    if (bt >= br)
+      return Candidate{s.frame, s.trans_m, bt, Format("trans error %.3f m > %.3f m", s.trans_m, o.trans_threshold_m)};
+    return Candidate{s.frame, s.rot_deg, br, Format("rot error %.2f deg > %.2f deg", s.rot_deg, o.rot_threshold_deg)};
+  });
 }
 
 std::vector<Suggestion> SuggestFromConfidences(const std::vector<ConfidenceSample>& samples,
                                                const SuggestOptions& o, const AnnotationSet* set) {
-  const Status st = o.Check();
-  CAMLOC_CHECK(st.ok(), st.message());
-  std::vector<Candidate> c;
-  for (const auto& s : samples) {
-    CAMLOC_CHECK(s.frame >= 0, "frame ", s.frame);
-    if (!std::isfinite(s.confidence) || s.confidence >= o.confidence_threshold) continue;
+  return SuggestFrom(samples, o, set, [&o](const ConfidenceSample& s) -> std::optional<Candidate> {
+    if (!std::isfinite(s.confidence) || s.confidence >= o.confidence_threshold) return std::nullopt;
     // Badness grows as confidence falls. A positive threshold: threshold / confidence
     // (infinite at 0, capped). A negative one (EnforceNet's value head estimates minus the
     // pose loss, so its outputs are negative): confidence / threshold. Zero: 1 - confidence.
@@ -111,24 +119,17 @@ std::vector<Suggestion> SuggestFromConfidences(const std::vector<ConfidenceSampl
     if (t > 0) b = s.confidence > 0 ? std::min(t / s.confidence, 1e6) : 1e6;
     else if (t < 0) b = std::min(s.confidence / t, 1e6);
     else b = std::min(1.0 - s.confidence, 1e6);
-    c.push_back({s.frame, s.confidence, b,
-                 Format("confidence %.3f < %.3f", s.confidence, o.confidence_threshold)});
-  }
-  return Group(std::move(c), o, set);
+    return Candidate{s.frame, s.confidence, b, Format("confidence %.3f < %.3f", s.confidence, o.confidence_threshold)};
+  });
 }
 
 std::vector<Suggestion> SuggestFromSpreads(const std::vector<SpreadSample>& samples, const SuggestOptions& o,
                                            const AnnotationSet* set) {
-  const Status st = o.Check();
-  CAMLOC_CHECK(st.ok(), st.message());
-  std::vector<Candidate> c;
-  for (const auto& s : samples) {
-    CAMLOC_CHECK(s.frame >= 0, "frame ", s.frame);
-    if (!std::isfinite(s.spread_m) || s.spread_m <= o.spread_threshold_m) continue;
-    c.push_back({s.frame, s.spread_m, s.spread_m / o.spread_threshold_m,
-                 Format("starts disagree by %.3f m > %.3f m", s.spread_m, o.spread_threshold_m)});
-  }
-  return Group(std::move(c), o, set);
+  return SuggestFrom(samples, o, set, [&o](const SpreadSample& s) -> std::optional<Candidate> {
+    if (!std::isfinite(s.spread_m) || s.spread_m <= o.spread_threshold_m) return std::nullopt;
+    return Candidate{s.frame, s.spread_m, s.spread_m / o.spread_threshold_m,
+                     Format("starts disagree by %.3f m > %.3f m", s.spread_m, o.spread_threshold_m)};
+  });
 }
 
 SuggestionReview::SuggestionReview(std::vector<Suggestion> suggestions)

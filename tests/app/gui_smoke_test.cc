@@ -89,6 +89,23 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_TRUE(warnings.empty()) << warnings.front().toStdString();
     ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
   };
+#ifdef CAMLOC_CLI_PATH
+  // resources/models/NAME.
+  const auto model = [](const std::string& name) {
+    return std::string(CAMLOC_SOURCE_DIR) + "/resources/models/" + name;
+  };
+  // Run sequence, then camloc-cli localize with `args` into ROOT/OUT/est.tum: the same
+  // estimates (ExpectCliGives).
+  const auto sequence_gives_cli = [&](const std::string& args, const std::string& out) {
+    window.localizer_controller()->RunSequence();
+    EXPECT_TRUE(jobs.WaitForIdle(120000));
+    if (!errors.empty()) {
+      ADD_FAILURE() << errors.front().toStdString();
+      return;
+    }
+    ExpectCliGives(root, args, root + "/" + out + "/est.tum", session.estimates().at("enforcenet").world_from_camera);
+  };
+#endif
   window.open_controller()->Open(QString::fromStdString(root));
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
@@ -190,8 +207,7 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   // seed (frames several at once, each on one thread, in both), and a Reset's guess is the
   // CLI's gt-noise guess of that frame.
   {
-    const std::string models = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/";
-    const Trajectory cli = ExpectCliGives(root, "--model " + models + "enforcenet.pt --candidates 8 --fusion mean "
+    const Trajectory cli = ExpectCliGives(root, "--model " + model("enforcenet.pt") + " --candidates 8 --fusion mean "
                                           "--iterations 1 --seed 1", root + "/cli/est.tum",
                                           session.estimates().at("enforcenet").world_from_camera);
     ASSERT_EQ(cli.size(), 5u);
@@ -215,12 +231,9 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     // Run sequence from three starts a frame gives camloc-cli localize --starts 3's
     // estimates, and the estimate keeps every frame's start spread.
     window.localizer_panel()->SetStarts(3, 0.3, 3.0);
-    window.localizer_controller()->RunSequence();
-    ASSERT_TRUE(jobs.WaitForIdle(120000));
-    ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
+    sequence_gives_cli("--model " + model("enforcenet.pt") + " --candidates 8 --fusion mean --iterations 1 --seed 1 "
+                       "--starts 3 --start-spread 0.3,3", "cli-starts");
     const Estimate& multi = session.estimates().at("enforcenet");
-    ExpectCliGives(root, "--model " + models + "enforcenet.pt --candidates 8 --fusion mean --iterations 1 --seed 1 "
-                   "--starts 3 --start-spread 0.3,3", root + "/cli-starts/est.tum", multi.world_from_camera);
     ASSERT_EQ(multi.start_spread_m.size(), 5u);
     for (double v : multi.start_spread_m) EXPECT_TRUE(std::isfinite(v) && v >= 0) << v;
     EXPECT_EQ(window.plots()->series_count(widgets::ErrorPlots::kSpread), 1);  // plotted too
@@ -428,19 +441,13 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
 #ifdef CAMLOC_CLI_PATH
   // Run sequence with the whole chain gives what camloc-cli localize gives for the same
   // chain (the far-guess chain's shape, with the test's refine stages).
-  window.localizer_controller()->RunSequence();
-  ASSERT_TRUE(jobs.WaitForIdle(120000));
-  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
-  {
-    const std::string m = models.toStdString();
-    ExpectCliGives(root,
-                   "--model " + m + "enforcenet-wide.pt --candidates 1 --fusion mean --iterations 2 --refine-model " + m +
-                       "enforcenet.pt --refine-model " + m + "enforcenet.pt --refine-iterations 3 3 "
-                       "--refine-candidates 1 1 --manhattan --translation-model " + m +
-                       "enforcenet-translate320.pt --translation-model " + m + "enforcenet-translate320-fine.pt "
-                       "--translation-model " + m + "enforcenet-translate320-finer.pt --seed 1",
-                   root + "/cli-wide/est.tum", session.estimates().at("enforcenet").world_from_camera);
-  }
+  sequence_gives_cli("--model " + model("enforcenet-wide.pt") + " --candidates 1 --fusion mean --iterations 2 " +
+                         "--refine-model " + model("enforcenet.pt") + " --refine-model " + model("enforcenet.pt") +
+                         " --refine-iterations 3 3 --refine-candidates 1 1 --manhattan" +
+                         " --translation-model " + model("enforcenet-translate320.pt") +
+                         " --translation-model " + model("enforcenet-translate320-fine.pt") +
+                         " --translation-model " + model("enforcenet-translate320-finer.pt") + " --seed 1",
+                     "cli-wide");
 #endif
   window.localizer_panel()->SetWide(false);
   EXPECT_EQ(window.localizer_panel()->values().candidates, 8);
@@ -467,18 +474,12 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_EQ(row_stage(static_cast<int>(its.size())), "translation 2");
   }
 #ifdef CAMLOC_CLI_PATH
-  window.localizer_controller()->RunSequence();
-  ASSERT_TRUE(jobs.WaitForIdle(120000));
-  ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
-  {
-    const std::string m = models.toStdString();
-    ExpectCliGives(root,
-                   "--model " + m + "enforcenet.pt --candidates 8 --fusion mean --iterations 1 --refine-model " + m +
-                       "enforcenet.pt --refine-model " + m + "enforcenet.pt --refine-iterations 1 --manhattan "
-                       "--translation-model " + m + "enforcenet-translate320.pt --translation-model " + m +
-                       "enforcenet-translate320-fine.pt --seed 1",
-                   root + "/cli-two/est.tum", session.estimates().at("enforcenet").world_from_camera);
-  }
+  sequence_gives_cli("--model " + model("enforcenet.pt") + " --candidates 8 --fusion mean --iterations 1 " +
+                         "--refine-model " + model("enforcenet.pt") + " --refine-model " + model("enforcenet.pt") +
+                         " --refine-iterations 1 --manhattan" +
+                         " --translation-model " + model("enforcenet-translate320.pt") +
+                         " --translation-model " + model("enforcenet-translate320-fine.pt") + " --seed 1",
+                     "cli-two");
 #endif
   // A bad file is logged; the stages open stay.
   window.localizer_controller()->OpenTranslationModel("/nonexistent/translate.pt");

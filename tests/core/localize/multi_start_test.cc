@@ -1,5 +1,8 @@
 #include "core/localize/multi_start.h"
 
+#include <algorithm>
+#include <vector>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -102,11 +105,22 @@ TEST(MultiStartLocalizer, TheStartsThatAgreeWinOverTheGuessAndTheValue) {
   EXPECT_DOUBLE_EQ(r->value, -0.1);
   EXPECT_EQ(r->evaluations, 9 * 4);
   EXPECT_DOUBLE_EQ(r->total_ms, 9 * 2.0);
-  // The stuck ends lie 3 m from their starts, so from the truth the median other end is
-  // the truth itself (0) only if most agree; it is at least 0 and at most the farthest.
-  EXPECT_GE(r->start_spread_m, 0.0);
-  if (caught - 1 > 4) EXPECT_EQ(r->start_spread_m, 0.0);
-  if (caught - 1 < 4) EXPECT_GT(r->start_spread_m, 1.0);
+  // The spread: the median distance of the other eight ends (the caught ones at the truth,
+  // the stuck ones 3 m from their starts) from the estimate.
+  std::vector<double> others;
+  bool skipped_self = false;
+  for (const Pose& start : basin->starts) {
+    const Pose end = basin->Caught(start) ? kTruth : start * Pose(Eigen::Quaterniond::Identity(), {0, -3, 0});
+    const double d = (end.translation() - kTruth.translation()).norm();
+    if (d == 0 && !skipped_self) {
+      skipped_self = true;  // the chosen end itself
+      continue;
+    }
+    others.push_back(d);
+  }
+  ASSERT_EQ(others.size(), 8u);
+  std::sort(others.begin(), others.end());
+  EXPECT_NEAR(r->start_spread_m, 0.5 * (others[3] + others[4]), 1e-9);
 }
 
 TEST(MultiStartLocalizer, StartsAreSeededByTheSeedAndTheFrame) {

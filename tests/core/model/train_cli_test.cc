@@ -542,6 +542,8 @@ TEST_F(TrainCliTest, StartsRunTheChainFromSeveralGuessesAndWriteTheirSpread) {
   // Bad values are named.
   EXPECT_NE(Run(chain + "--start-spread 0.3,3 --out " + *root_ + "/x.tum"), 0);
   EXPECT_THAT(err_, HasSubstr("need --starts N"));
+  EXPECT_NE(Run(chain + "--start-radius 0.1 --out " + *root_ + "/x.tum"), 0);  // given, even at its default
+  EXPECT_THAT(err_, HasSubstr("need --starts N"));
   EXPECT_NE(Run(chain + "--starts 3 --start-spread 0.3 --out " + *root_ + "/x.tum"), 0);
   EXPECT_THAT(err_, HasSubstr("--start-spread: expected T,R"));
   EXPECT_NE(Run(chain + "--starts 99 --out " + *root_ + "/x.tum"), 0);

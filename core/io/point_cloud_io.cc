@@ -10,6 +10,7 @@
 #include <pcl/io/ply_io.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -435,9 +436,28 @@ struct PlyHeader {
   size_t vertices = 0;
   std::vector<std::string> vertex_properties;
   size_t vertex_stride = 0;  // bytes of a binary vertex record
-  bool only_vertices = true;  // no other element (faces...)
-  size_t data_offset = 0;     // first byte after end_header
+  size_t data_offset = 0;    // first byte after end_header
+  // The fewest bytes the body can take for the counts the header announces (every element,
+  // not only the vertices): binary, the scalar sizes and list counts of each record; ascii,
+  // one character and one separator a value. Saturates instead of overflowing.
+  uint64_t min_body_bytes = 0;
+  int max_element_line = 0;  // the line of the element that asks for the most bytes
 };
+
+// a * b + c, saturating at the largest uint64_t.
+uint64_t SaturatingMulAdd(uint64_t a, uint64_t b, uint64_t c) {
+  uint64_t r;
+  if (__builtin_mul_overflow(a, b, &r) || __builtin_add_overflow(r, c, &r))
+    return std::numeric_limits<uint64_t>::max();
+  return r;
+}
+
+// "0x0b" for a byte that cannot be shown as it is.
+std::string ByteName(char ch) {
+  char text[8];
+  std::snprintf(text, sizeof text, "0x%02x", static_cast<unsigned>(static_cast<unsigned char>(ch)));
+  return text;
+}
 
 int PlyTypeSize(std::string_view t) {
   if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
@@ -458,43 +478,94 @@ Result<PlyHeader> ReadPlyHeader(const std::string& path) {
   bool in_vertex = false, have_vertex = false;
   int line_no = 1;
   size_t bytes = raw.size() + 1;
+  // The element being read: its count, line, and the fewest bytes one of its records takes
+  // in binary and in ascii.
+  uint64_t count = 0, record_binary = 0, record_ascii = 0;
+  int element_line = 0;
+  uint64_t largest = 0;
+  auto close_element = [&] {
+    if (element_line == 0) return;
+    // A record with no properties still counts as one byte: a header must not announce
+    // billions of empty records that would be looped over.
+    const uint64_t record = std::max<uint64_t>(1, h.format == "ascii" ? record_ascii : record_binary);
+    const uint64_t need = SaturatingMulAdd(count, record, 0);
+    h.min_body_bytes = SaturatingMulAdd(1, h.min_body_bytes, need);
+    if (need >= largest) largest = need, h.max_element_line = element_line;
+  };
   while (std::getline(in, raw)) {
     ++line_no;
     bytes += raw.size() + 1;
     if (bytes > kMaxHeaderBytes) break;
-    const auto tok = internal::Split(internal::Trim(raw), " \t");
     const std::string where = path + ":" + std::to_string(line_no) + ": ";
+    // PCL's header parser splits some lines on spaces only and asserts on what it then
+    // finds (an obj_info line indented or separated by a vertical tab aborts the process),
+    // so a header line must begin with its keyword and hold printable characters and tabs.
+    if (!raw.empty() && raw.back() == '\r') raw.pop_back();
+    if (!raw.empty() && (raw[0] == ' ' || raw[0] == '\t'))
+      return Result<PlyHeader>::Error(where + "header line begins with white space; expected a keyword first");
+    for (const char ch : raw)
+      if ((static_cast<unsigned char>(ch) < 0x20 && ch != '\t') || static_cast<unsigned char>(ch) >= 0x7f)
+        return Result<PlyHeader>::Error(where + "control or non-ASCII character " + ByteName(ch) +
+                                        " in the header");
+    const auto tok = internal::Split(raw, " \t");
     if (tok.empty()) continue;
+    if (tok[0] != "format" && tok[0] != "element" && tok[0] != "property" && tok[0] != "comment" &&
+        tok[0] != "obj_info" && tok[0] != "end_header")
+      return Result<PlyHeader>::Error(where + "unknown header keyword " + Quote(tok[0]) +
+                                      " (expected format, element, property, comment, obj_info or end_header)");
     if (tok[0] == "end_header") {
       h.data_offset = bytes;
       if (h.format.empty()) return Result<PlyHeader>::Error(path + ": no 'format' line in the header");
       if (!have_vertex) return Result<PlyHeader>::Error(path + ": no 'element vertex' in the header");
+      close_element();
+      // ascii: the last value needs no separator after it.
+      if (h.format == "ascii" && h.min_body_bytes > 0) --h.min_body_bytes;
       return h;
     }
     if (tok[0] == "format") {
       if (tok.size() < 2 || (tok[1] != "ascii" && tok[1] != "binary_little_endian" &&
                              tok[1] != "binary_big_endian"))
         return Result<PlyHeader>::Error(where + "expected format ascii|binary_little_endian|binary_big_endian");
+      if (element_line != 0) return Result<PlyHeader>::Error(where + "'format' after the first element");
       h.format = std::string(tok[1]);
     } else if (tok[0] == "element") {
-      in_vertex = tok.size() == 3 && tok[1] == "vertex";
-      if (!in_vertex) h.only_vertices = false;
+      close_element();
+      if (tok.size() != 3) return Result<PlyHeader>::Error(where + "expected 'element NAME COUNT'");
+      int64_t n;
+      if (!internal::ParseInt64(tok[2], &n) || n < 0)
+        return Result<PlyHeader>::Error(where + "element " + std::string(tok[1]) + " count " + Quote(tok[2]) +
+                                        ", expected a non-negative integer");
+      in_vertex = tok[1] == "vertex";
       if (in_vertex) {
-        int64_t n;
-        if (!internal::ParseInt64(tok[2], &n) || n < 0)
-          return Result<PlyHeader>::Error(where + "element vertex count " + Quote(tok[2]) +
-                                          ", expected a non-negative integer");
+        if (have_vertex) return Result<PlyHeader>::Error(where + "a second 'element vertex'");
         h.vertices = static_cast<size_t>(n);
         have_vertex = true;
       }
-    } else if (tok[0] == "property" && in_vertex) {
-      if (tok.size() >= 2 && tok[1] == "list")
-        return Result<PlyHeader>::Error(where + "list property in the vertex element; expected scalars");
+      count = static_cast<uint64_t>(n);
+      record_binary = record_ascii = 0;
+      element_line = line_no;
+    } else if (tok[0] == "property") {
+      if (element_line == 0) return Result<PlyHeader>::Error(where + "'property' before any 'element'");
+      if (tok.size() >= 2 && tok[1] == "list") {
+        if (in_vertex)
+          return Result<PlyHeader>::Error(where + "list property in the vertex element; expected scalars");
+        if (tok.size() != 5) return Result<PlyHeader>::Error(where + "expected 'property list COUNT_TYPE TYPE NAME'");
+        const int count_size = PlyTypeSize(tok[2]);
+        if (count_size == 0 || PlyTypeSize(tok[3]) == 0)
+          return Result<PlyHeader>::Error(where + "unknown list type in " + Quote(internal::Trim(raw)));
+        record_binary += count_size;  // an empty list still has its count
+        record_ascii += 2;
+        continue;
+      }
       if (tok.size() != 3) return Result<PlyHeader>::Error(where + "expected 'property TYPE NAME'");
       const int size = PlyTypeSize(tok[1]);
       if (size == 0) return Result<PlyHeader>::Error(where + "unknown property type " + Quote(tok[1]));
-      h.vertex_properties.emplace_back(tok[2]);
-      h.vertex_stride += size;
+      record_binary += size;
+      record_ascii += 2;
+      if (in_vertex) {
+        h.vertex_properties.emplace_back(tok[2]);
+        h.vertex_stride += size;
+      }
     }
   }
   return Result<PlyHeader>::Error(path + ": the PLY header has no end_header line");
@@ -524,17 +595,21 @@ Result<PointCloud> ReadPly(const std::string& path, PointCloudFileInfo* info, Pr
     if (!FindLayout(props).has_xyz())
       return Result<PointCloud>::Error(path + ": vertex properties lack x, y or z");
   }
-  if (header->format != "ascii" && header->only_vertices) {
+  {
+    // PCL sizes its buffers from the header's counts before it reads a byte of the body, so
+    // a header that announces more than the file can hold is refused here (it would
+    // otherwise ask for gigabytes).
     std::error_code ec;
     const uintmax_t size = fs::file_size(path, ec);
-    const size_t have = !ec && size > header->data_offset ? static_cast<size_t>(size - header->data_offset) : 0;
-    const size_t need = header->vertices * header->vertex_stride;
-    if (have < need)
+    const uint64_t have = !ec && size > header->data_offset ? size - header->data_offset : 0;
+    if (have < header->min_body_bytes)
       return Result<PointCloud>::Error(
-          path + ": truncated: " + std::to_string(header->vertices) + " vertices of " +
-          std::to_string(header->vertex_stride) + " bytes need " + std::to_string(need) +
-          " bytes after the header (byte offset " + std::to_string(header->data_offset) +
-          "), found " + std::to_string(have));
+          path + ":" + std::to_string(header->max_element_line) + ": truncated: the header's " +
+          (header->format == "ascii" ? "ascii" : "binary") + " elements need at least " +
+          std::to_string(header->min_body_bytes) + " bytes after the header (byte offset " +
+          std::to_string(header->data_offset) + "), found " + std::to_string(have) + " (" +
+          std::to_string(header->vertices) + " vertices of " + std::to_string(header->vertex_properties.size()) +
+          " properties)");
   }
   pcl::PCLPointCloud2 blob;
   try {

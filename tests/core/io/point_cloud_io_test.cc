@@ -129,6 +129,42 @@ TEST(PointCloudIo, RealPlyMapsScalarIntensity) {
   EXPECT_LT(lo, hi);  // real values, not an empty or constant channel
 }
 
+// The body-size check counts every element, so a mesh's faces must not make a complete
+// file look truncated, and a file exactly as long as its smallest body must load.
+TEST(PointCloudIo, PlyWithFacesAndShortestAsciiBodyLoad) {
+  TempDir dir;
+  const std::string ascii = WriteText(
+      dir.File("mesh.ply"),
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 2\n3 0 1 2\n");
+  auto cloud = ReadPointCloud(ascii);
+  ASSERT_TRUE(cloud.ok()) << cloud.message();
+  ASSERT_EQ(cloud->size(), 3u);
+  EXPECT_EQ(cloud->xyz[2], Eigen::Vector3f(0, 1, 2));
+
+  std::string body;
+  for (float v : {1.f, 2.f, 3.f, 4.f, 5.f, 6.f}) body.append(reinterpret_cast<const char*>(&v), 4);
+  body += std::string("\x03\0\0\0\0\x01\0\0\0\x01\0\0\0", 13);  // one face: 3 indices
+  const std::string binary = WriteText(
+      dir.File("mesh_binary.ply"),
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n" + body);
+  cloud = ReadPointCloud(binary);
+  ASSERT_TRUE(cloud.ok()) << cloud.message();
+  ASSERT_EQ(cloud->size(), 2u);
+  EXPECT_EQ(cloud->xyz[1], Eigen::Vector3f(4, 5, 6));
+
+  // The shortest ascii body: one character a value, no newline at the end.
+  const std::string shortest = WriteText(
+      dir.File("shortest.ply"),
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+      "end_header\n1 2 3\n4 5 6");
+  cloud = ReadPointCloud(shortest);
+  ASSERT_TRUE(cloud.ok()) << cloud.message();
+  EXPECT_EQ(cloud->size(), 2u);
+}
+
 TEST(PointCloudIo, RealKittiBins) {
   for (const char* name : {"kitti_object/velodyne/000000.bin", "kitti_object/velodyne/000001.bin",
                            "kitti_object/velodyne/000002.bin"}) {
@@ -362,7 +398,47 @@ INSTANTIATE_TEST_SUITE_P(
         BadPcd{"ply_truncated.ply",
                "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\n"
                "property float y\nproperty float z\nend_header\n" + std::string(24, '\0'),
-               "truncated: 100 vertices of 12 bytes need 1200 bytes after the header (byte offset 117), found 24"},
+               ":3: truncated: the header's binary elements need at least 1200 bytes after the header "
+               "(byte offset 117), found 24"},
+        // Found by fuzzing: PCL sized its buffer from an ascii header's count (gigabytes) before
+        // reading the body. ascii values take at least two bytes each (the last one, one).
+        BadPcd{"ply_ascii_overclaim.ply",
+               "ply\nformat ascii 1.0\nelement vertex 596523235\nproperty float x\nproperty float y\n"
+               "property float z\nproperty float w\nend_header\n1 2 3 4\n",
+               ":3: truncated: the header's ascii elements need at least 4772185879 bytes"},
+        BadPcd{"ply_ascii_one_short.ply",
+               "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+               "property float z\nend_header\n1 2 3\n4 5",
+               "need at least 11 bytes after the header (byte offset 100), found 9"},
+        // Every element counts, not only the vertices (PCL resizes range_grid from its count).
+        BadPcd{"ply_range_grid_overclaim.ply",
+               "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
+               "property float y\nproperty float z\nelement range_grid 1000000000\n"
+               "property list uchar int vertex_indices\nend_header\n" + std::string(13, '\0'),
+               ":7: truncated: the header's binary elements need at least 1000000012 bytes"},
+        BadPcd{"ply_empty_records.ply",
+               "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+               "property float z\nelement camera 9000000000000000000\nend_header\n1 2 3\n",
+               ":7: truncated: the header's ascii elements need at least 9000000000000000005 bytes"},
+        BadPcd{"ply_count_overflow.ply",
+               "ply\nformat binary_big_endian 1.0\nelement vertex 9000000000000000000\nproperty double x\n"
+               "property double y\nproperty double z\nend_header\n",
+               "need at least 18446744073709551615 bytes"},
+        BadPcd{"ply_bad_list.ply",
+               "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+               "property float z\nelement face 1\nproperty list uchar vertex_indices\nend_header\n",
+               ":8: expected 'property list COUNT_TYPE TYPE NAME'"},
+        // Found by fuzzing: PCL's header parser asserted (abort) on an obj_info line whose
+        // words were separated by vertical tabs, and would on an indented one.
+        BadPcd{"ply_vertical_tab.ply",
+               "ply\nformat ascii 1.0\n\x0b\x0bobj_info\x0b.59\nelement vertex 0\nend_header\n",
+               ":3: control or non-ASCII character 0x0b in the header"},
+        BadPcd{"ply_indented.ply", "ply\nformat ascii 1.0\n obj_info x\nelement vertex 0\nend_header\n",
+               ":3: header line begins with white space"},
+        BadPcd{"ply_unknown_keyword.ply", "ply\nformat ascii 1.0\nafoyartply\nelement vertex 0\nend_header\n",
+               ":3: unknown header keyword 'afoyartply'"},
+        BadPcd{"ply_property_first.ply", "ply\nformat ascii 1.0\nproperty float x\n",
+               ":3: 'property' before any 'element'"},
         BadPcd{"unknown.xyz", "1 2 3\n", "unknown point cloud format"}),
     [](const ::testing::TestParamInfo<BadPcd>& info) {
       std::string n = info.param.name;

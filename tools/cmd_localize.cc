@@ -12,6 +12,8 @@
 // --manhattan-early runs it also between the first stage and the refine stages.
 // --translation-model adds, after everything, a translation-only iteration of a network
 // trained on guesses with little rotation error (what the Manhattan stage leaves).
+// --nmi-polish then adds NMI in a small region, the Manhattan stage again and the last
+// translation stage again.
 //
 // SEQDIR holds images/ (read in name order), calib.yaml and, when there is ground truth,
 // poses.tum (world_from_camera, one line per image). The map defaults to SEQDIR/../map.pcd
@@ -69,6 +71,20 @@ namespace fs = std::filesystem;
 CancelFlag g_cancel;
 void OnLocalizeSigint(int) { g_cancel.Cancel(); }
 
+// "T,R": two numbers separated by a comma, nothing else.
+bool ParsePair(const std::string& text, double* first, double* second) {
+  char* end = nullptr;
+  const double a = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != ',') return false;
+  const char* rest = end + 1;
+  const double b = std::strtod(rest, &end);
+  if (end == rest || *end != '\0') return false;
+  *first = a;
+  *second = b;
+  return true;
+}
+
+
 struct LocalizeArgs {
   std::string data, map, model, method = "enforcenet", init = "gt-noise", out, trace, frames;
   double trans_noise_m = 0.5, rot_noise_deg = 5.0;
@@ -79,6 +95,9 @@ struct LocalizeArgs {
   double spread_trans_m = -1, spread_rot_deg = -1;
   std::string fusion;
   std::string nmi_channel = "auto";
+  std::string nmi_steps, nmi_max_offset;  // "T,R"; empty: the defaults (of --method nmi or --nmi-polish)
+  bool nmi_polish = false;  // after the translation stages: NMI, the Manhattan stage, the last translation stage
+  int nmi_levels = -1;      // --nmi-polish's levels (-1: 2)
   std::vector<std::string> refine_models;  // networks run after the first, in order (plain regression)
   std::vector<int> refine_iterations{2};   // one for every refine stage, or one each
   std::vector<int> refine_candidates{1};   // one for every refine stage, or one each
@@ -100,6 +119,19 @@ struct LocalizeArgs {
   double start_radius_m = 0.1;
   bool start_options_given = false;  // --start-spread or --start-radius on the command line
 };
+
+// --nmi-channel, --nmi-steps and --nmi-max-offset into `o` (its other fields kept), checked.
+Status SetNmiOptions(const LocalizeArgs& a, bool frame_parallel, localize::NmiLocalizerOptions* o) {
+  auto ch = localize::ParseNmiChannel(a.nmi_channel);
+  if (!ch.ok()) return Status::Error(ch.message());
+  o->channel = *ch;
+  if (!a.nmi_steps.empty() && !ParsePair(a.nmi_steps, &o->step_trans_m, &o->step_rot_deg))
+    return Status::Error("--nmi-steps: expected T,R (metres, degrees), got '" + a.nmi_steps + "'");
+  if (!a.nmi_max_offset.empty() && !ParsePair(a.nmi_max_offset, &o->max_offset_trans_m, &o->max_offset_rot_deg))
+    return Status::Error("--nmi-max-offset: expected T,R (metres, degrees), got '" + a.nmi_max_offset + "'");
+  o->render.threads = frame_parallel ? 1 : a.threads;
+  return o->Check();
+}
 
 Result<std::pair<int, int>> ParseFrames(const std::string& text, int n) {
   if (text.empty()) return std::make_pair(0, n);
@@ -323,14 +355,10 @@ int Run(const LocalizeArgs& a) {
     }
   } else if (a.method == "nmi") {
     if (!a.refine_models.empty()) return Fail("--refine-model needs a learned --method (enforcenet or poseregression)");
+    if (a.nmi_polish) return Fail("--nmi-polish needs a learned --method (enforcenet or poseregression)");
     localize::NmiLocalizerOptions o;
-    auto ch = localize::ParseNmiChannel(a.nmi_channel);
-    if (!ch.ok()) return Fail(ch.message());
-    o.channel = *ch;
     if (a.iterations > 0) o.levels = a.iterations;
-    o.render.threads = frame_parallel ? 1 : a.threads;
-    const Status st = o.Check();
-    if (!st.ok()) return Fail(st.message());
+    if (const Status st = SetNmiOptions(a, frame_parallel, &o); !st.ok()) return Fail(st.message());
     localizer = std::make_unique<localize::NmiLocalizer>(renderer, o);
   } else if (a.method == "manhattan") {
     if (!a.refine_models.empty()) return Fail("--refine-model needs a learned --method (enforcenet or poseregression)");
@@ -350,6 +378,7 @@ int Run(const LocalizeArgs& a) {
   const char* const kEarlyNeeds =
       "--manhattan-early needs --manhattan and --refine-model (it runs between the first stage and the refine stages)";
   const bool manhattan_stage = a.method == "manhattan" || a.manhattan;
+  std::shared_ptr<const localize::Localizer> manhattan_stage_ptr;  // reused by --nmi-polish
   const bool manhattan_options = a.manhattan_yaw != "auto" || !a.manhattan_sigma_deg.empty() ||
                                  std::isfinite(a.manhattan_min_length_px) || a.manhattan_width != -1 ||
                                  std::isfinite(a.manhattan_length_exponent) ||
@@ -382,6 +411,7 @@ int Run(const LocalizeArgs& a) {
     if (std::isfinite(a.manhattan_max_correction_deg)) mo.max_correction_deg = a.manhattan_max_correction_deg;
     if (const Status st = mo.Check(); !st.ok()) return Fail("--manhattan-*: " + st.message());
     auto manhattan = std::make_shared<const localize::ManhattanLocalizer>(mo);
+    manhattan_stage_ptr = manhattan;
     if (a.manhattan_early) {
       // Also right after the first stage: the refine stages start from its rotation.
       auto* chain = dynamic_cast<localize::ChainedLocalizer*>(localizer.get());
@@ -396,18 +426,42 @@ int Run(const LocalizeArgs& a) {
   }
   if (!a.translation_mirror.empty() && a.translation_models.empty())
     return Fail("--translation-mirror needs --translation-model");
+  const bool nmi_options = !a.nmi_steps.empty() || !a.nmi_max_offset.empty() || a.nmi_levels != -1;
+  if (nmi_options && a.method != "nmi" && !a.nmi_polish)
+    return Fail("--nmi-steps, --nmi-max-offset and --nmi-levels need --method nmi or --nmi-polish");
+  if (a.nmi_levels != -1 && a.method == "nmi") return Fail("--nmi-levels is --nmi-polish's; --method nmi takes --iterations");
+  if (a.nmi_polish && a.translation_models.empty())
+    return Fail("--nmi-polish needs --translation-model (it runs after the translation stages and repeats the last)");
   if (!a.translation_models.empty()) {
     if (!learned) return Fail("--translation-model needs a learned --method (enforcenet or poseregression)");
     const size_t n = a.translation_models.size();
+    std::shared_ptr<const localize::PosePredictor> last_predictor;
     for (size_t i = 0; i < n; ++i) {
       const std::string& path = a.translation_models[i];
       auto net = model::PoseNet::Load(path);
       if (!net.ok()) return Fail("--translation-model: " + net.message());
+      last_predictor = localize::MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net)),
+                                                          /*mirror=*/a.translation_mirror != "off");
       append_stage(std::make_shared<const localize::LearnedLocalizer>(
-          renderer,
-          localize::MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net)),
-                                             /*mirror=*/a.translation_mirror != "off"),
-          learned_options.TranslationStage(static_cast<int>(a.refine_models.size() + i), /*last=*/i + 1 == n)));
+          renderer, last_predictor,
+          learned_options.TranslationStage(static_cast<int>(a.refine_models.size() + i),
+                                           /*last=*/i + 1 == n && !a.nmi_polish)));
+    }
+    if (a.nmi_polish) {
+      // NMI over the six degrees of freedom from the chain's estimate, in a small region;
+      // then the Manhattan stage again from its rotation and the last translation stage.
+      localize::NmiLocalizerOptions o;
+      o.levels = a.nmi_levels == -1 ? 2 : a.nmi_levels;
+      o.step_trans_m = 0.05;
+      o.step_rot_deg = 0.5;
+      o.max_offset_trans_m = 0.3;
+      o.max_offset_rot_deg = 2;
+      if (const Status st = SetNmiOptions(a, frame_parallel, &o); !st.ok()) return Fail("--nmi-polish: " + st.message());
+      append_stage(std::make_shared<const localize::NmiLocalizer>(renderer, o));
+      if (manhattan_stage_ptr) append_stage(manhattan_stage_ptr);
+      append_stage(std::make_shared<const localize::LearnedLocalizer>(
+          renderer, last_predictor,
+          learned_options.TranslationStage(static_cast<int>(a.refine_models.size() + n), /*last=*/true)));
     }
   }
   map_cloud.reset();
@@ -418,12 +472,7 @@ int Run(const LocalizeArgs& a) {
     mo.starts = a.starts;
     mo.radius_m = a.start_radius_m;
     mo.seed = a.seed;
-    char* end = nullptr;
-    const char* text = a.start_spread.c_str();
-    mo.spread_trans_m = std::strtod(text, &end);
-    const bool comma = end != text && *end == ',';
-    if (comma) mo.spread_rot_deg = std::strtod(end + 1, &end);
-    if (!comma || *end != '\0')
+    if (!ParsePair(a.start_spread, &mo.spread_trans_m, &mo.spread_rot_deg))
       return Fail("--start-spread: expected T,R (+- metres per axis, +- degrees per angle), got '" + a.start_spread + "'");
     if (const Status st = mo.Check(); !st.ok()) return Fail("--starts/--start-spread/--start-radius: " + st.message());
     localizer = std::make_unique<localize::MultiStartLocalizer>(std::shared_ptr<const localize::Localizer>(std::move(localizer)), mo);
@@ -583,6 +632,17 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "all candidates' corrected poses) or weighted (weighted by the values)");
   app.add_option("--iterations", a->iterations, "Learned: max iterations (default 3); nmi: coarse-to-fine levels (default 3)");
   app.add_option("--nmi-channel", a->nmi_channel, "nmi: auto, intensity, depth-edges or both")->capture_default_str();
+  app.add_option("--nmi-steps", a->nmi_steps,
+                 "nmi and --nmi-polish: the first level's simplex steps T,R, metres and degrees (default 0.4,4; "
+                 "--nmi-polish 0.05,0.5; each later level 0.4 of the one before)");
+  app.add_option("--nmi-max-offset", a->nmi_max_offset,
+                 "nmi and --nmi-polish: poses farther than T m or R deg from the guess are not searched (default "
+                 "1.5,15; --nmi-polish 0.3,2; 0 = unbounded)");
+  app.add_flag("--nmi-polish", a->nmi_polish,
+               "After the translation stages: NMI over the six degrees of freedom in a small region (--nmi-steps, "
+               "--nmi-max-offset, --nmi-levels), then the Manhattan stage again (with --manhattan) and the last "
+               "--translation-model again (README: \"Polishing with mutual information\")");
+  app.add_option("--nmi-levels", a->nmi_levels, "--nmi-polish: coarse-to-fine levels (default 2)");
   app.add_option("--refine-model", a->refine_models,
                  "Learned: a second model run from the first one's estimate (e.g. one trained on small "
                  "rotation errors, --range 0.5,1), as plain regression unless --refine-candidates > 1; "

@@ -228,6 +228,77 @@ TEST_F(TrainCliTest, TrainsWithLossWeightsAndTheLocalizerUsesTheModel) {
   EXPECT_THAT(err_, HasSubstr("best, mean or weighted"));
 }
 
+// --nmi-polish: after the translation stages, NMI within its region of the chain's
+// estimate, the Manhattan stage again from NMI's pose and the last translation stage again
+// (rotation kept); --method nmi's region option; the options' errors.
+TEST_F(TrainCliTest, NmiPolishAfterTheTranslationStages) {
+  const std::string seq = *root_ + "/data/G0/T1_J0_K0", trace = *root_ + "/polish.json";
+  const std::string model = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet.pt";
+  const std::string translate = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-translate320.pt";
+  const std::string chain = "localize --data " + seq + " --model " + model + " --manhattan --translation-model " +
+                            translate + " --frames 0:2 --threads 1 --quiet ";
+  ASSERT_EQ(Run(chain + "--nmi-polish --nmi-max-offset 0.04,0.4 --out " + *root_ + "/polish.tum --trace " + trace), 0)
+      << err_;
+  auto frames = localize::ReadTraceJson(trace);
+  ASSERT_TRUE(frames.ok()) << frames.message();
+  ASSERT_EQ(frames->size(), 2u);
+  for (const auto& f : *frames) {
+    const auto& r = f.result;
+    EXPECT_EQ(r.method, "enforcenet+manhattan+enforcenet+nmi+manhattan+enforcenet");
+    std::vector<const localize::IterationTrace*> nmi, manhattan2;
+    for (const auto& it : r.iterations) {
+      if (it.stage == 3) nmi.push_back(&it);
+      if (it.stage == 4) manhattan2.push_back(&it);
+    }
+    ASSERT_FALSE(nmi.empty());
+    ASSERT_EQ(manhattan2.size(), 2u);  // its two levels
+    // NMI starts where the translation stage ended and stays within --nmi-max-offset.
+    const Pose start = nmi.front()->pose_before;
+    const Pose nmi_end = manhattan2.front()->pose_before;
+    const PoseError moved = ComputePoseError(nmi_end, start);
+    EXPECT_LE(moved.trans_m, 0.04 + 1e-9);
+    EXPECT_LE(moved.rot_deg(), 0.4 + 1e-9);
+    // The Manhattan stage keeps NMI's centre; the last stage keeps the Manhattan rotation.
+    EXPECT_LT((manhattan2.back()->pose_after.translation() - nmi_end.translation()).norm(), 1e-9);
+    const auto& last = r.iterations.back();
+    EXPECT_EQ(last.stage, 5);
+    EXPECT_LT(last.pose_before.rotation().angularDistance(manhattan2.back()->pose_after.rotation()), 1e-9);
+    EXPECT_LT(last.pose_before.rotation().angularDistance(last.pose_after.rotation()), 1e-9);
+    EXPECT_TRUE(std::isfinite(r.value));  // the last translation stage's value
+  }
+
+  // --method nmi keeps to its region too.
+  const std::string nmi_out = *root_ + "/nmi_region.tum";
+  ASSERT_EQ(Run("localize --data " + seq + " --method nmi --iterations 1 --nmi-steps 0.1,1 --nmi-max-offset 0.01,0.1 "
+                "--frames 0:2 --threads 1 --quiet --out " + nmi_out),
+            0)
+      << err_;
+  auto est = io::ReadTrajectory(nmi_out), init = io::ReadTrajectory(*root_ + "/nmi_region.init.txt");
+  ASSERT_TRUE(est.ok() && init.ok());
+  ASSERT_EQ(est->size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    const PoseError d = ComputePoseError(est->poses[i], init->poses[i]);
+    EXPECT_LE(d.trans_m, 0.01 + 1e-9) << i;
+    EXPECT_LE(d.rot_deg(), 0.1 + 1e-9) << i;
+  }
+
+  const std::string out = " --out " + *root_ + "/x.tum";
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan --nmi-polish" + out), 0);
+  EXPECT_THAT(err_, HasSubstr("--nmi-polish needs --translation-model"));
+  EXPECT_NE(Run("localize --data " + seq + " --method nmi --nmi-polish" + out), 0);
+  EXPECT_THAT(err_, HasSubstr("--nmi-polish needs a learned --method"));
+  EXPECT_NE(Run(chain + "--nmi-steps 0.1,1" + out), 0);
+  EXPECT_THAT(err_, HasSubstr("need --method nmi or --nmi-polish"));
+  EXPECT_NE(Run(chain + "--nmi-polish --nmi-steps 0.1" + out), 0);
+  EXPECT_THAT(err_, HasSubstr("--nmi-steps: expected T,R (metres, degrees), got '0.1'"));
+  EXPECT_NE(Run(chain + "--nmi-polish --nmi-max-offset 0.1,2x" + out), 0);
+  EXPECT_THAT(err_, HasSubstr("--nmi-max-offset: expected T,R"));
+  EXPECT_NE(Run(chain + "--nmi-polish --nmi-steps -0.1,1" + out), 0);
+  EXPECT_THAT(err_, HasSubstr("--nmi-polish: "));
+  EXPECT_NE(Run("localize --data " + seq + " --method nmi --nmi-levels 2" + out), 0);
+  EXPECT_THAT(err_, HasSubstr("--nmi-levels is --nmi-polish's"));
+}
+
 // The Manhattan rotation stage: alone from --init (rotation only, no value), after the
 // learned stages (the chain's last stage, the learned value kept), followed by a
 // translation-only stage, and the options' errors.

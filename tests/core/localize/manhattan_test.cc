@@ -278,6 +278,8 @@ TEST(Manhattan, BadFramesAndOptionsAreErrors) {
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.sigma_deg.clear(); }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.sigma_deg = {2, 0}; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.max_correction_deg = 0; }).ok());
+  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scale = 0; }).ok());
+  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scale = 1.5; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.min_length_px = -1; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.max_width = -2; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.axes_yaw_rad = std::nan(""); }).ok());
@@ -338,6 +340,35 @@ TEST(Manhattan, ReducesRotationErrorOnAGeneratedGarage) {
   const double b = eval::Median(before), a = eval::Median(after);
   std::printf("Manhattan stage, demo garage, %zu frames: median E_rot %.2f -> %.2f deg\n", before.size(), b, a);
   EXPECT_LT(a, 0.5 * b);
+}
+
+// LSD's smoothing (lsd_scale) keeps the rendered images' noise out of the segments: started at
+// the ground truth, the stage stays nearer it with the default scale than with none (1).
+TEST(Manhattan, LsdSmoothingKeepsImageNoiseOutOfTheRotation) {
+  const camloc::testing::DemoGarage garage(12);
+  ASSERT_TRUE(garage.status().ok()) << garage.status().message();
+  auto seq = garage.OpenSequence();
+  ASSERT_TRUE(seq.ok()) << seq.message();
+  ManhattanOptions unsmoothed;
+  unsmoothed.lsd_scale = 1.0;
+  const ManhattanLocalizer smoothed_stage, unsmoothed_stage(unsmoothed);
+  std::vector<double> smoothed, raw;
+  for (int i = 0; i < seq->size(); ++i) {
+    auto image = seq->LoadImage(i);
+    ASSERT_TRUE(image.ok()) << image.message();
+    const Pose truth = seq->world_from_camera().poses[i];
+    const Frame frame{*image, seq->calibration().camera, i, 0};
+    auto a = smoothed_stage.Localize(frame, truth);
+    auto b = unsmoothed_stage.Localize(frame, truth);
+    ASSERT_TRUE(a.ok() && b.ok());
+    smoothed.push_back(RotationErrorDeg(truth, a->world_from_camera));
+    raw.push_back(RotationErrorDeg(truth, b->world_from_camera));
+  }
+  const double s = eval::Median(smoothed), r = eval::Median(raw);
+  std::printf("Manhattan stage from the ground truth, demo garage, %zu frames: median E_rot %.3f deg "
+              "(lsd_scale %.1f), %.3f deg (1.0)\n",
+              smoothed.size(), s, ManhattanOptions{}.lsd_scale, r);
+  EXPECT_LT(s, 0.5 * r);
 }
 
 }  // namespace

@@ -110,7 +110,8 @@ struct LocalizeArgs {
   // Manhattan stage options; NaN / -1 / empty = not given (ManhattanOptions' defaults).
   std::string manhattan_yaw = "auto";
   double manhattan_min_length_px = std::nan(""), manhattan_length_exponent = std::nan(""),
-         manhattan_max_correction_deg = std::nan(""), manhattan_lsd_scale = std::nan("");
+         manhattan_max_correction_deg = std::nan("");
+  std::vector<double> manhattan_lsd_scales;
   std::vector<double> manhattan_sigma_deg;
   std::vector<std::string> translation_models;
   int manhattan_width = -1;
@@ -382,7 +383,7 @@ int Run(const LocalizeArgs& a) {
   const bool manhattan_options = a.manhattan_yaw != "auto" || !a.manhattan_sigma_deg.empty() ||
                                  std::isfinite(a.manhattan_min_length_px) || a.manhattan_width != -1 ||
                                  std::isfinite(a.manhattan_length_exponent) ||
-                                 std::isfinite(a.manhattan_max_correction_deg) || std::isfinite(a.manhattan_lsd_scale);
+                                 std::isfinite(a.manhattan_max_correction_deg) || !a.manhattan_lsd_scales.empty();
   if (manhattan_options && !manhattan_stage)
     return Fail("the --manhattan-* options need --manhattan (or --method manhattan)");
   if (manhattan_stage) {
@@ -407,7 +408,7 @@ int Run(const LocalizeArgs& a) {
     if (!a.manhattan_sigma_deg.empty()) mo.sigma_deg = a.manhattan_sigma_deg;
     if (std::isfinite(a.manhattan_min_length_px)) mo.min_length_px = a.manhattan_min_length_px;
     if (std::isfinite(a.manhattan_length_exponent)) mo.length_weight_exponent = a.manhattan_length_exponent;
-    if (std::isfinite(a.manhattan_lsd_scale)) mo.lsd_scale = a.manhattan_lsd_scale;
+    if (!a.manhattan_lsd_scales.empty()) mo.lsd_scales = a.manhattan_lsd_scales;
     if (a.manhattan_width != -1) mo.max_width = a.manhattan_width;
     if (std::isfinite(a.manhattan_max_correction_deg)) mo.max_correction_deg = a.manhattan_max_correction_deg;
     if (const Status st = mo.Check(); !st.ok()) return Fail("--manhattan-*: " + st.message());
@@ -690,9 +691,9 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "Shortest line segment used, pixels (default 15)");
   app.add_option("--manhattan-length-exponent", a->manhattan_length_exponent,
                  "A segment weighs its length to this power in the score (default 1.5)");
-  app.add_option("--manhattan-lsd-scale", a->manhattan_lsd_scale,
-                 "Scale at which LSD finds the segments at the image's own size, (0, 1] (its Gaussian "
-                 "smoothing grows as it falls; default " + Num(localize::ManhattanOptions{}.lsd_scale) + ")");
+  app.add_option("--manhattan-lsd-scale", a->manhattan_lsd_scales,
+                 "Scales at which LSD finds the segments at the image's own size, each in (0, 1]; the segments "
+                 "of all of them count (its Gaussian smoothing grows as the scale falls; default 0.6)");
   app.add_option("--translation-model", a->translation_models,
                  "A last stage (after --manhattan): one plain-regression iteration of this model whose "
                  "translation alone is applied; repeatable");

@@ -39,7 +39,9 @@ Status ManhattanOptions::Check() const {
   if (!(step_deg > 0) || !std::isfinite(step_deg)) return Status::Error("Manhattan step_deg must be > 0");
   if (max_evaluations_per_level < 1) return Status::Error("Manhattan max_evaluations_per_level must be >= 1");
   if (!(max_correction_deg > 0)) return Status::Error("Manhattan max_correction_deg must be > 0");
-  if (!(lsd_scale > 0 && lsd_scale <= 1)) return Status::Error("Manhattan lsd_scale must be in (0, 1]");
+  if (lsd_scales.empty()) return Status::Error("Manhattan lsd_scales must not be empty");
+  for (const double l : lsd_scales)
+    if (!(l > 0 && l <= 1)) return Status::Error("Manhattan lsd_scales must be in (0, 1]");
   return Status::Ok();
 }
 
@@ -66,7 +68,11 @@ std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, con
     scale = factor;
   }
   std::vector<cv::Vec4f> found;
-  cv::createLineSegmentDetector(cv::LSD_REFINE_STD, scale > 1 ? 1.0 : options.lsd_scale)->detect(grey, found);
+  for (const double lsd_scale : scale > 1 ? std::vector<double>{1.0} : options.lsd_scales) {
+    std::vector<cv::Vec4f> at_scale;
+    cv::createLineSegmentDetector(cv::LSD_REFINE_STD, lsd_scale)->detect(grey, at_scale);
+    found.insert(found.end(), at_scale.begin(), at_scale.end());
+  }
   std::vector<ManhattanSegment> segments;
   const bool distorted = !camera.distortion.IsZero();
   for (cv::Vec4f l : found) {

@@ -32,14 +32,16 @@ struct ManhattanOptions {
   // finds it from a map.
   double axes_yaw_rad = 0;
   // Segments are found at this width (pixels; the image is shrunk by an integer factor so
-  // as not to exceed it, and LSD's own scaling, lsd_scale, is then left out). 0 = the camera's own
+  // as not to exceed it, and LSD's own scaling, lsd_scales, is then left out). 0 = the camera's own
   // size.
   int max_width = 0;
-  // LSD's own scale at the camera's size (its Gaussian subsampling, sigma 0.6 / scale,
-  // smooths the image noise before the gradients are taken; OpenCV's default is 0.8, 0.6 was
-  // chosen on the tuning frames and then checked on the test frames). Not
-  // used when max_width shrinks the image (then 1). README "The Manhattan stage".
-  double lsd_scale = 0.6;
+  // LSD runs at each of these scales at the camera's size, and every segment found counts.
+  // Its Gaussian subsampling, sigma 0.6 / scale, smooths the image noise before the
+  // gradients are taken: at 0.6 the noise of darker images stays out of the segments
+  // (OpenCV's default is 0.8; 0.6 and 0.8 together did better on the tuning frames but not
+  // on the test frames; README "LSD's smoothing in the Manhattan stage"). Not used when
+  // max_width shrinks the image (then LSD runs once at scale 1).
+  std::vector<double> lsd_scales{0.6};
   // Segments shorter than this (pixels of the camera image) are left out: their direction
   // is too uncertain.
   double min_length_px = 15;

@@ -278,8 +278,9 @@ TEST(Manhattan, BadFramesAndOptionsAreErrors) {
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.sigma_deg.clear(); }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.sigma_deg = {2, 0}; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.max_correction_deg = 0; }).ok());
-  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scale = 0; }).ok());
-  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scale = 1.5; }).ok());
+  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scales = {0.6, 0}; }).ok());
+  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scales = {1.5}; }).ok());
+  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scales.clear(); }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.min_length_px = -1; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.max_width = -2; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.axes_yaw_rad = std::nan(""); }).ok());
@@ -342,7 +343,7 @@ TEST(Manhattan, ReducesRotationErrorOnAGeneratedGarage) {
   EXPECT_LT(a, 0.5 * b);
 }
 
-// LSD's smoothing (lsd_scale) keeps the rendered images' noise out of the segments: started at
+// LSD's smoothing (lsd_scales) keeps the rendered images' noise out of the segments: started at
 // the ground truth, the stage stays nearer it with the default scale than with none (1).
 TEST(Manhattan, LsdSmoothingKeepsImageNoiseOutOfTheRotation) {
   const camloc::testing::DemoGarage garage(12);
@@ -350,7 +351,7 @@ TEST(Manhattan, LsdSmoothingKeepsImageNoiseOutOfTheRotation) {
   auto seq = garage.OpenSequence();
   ASSERT_TRUE(seq.ok()) << seq.message();
   ManhattanOptions unsmoothed;
-  unsmoothed.lsd_scale = 1.0;
+  unsmoothed.lsd_scales = {1.0};
   const ManhattanLocalizer smoothed_stage, unsmoothed_stage(unsmoothed);
   std::vector<double> smoothed, raw;
   for (int i = 0; i < seq->size(); ++i) {
@@ -366,8 +367,8 @@ TEST(Manhattan, LsdSmoothingKeepsImageNoiseOutOfTheRotation) {
   }
   const double s = eval::Median(smoothed), r = eval::Median(raw);
   std::printf("Manhattan stage from the ground truth, demo garage, %zu frames: median E_rot %.3f deg "
-              "(lsd_scale %.1f), %.3f deg (1.0)\n",
-              smoothed.size(), s, ManhattanOptions{}.lsd_scale, r);
+              "(the default LSD scales), %.3f deg (1.0)\n",
+              smoothed.size(), s, r);
   EXPECT_LT(s, 0.5 * r);
 }
 

@@ -441,7 +441,7 @@ TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
   EXPECT_THAT(err_, HasSubstr("--refine-model needs a learned --method"));
   // The scale reaches the stage's options (their check names it).
   EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-lsd-scale 0 --out " + out), 0);
-  EXPECT_THAT(err_, HasSubstr("lsd_scale must be in (0, 1]"));
+  EXPECT_THAT(err_, HasSubstr("lsd_scales must be in (0, 1]"));
   EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan-lsd-scale 0.5 --out " + out), 0);
   EXPECT_THAT(err_, HasSubstr("need --manhattan"));
 }

@@ -119,7 +119,7 @@ AnnotationPanel::AnnotationPanel(QWidget* parent) : QWidget(parent) {
   spread_thr_->setValue(0.1);
   spread_thr_->setSuffix(" m");
   spread_thr_->setToolTip(tr("Without ground truth, for an estimate run from several starts (localizer dock, "
-                             "Sequence starts): frames whose starts ended farther apart than this. The value "
+                             "Starts): frames whose starts ended farther apart than this. The value "
                              "head is used only when there are no start spreads"));
   thr->addRow(tr("No ground truth: starts apart by"), spread_thr_);
   thr->addRow(tr("No ground truth: value below"), conf_thr_);

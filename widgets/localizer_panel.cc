@@ -128,8 +128,9 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   starts_->setRange(1, 16);
   starts_->setValue(1);
   starts_->setPrefix(QString::fromUtf8("× "));
-  starts_->setToolTip(tr("Run sequence: localize each frame from the guess and from this many minus one starts "
-                         "around it, and keep the end most of them agree on. How far the others end from it "
+  starts_->setToolTip(tr("Run and Run sequence: localize each frame from the guess and from this many minus one "
+                         "starts around it, and keep the end most of them agree on (the iteration table shows "
+                         "that start's run; Step follows the guess's own). How far the others end from it "
                          "(the start spread) tells a failure without ground truth: the Annotations dock "
                          "suggests such frames (camloc-cli localize --starts)"));
   start_spread_m_ = new QDoubleSpinBox(this);
@@ -146,7 +147,7 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   starts->addWidget(starts_);
   starts->addWidget(start_spread_m_);
   starts->addWidget(start_spread_deg_);
-  form->addRow(tr("Sequence starts"), starts);
+  form->addRow(tr("Starts"), starts);
   v->addLayout(form);
 
   auto* buttons = new QHBoxLayout();
@@ -342,5 +343,7 @@ void LocalizerPanel::SetBusy(bool busy) {
 }
 
 void LocalizerPanel::SetStatus(const QString& text) { status_->setText(text); }
+
+QString LocalizerPanel::status() const { return status_->text(); }
 
 }  // namespace camloc::widgets

@@ -28,8 +28,8 @@ struct LocalizerPanelValues {
   // translation stages are the default chain's); unchecking it puts back what was set before.
   bool wide = false;
   int translation_iterations = 1;  // learned, with translation models open: the translation stages
-  // Run sequence: starts per frame (1: the guess alone; more: MultiStartLocalizer, the
-  // others drawn within +-start_spread_m per axis, +-start_spread_deg per angle).
+  // Run and Run sequence: starts per frame (1: the guess alone; more: MultiStartLocalizer,
+  // the others drawn within +-start_spread_m per axis, +-start_spread_deg per angle).
   int starts = 1;
   double start_spread_m = 0.25, start_spread_deg = 2.5;
   QString nmi_channel = "auto";  // nmi: "auto", "intensity", "depth-edges" or "both"
@@ -76,6 +76,7 @@ class LocalizerPanel : public QWidget {
   void SelectIteration(int row);
   void SetBusy(bool busy);
   void SetStatus(const QString& text);
+  QString status() const;  // the line under the iteration table
   int iteration_rows() const;
   int selected_row() const;  // the table's selected row (0 = the guess), -1 when none
   QString iteration_step_text(int row) const;  // the "step" column of a row (0 = the guess)

@@ -377,10 +377,17 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
   // of this frame for the same settings and seed.
   StepPlan plan;
   auto loc = MakeLocalizer(single_step ? &plan : nullptr, &stage, &stage_names, /*one_thread=*/true);
+  // A Run from several starts when the panel asks for them (the iterations shown are the
+  // chosen start's); a Step follows the guess's own run.
+  const int starts = panel_->values().starts;
+  if (loc.ok() && !single_step) loc = WithStarts(*loc, panel_->values());
   if (!loc.ok()) {
     Q_EMIT session_->Log(2, QString::fromStdString(loc.message()));
     return;
   }
+  if (single_step && starts > 1 && iterations_.empty())
+    Q_EMIT session_->Log(0, tr("step: Steps follow the guess's own run; Run and Run sequence use the %1 starts")
+                                .arg(starts));
   auto frame = LoadFrame(session_->sequence().get(), session_->frame());
   if (!frame.ok()) {
     Q_EMIT session_->Log(2, QString::fromStdString(frame.message()));
@@ -396,11 +403,11 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
   auto localizer = *loc;
   auto f = *frame;
   const QString name = single_step ? tr("localizer step") : tr("localize frame %1").arg(at_frame);
-  jobs_->Start(name, [this, localizer, f, start, at_frame, single_step, stage, stage_names,
-                      last_pose](Progress& p) -> JobRunner::Continuation {
+  jobs_->Start(name, [this, localizer, f, start, at_frame, single_step, stage, stage_names, last_pose,
+                      starts](Progress& p) -> JobRunner::Continuation {
     const OneComputeThread compute_threads(true);
     auto r = localizer->Localize(f, start, &p);
-    return [this, r, at_frame, single_step, stage, stage_names, last_pose] {
+    return [this, r, at_frame, single_step, stage, stage_names, last_pose, starts] {
       busy_ = false;
       panel_->SetBusy(false);
       if (!r.ok()) {
@@ -433,14 +440,32 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
         iterations_ = r->iterations;
         iteration_stage_names_.clear();
         for (const auto& it : iterations_) iteration_stage_names_.push_back(name_of(it.stage));
-        panel_->SetStatus(tr("%1 after %2 iterations, %3 ms")
-                              .arg(QString::fromStdString(localize::ToString(r->stop_reason)))
-                              .arg(r->iterations.size()).arg(r->total_ms, 0, 'f', 1));
+        QString status = tr("%1 after %2 iterations, %3 ms")
+                             .arg(QString::fromStdString(localize::ToString(r->stop_reason)))
+                             .arg(r->iterations.size()).arg(r->total_ms, 0, 'f', 1);
+        if (r->agreeing_starts > 0)
+          status += tr("; %1 of %2 starts agree, the others end %3 cm away (median)")
+                        .arg(r->agreeing_starts).arg(starts).arg(r->start_spread_m * 100, 0, 'f', 1);
+        panel_->SetStatus(status);
       }
       ShowIterations();
       SelectIteration(static_cast<int>(iterations_.size()) - 1);
     };
   });
+}
+
+Result<std::shared_ptr<const localize::Localizer>> LocalizerController::WithStarts(
+    std::shared_ptr<const localize::Localizer> localizer, const widgets::LocalizerPanelValues& values) const {
+  using R = Result<std::shared_ptr<const localize::Localizer>>;
+  if (values.starts <= 1) return localizer;
+  // From several starts around each guess, as camloc-cli localize --starts.
+  localize::MultiStartOptions mo;
+  mo.starts = values.starts;
+  mo.spread_trans_m = values.start_spread_m;
+  mo.spread_rot_deg = values.start_spread_deg;
+  mo.seed = static_cast<uint64_t>(values.seed);
+  if (Status st = mo.Check(); !st.ok()) return R::Error(st.message());
+  return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::MultiStartLocalizer>(localizer, mo));
 }
 
 void LocalizerController::RunSequence() {
@@ -460,20 +485,12 @@ void LocalizerController::RunSequence() {
     Q_EMIT session_->Log(2, QString::fromStdString(loc.message()));
     return;
   }
-  std::shared_ptr<const localize::Localizer> localizer = *loc;
-  if (values.starts > 1) {
-    // From several starts around each guess, as camloc-cli localize --starts.
-    localize::MultiStartOptions mo;
-    mo.starts = values.starts;
-    mo.spread_trans_m = values.start_spread_m;
-    mo.spread_rot_deg = values.start_spread_deg;
-    mo.seed = static_cast<uint64_t>(values.seed);
-    if (Status st = mo.Check(); !st.ok()) {
-      Q_EMIT session_->Log(2, QString::fromStdString(st.message()));
-      return;
-    }
-    localizer = std::make_shared<localize::MultiStartLocalizer>(localizer, mo);
+  auto started = WithStarts(*loc, values);
+  if (!started.ok()) {
+    Q_EMIT session_->Log(2, QString::fromStdString(started.message()));
+    return;
   }
+  std::shared_ptr<const localize::Localizer> localizer = *started;
   busy_ = true;
   panel_->SetBusy(true);
   sequence_job_ = jobs_->Start(tr("localize %1 (%2)").arg(QString::fromStdString(seq->name), values.method),

@@ -17,6 +17,7 @@ class PoseNet;
 }
 namespace camloc::widgets {
 class LocalizerPanel;
+struct LocalizerPanelValues;
 class ViewOptions;
 }  // namespace camloc::widgets
 
@@ -91,6 +92,10 @@ class LocalizerController : public QObject {
   Result<std::shared_ptr<const localize::Localizer>> MakeLocalizer(StepPlan* step, int* stage = nullptr,
                                                                    std::vector<QString>* stage_names = nullptr,
                                                                    bool one_thread = false) const;
+  // `localizer` run from values.starts starts a frame (MultiStartLocalizer, as camloc-cli
+  // localize --starts), or itself for one start; an error for bad start options.
+  Result<std::shared_ptr<const localize::Localizer>> WithStarts(std::shared_ptr<const localize::Localizer> localizer,
+                                                                const widgets::LocalizerPanelValues& values) const;
   using Nets = std::vector<std::shared_ptr<const model::PoseNet>>;
   // Reads a stage's models (`paths`, in order) off the GUI thread, reusing those of
   // `open_paths` already read (`open_nets`), and hands them to `keep` on the GUI thread

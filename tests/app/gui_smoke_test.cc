@@ -237,6 +237,18 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     ASSERT_EQ(multi.start_spread_m.size(), 5u);
     for (double v : multi.start_spread_m) EXPECT_TRUE(std::isfinite(v) && v >= 0) << v;
     EXPECT_EQ(window.plots()->series_count(widgets::ErrorPlots::kSpread), 1);  // plotted too
+    // A Run of one frame uses the starts too: it ends on the CLI's multi-start estimate of
+    // that frame, and the status says how many starts agreed.
+    window.localizer_controller()->Run();
+    ASSERT_TRUE(jobs.WaitForIdle(60000));
+    ASSERT_FALSE(window.localizer_controller()->iterations().empty());
+    const auto& multi_pose = multi.world_from_camera.at(static_cast<size_t>(session.frame()));
+    ASSERT_TRUE(multi_pose.has_value());
+    const PoseError multi_run = ComputePoseError(window.localizer_controller()->iterations().back().pose_after, *multi_pose);
+    EXPECT_LT(multi_run.trans_m, 1e-9);
+    EXPECT_LT(multi_run.rot_deg(), 1e-5);
+    EXPECT_NE(window.localizer_panel()->status().indexOf("of 3 starts agree"), -1)
+        << window.localizer_panel()->status().toStdString();
     window.localizer_panel()->SetStarts(1, 0.25, 2.5);
   }
 #endif

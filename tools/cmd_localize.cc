@@ -84,7 +84,6 @@ bool ParsePair(const std::string& text, double* first, double* second) {
   return true;
 }
 
-
 struct LocalizeArgs {
   std::string data, map, model, method = "enforcenet", init = "gt-noise", out, trace, frames;
   double trans_noise_m = 0.5, rot_noise_deg = 5.0;

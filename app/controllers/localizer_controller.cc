@@ -379,8 +379,9 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
   auto loc = MakeLocalizer(single_step ? &plan : nullptr, &stage, &stage_names, /*one_thread=*/true);
   // A Run from several starts when the panel asks for them (the iterations shown are the
   // chosen start's); a Step follows the guess's own run.
-  const int starts = panel_->values().starts;
-  if (loc.ok() && !single_step) loc = WithStarts(*loc, panel_->values());
+  const auto values = panel_->values();
+  const int starts = values.starts;
+  if (loc.ok() && !single_step) loc = WithStarts(*loc, values);
   if (!loc.ok()) {
     Q_EMIT session_->Log(2, QString::fromStdString(loc.message()));
     return;

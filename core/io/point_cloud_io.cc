@@ -10,9 +10,9 @@
 #include <pcl/io/ply_io.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -490,7 +490,10 @@ Result<PlyHeader> ReadPlyHeader(const std::string& path) {
     const uint64_t record = std::max<uint64_t>(1, h.format == "ascii" ? record_ascii : record_binary);
     const uint64_t need = SaturatingMulAdd(count, record, 0);
     h.min_body_bytes = SaturatingMulAdd(1, h.min_body_bytes, need);
-    if (need >= largest) largest = need, h.max_element_line = element_line;
+    if (need >= largest) {
+      largest = need;
+      h.max_element_line = element_line;
+    }
   };
   while (std::getline(in, raw)) {
     ++line_no;

@@ -1,0 +1,251 @@
+// The localizer of `camloc-cli localize`, built from its options (localize_chain.h).
+#include "tools/localize_chain.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <utility>
+
+#include "core/localize/chained_localizer.h"
+#include "core/localize/learned_localizer.h"
+#include "core/localize/manhattan.h"
+#include "core/localize/multi_start.h"
+#include "core/localize/nmi_localizer.h"
+#include "core/localize/pose_predictor.h"
+#include "core/map/manhattan_axes.h"
+#include "core/model/pose_net.h"
+
+namespace camloc::cli {
+namespace {
+
+// "T,R": two numbers separated by a comma, nothing else.
+bool ParsePair(const std::string& text, double* first, double* second) {
+  char* end = nullptr;
+  const double a = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != ',') return false;
+  const char* rest = end + 1;
+  const double b = std::strtod(rest, &end);
+  if (end == rest || *end != '\0') return false;
+  *first = a;
+  *second = b;
+  return true;
+}
+
+// --nmi-channel, --nmi-steps and --nmi-max-offset into `o` (its other fields kept), checked.
+Status SetNmiOptions(const LocalizeArgs& a, bool frame_parallel, localize::NmiLocalizerOptions* o) {
+  auto ch = localize::ParseNmiChannel(a.nmi_channel);
+  if (!ch.ok()) return Status::Error(ch.message());
+  o->channel = *ch;
+  if (!a.nmi_steps.empty() && !ParsePair(a.nmi_steps, &o->step_trans_m, &o->step_rot_deg))
+    return Status::Error("--nmi-steps: expected T,R (metres, degrees), got '" + a.nmi_steps + "'");
+  if (!a.nmi_max_offset.empty() && !ParsePair(a.nmi_max_offset, &o->max_offset_trans_m, &o->max_offset_rot_deg))
+    return Status::Error("--nmi-max-offset: expected T,R (metres, degrees), got '" + a.nmi_max_offset + "'");
+  o->render.threads = frame_parallel ? 1 : a.threads;
+  return o->Check();
+}
+
+}  // namespace
+
+Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& a,
+                                                           std::shared_ptr<const render::DepthRenderer> renderer,
+                                                           const PointCloud& map, const std::string& map_path,
+                                                           bool frame_parallel, int frame_threads) {
+  using R = Result<std::unique_ptr<localize::Localizer>>;
+  const auto Err = [](const std::string& message) { return R::Error(message); };
+  std::unique_ptr<localize::Localizer> localizer;
+  const bool learned = a.method == "enforcenet" || a.method == "poseregression";
+  localize::LearnedLocalizerOptions learned_options;  // the first stage's; later stages derive theirs
+  if (learned) {
+    if (a.model.empty()) return Err("--method " + a.method + " needs --model MODEL (a model file written by camloc-cli train)");
+    model::SetComputeThreads(frame_threads);
+    auto net = model::PoseNet::Load(a.model);
+    if (!net.ok()) return Err(net.message());
+    if (a.method == "enforcenet" && !net->config().has_value_head())
+      return Err(a.model + ": a " + model::ArchitectureName(net->config().arch) +
+                  " model has no value head; use --method poseregression");
+    localize::LearnedLocalizerOptions& o = learned_options;
+    o.use_value = a.method == "enforcenet";
+    if (a.candidates > 0) o.num_candidates = a.candidates;
+    if (a.iterations > 0) o.max_iterations = a.iterations;
+    if (a.spread_trans_m >= 0) o.spread_trans_m = a.spread_trans_m;
+    if (a.spread_rot_deg >= 0) o.spread_rot_deg = a.spread_rot_deg;
+    if (!a.fusion.empty()) {
+      auto f = localize::ParseCandidateFusion(a.fusion);
+      if (!f.ok()) return Err("--fusion: " + f.message());
+      o.fusion = *f;
+    }
+    o.seed = a.seed;
+    o.threads = frame_threads;
+    if (frame_parallel) o.render.threads = 1;
+    o.correct_rotation = !a.translation_only;
+    // A later stage evaluates the final pose anyway.
+    o.score_final = a.refine_models.empty() && a.translation_models.empty();
+    const Status st = o.Check();
+    if (!st.ok()) return Err(st.message());
+    auto predictor = std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
+    localizer = std::make_unique<localize::LearnedLocalizer>(renderer, predictor, o);
+    if (!a.refine_models.empty()) {
+      const size_t n = a.refine_models.size();
+      for (const auto& [name, count] : {std::pair<const char*, size_t>{"--refine-iterations", a.refine_iterations.size()},
+                                        {"--refine-candidates", a.refine_candidates.size()}})
+        if (count != 1 && count != n)
+          return Err(std::string(name) + ": expected one value for every --refine-model or one each (" +
+                      std::to_string(n) + "), got " + std::to_string(count));
+      const auto per_stage = [](const std::vector<int>& v, size_t i) { return v[v.size() == 1 ? 0 : i]; };
+      std::optional<localize::CandidateFusion> refine_fusion;
+      if (!a.refine_fusion.empty()) {
+        auto f = localize::ParseCandidateFusion(a.refine_fusion);
+        if (!f.ok()) return Err("--refine-fusion: " + f.message());
+        refine_fusion = *f;
+      }
+      std::vector<std::shared_ptr<const localize::Localizer>> stages{std::move(localizer)};
+      for (size_t i = 0; i < n; ++i) {
+        const std::string& path = a.refine_models[i];
+        auto refine_net = model::PoseNet::Load(path);
+        if (!refine_net.ok()) return Err("--refine-model: " + refine_net.message());
+        localize::LearnedLocalizerOptions ro = o.RefineStage(per_stage(a.refine_iterations, i),
+                                                             per_stage(a.refine_candidates, i),
+                                                             static_cast<int>(i),
+                                                             /*last=*/i + 1 == n && a.translation_models.empty());
+        ro.correct_rotation = !a.refine_translation_only;
+        if (refine_fusion) ro.fusion = *refine_fusion;
+        if (a.refine_spread_trans_m >= 0) ro.spread_trans_m = a.refine_spread_trans_m;
+        if (a.refine_spread_rot_deg >= 0) ro.spread_rot_deg = a.refine_spread_rot_deg;
+        if (Status rs = ro.Check(); !rs.ok())
+          return Err("--refine-iterations/--refine-candidates/--refine-spread-* (" + path + "): " + rs.message());
+        stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
+            renderer,
+            std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))),
+            ro));
+      }
+      localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
+    }
+  } else if (a.method == "nmi") {
+    if (!a.refine_models.empty()) return Err("--refine-model needs a learned --method (enforcenet or poseregression)");
+    if (a.nmi_polish) return Err("--nmi-polish needs a learned --method (enforcenet or poseregression)");
+    localize::NmiLocalizerOptions o;
+    if (a.iterations > 0) o.levels = a.iterations;
+    if (const Status st = SetNmiOptions(a, frame_parallel, &o); !st.ok()) return Err(st.message());
+    localizer = std::make_unique<localize::NmiLocalizer>(renderer, o);
+  } else if (a.method == "manhattan") {
+    if (!a.refine_models.empty()) return Err("--refine-model needs a learned --method (enforcenet or poseregression)");
+  } else {
+    return Err("--method: expected enforcenet, poseregression, nmi or manhattan, got '" + a.method + "'");
+  }
+  // Later stages go after those built so far (one chain; --method manhattan alone: none yet).
+  const auto append_stage = [&localizer](std::shared_ptr<const localize::Localizer> stage) {
+    std::vector<std::shared_ptr<const localize::Localizer>> stages;
+    if (auto* chain = dynamic_cast<localize::ChainedLocalizer*>(localizer.get()))
+      stages = chain->stages();
+    else if (localizer)
+      stages.push_back(std::move(localizer));
+    stages.push_back(std::move(stage));
+    localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
+  };
+  const char* const kEarlyNeeds =
+      "--manhattan-early needs --manhattan and --refine-model (it runs between the first stage and the refine stages)";
+  const bool manhattan_stage = a.method == "manhattan" || a.manhattan;
+  std::shared_ptr<const localize::Localizer> manhattan_stage_ptr;  // reused by --nmi-polish
+  const bool manhattan_options = a.manhattan_yaw != "auto" || !a.manhattan_sigma_deg.empty() ||
+                                 std::isfinite(a.manhattan_min_length_px) || a.manhattan_width != -1 ||
+                                 std::isfinite(a.manhattan_length_exponent) ||
+                                 std::isfinite(a.manhattan_max_correction_deg) || !a.manhattan_lsd_scales.empty();
+  if (manhattan_options && !manhattan_stage)
+    return Err("the --manhattan-* options need --manhattan (or --method manhattan)");
+  if (manhattan_stage) {
+    localize::ManhattanOptions mo;
+    if (a.manhattan_yaw == "auto") {
+      // The directions the map is built along, from its planes.
+      const auto axes = map::EstimateManhattanAxes(map);
+      if (!axes.ok())
+        return Err(map_path + ": the Manhattan stage found no axes in the map: " + axes.message() +
+                    "; --manhattan-yaw DEG sets their turn about z by hand");
+      mo.axes_yaw_rad = axes->yaw_rad;
+      if (!a.quiet)
+        std::fprintf(stderr, "Manhattan axes: x and y turned %.3f deg about z (from %d wall patches, %.0f %% on the axes)\n",
+                     axes->yaw_rad * 180.0 / M_PI, axes->wall_patches, 100 * axes->inlier_share);
+    } else {
+      char* end = nullptr;
+      const double deg = std::strtod(a.manhattan_yaw.c_str(), &end);
+      if (a.manhattan_yaw.empty() || *end != '\0' || !std::isfinite(deg))
+        return Err("--manhattan-yaw: expected degrees or auto, got '" + a.manhattan_yaw + "'");
+      mo.axes_yaw_rad = deg * M_PI / 180.0;
+    }
+    if (!a.manhattan_sigma_deg.empty()) mo.sigma_deg = a.manhattan_sigma_deg;
+    if (std::isfinite(a.manhattan_min_length_px)) mo.min_length_px = a.manhattan_min_length_px;
+    if (std::isfinite(a.manhattan_length_exponent)) mo.length_weight_exponent = a.manhattan_length_exponent;
+    if (!a.manhattan_lsd_scales.empty()) mo.lsd_scales = a.manhattan_lsd_scales;
+    if (a.manhattan_width != -1) mo.max_width = a.manhattan_width;
+    if (std::isfinite(a.manhattan_max_correction_deg)) mo.max_correction_deg = a.manhattan_max_correction_deg;
+    if (const Status st = mo.Check(); !st.ok()) return Err("--manhattan-*: " + st.message());
+    auto manhattan = std::make_shared<const localize::ManhattanLocalizer>(mo);
+    manhattan_stage_ptr = manhattan;
+    if (a.manhattan_early) {
+      // Also right after the first stage: the refine stages start from its rotation.
+      auto* chain = dynamic_cast<localize::ChainedLocalizer*>(localizer.get());
+      if (!a.manhattan || !chain || a.refine_models.empty()) return Err(kEarlyNeeds);
+      std::vector<std::shared_ptr<const localize::Localizer>> stages = chain->stages();
+      stages.insert(stages.begin() + 1, manhattan);
+      localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
+    }
+    append_stage(std::move(manhattan));
+  } else if (a.manhattan_early) {
+    return Err(kEarlyNeeds);
+  }
+  if (!a.translation_mirror.empty() && a.translation_models.empty())
+    return Err("--translation-mirror needs --translation-model");
+  const bool nmi_options = !a.nmi_steps.empty() || !a.nmi_max_offset.empty() || a.nmi_levels != -1;
+  if (nmi_options && a.method != "nmi" && !a.nmi_polish)
+    return Err("--nmi-steps, --nmi-max-offset and --nmi-levels need --method nmi or --nmi-polish");
+  if (a.nmi_levels != -1 && a.method == "nmi") return Err("--nmi-levels is --nmi-polish's; --method nmi takes --iterations");
+  if (a.nmi_polish && a.translation_models.empty())
+    return Err("--nmi-polish needs --translation-model (it runs after the translation stages and repeats the last)");
+  if (!a.translation_models.empty()) {
+    if (!learned) return Err("--translation-model needs a learned --method (enforcenet or poseregression)");
+    const size_t n = a.translation_models.size();
+    std::shared_ptr<const localize::PosePredictor> last_predictor;
+    for (size_t i = 0; i < n; ++i) {
+      const std::string& path = a.translation_models[i];
+      auto net = model::PoseNet::Load(path);
+      if (!net.ok()) return Err("--translation-model: " + net.message());
+      last_predictor = localize::MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net)),
+                                                          /*mirror=*/a.translation_mirror != "off");
+      append_stage(std::make_shared<const localize::LearnedLocalizer>(
+          renderer, last_predictor,
+          learned_options.TranslationStage(static_cast<int>(a.refine_models.size() + i),
+                                           /*last=*/i + 1 == n && !a.nmi_polish)));
+    }
+    if (a.nmi_polish) {
+      // NMI over the six degrees of freedom from the chain's estimate, in a small region;
+      // then the Manhattan stage again from its rotation and the last translation stage.
+      localize::NmiLocalizerOptions o;
+      o.levels = a.nmi_levels == -1 ? 2 : a.nmi_levels;
+      o.step_trans_m = 0.05;
+      o.step_rot_deg = 0.5;
+      o.max_offset_trans_m = 0.3;
+      o.max_offset_rot_deg = 2;
+      if (const Status st = SetNmiOptions(a, frame_parallel, &o); !st.ok()) return Err("--nmi-polish: " + st.message());
+      append_stage(std::make_shared<const localize::NmiLocalizer>(renderer, o));
+      if (manhattan_stage_ptr) append_stage(manhattan_stage_ptr);
+      append_stage(std::make_shared<const localize::LearnedLocalizer>(
+          renderer, last_predictor,
+          learned_options.TranslationStage(static_cast<int>(a.refine_models.size() + n), /*last=*/true)));
+    }
+  }
+  if (a.starts != 1 || a.start_options_given) {
+    if (a.starts == 1) return Err("--start-spread and --start-radius need --starts N (N > 1)");
+    if (!localizer) return Err("--starts: no localizer was built to run");
+    localize::MultiStartOptions mo;
+    mo.starts = a.starts;
+    mo.radius_m = a.start_radius_m;
+    mo.seed = a.seed;
+    if (!ParsePair(a.start_spread, &mo.spread_trans_m, &mo.spread_rot_deg))
+      return Err("--start-spread: expected T,R (+- metres per axis, +- degrees per angle), got '" + a.start_spread + "'");
+    if (const Status st = mo.Check(); !st.ok()) return Err("--starts/--start-spread/--start-radius: " + st.message());
+    localizer = std::make_unique<localize::MultiStartLocalizer>(std::shared_ptr<const localize::Localizer>(std::move(localizer)), mo);
+  }
+
+  return localizer;
+}
+
+}  // namespace camloc::cli

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <utility>
 
+#include "core/io/io_util.h"
 #include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/manhattan.h"
@@ -18,14 +19,13 @@
 namespace camloc::cli {
 namespace {
 
-// "T,R": two numbers separated by a comma, nothing else.
+// "T,R": two finite numbers separated by a comma, nothing else.
 bool ParsePair(const std::string& text, double* first, double* second) {
-  char* end = nullptr;
-  const double a = std::strtod(text.c_str(), &end);
-  if (end == text.c_str() || *end != ',') return false;
-  const char* rest = end + 1;
-  const double b = std::strtod(rest, &end);
-  if (end == rest || *end != '\0') return false;
+  const auto fields = io::internal::SplitCsv(text);
+  double a = 0, b = 0;
+  if (fields.size() != 2 || !io::internal::ParseDouble(fields[0], &a) || !io::internal::ParseDouble(fields[1], &b) ||
+      !std::isfinite(a) || !std::isfinite(b))
+    return false;
   *first = a;
   *second = b;
   return true;

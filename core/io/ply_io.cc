@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -27,7 +26,6 @@ struct PlyHeader {
   std::string format;  // ascii, binary_little_endian, binary_big_endian
   size_t vertices = 0;
   std::vector<std::string> vertex_properties;
-  size_t vertex_stride = 0;  // bytes of a binary vertex record
   size_t data_offset = 0;    // first byte after end_header
   // The fewest bytes the body can take for the counts the header announces (every element,
   // not only the vertices): binary, the scalar sizes and list counts of each record; ascii,
@@ -36,19 +34,14 @@ struct PlyHeader {
   int max_element_line = 0;  // the line of the element that asks for the most bytes
 };
 
-// a * b + c, saturating at the largest uint64_t.
-uint64_t SaturatingMulAdd(uint64_t a, uint64_t b, uint64_t c) {
+// a * b and a + b, saturating at the largest uint64_t.
+uint64_t SaturatingMul(uint64_t a, uint64_t b) {
   uint64_t r;
-  if (__builtin_mul_overflow(a, b, &r) || __builtin_add_overflow(r, c, &r))
-    return std::numeric_limits<uint64_t>::max();
-  return r;
+  return __builtin_mul_overflow(a, b, &r) ? std::numeric_limits<uint64_t>::max() : r;
 }
-
-// "0x0b" for a byte that cannot be shown as it is.
-std::string ByteName(char ch) {
-  char text[8];
-  std::snprintf(text, sizeof text, "0x%02x", static_cast<unsigned>(static_cast<unsigned char>(ch)));
-  return text;
+uint64_t SaturatingAdd(uint64_t a, uint64_t b) {
+  uint64_t r;
+  return __builtin_add_overflow(a, b, &r) ? std::numeric_limits<uint64_t>::max() : r;
 }
 
 int PlyTypeSize(std::string_view t) {
@@ -80,8 +73,8 @@ Result<PlyHeader> ReadPlyHeader(const std::string& path) {
     // A record with no properties still counts as one byte: a header must not announce
     // billions of empty records that would be looped over.
     const uint64_t record = std::max<uint64_t>(1, h.format == "ascii" ? record_ascii : record_binary);
-    const uint64_t need = SaturatingMulAdd(count, record, 0);
-    h.min_body_bytes = SaturatingMulAdd(1, h.min_body_bytes, need);
+    const uint64_t need = SaturatingMul(count, record);
+    h.min_body_bytes = SaturatingAdd(h.min_body_bytes, need);
     if (need >= largest) {
       largest = need;
       h.max_element_line = element_line;
@@ -100,7 +93,7 @@ Result<PlyHeader> ReadPlyHeader(const std::string& path) {
       return Result<PlyHeader>::Error(where + "header line begins with white space; expected a keyword first");
     for (const char ch : raw)
       if ((static_cast<unsigned char>(ch) < 0x20 && ch != '\t') || static_cast<unsigned char>(ch) >= 0x7f)
-        return Result<PlyHeader>::Error(where + "control or non-ASCII character " + ByteName(ch) +
+        return Result<PlyHeader>::Error(where + "control or non-ASCII character " + Quote(std::string(1, ch)) +
                                         " in the header");
     const auto tok = internal::Split(raw, " \t");
     if (tok.empty()) continue;
@@ -147,7 +140,7 @@ Result<PlyHeader> ReadPlyHeader(const std::string& path) {
         if (tok.size() != 5) return Result<PlyHeader>::Error(where + "expected 'property list COUNT_TYPE TYPE NAME'");
         const int count_size = PlyTypeSize(tok[2]);
         if (count_size == 0 || PlyTypeSize(tok[3]) == 0)
-          return Result<PlyHeader>::Error(where + "unknown list type in " + Quote(internal::Trim(raw)));
+          return Result<PlyHeader>::Error(where + "unknown list type in " + Quote(raw));
         record_binary += count_size;  // an empty list still has its count
         record_ascii += 2;
         continue;
@@ -157,10 +150,7 @@ Result<PlyHeader> ReadPlyHeader(const std::string& path) {
       if (size == 0) return Result<PlyHeader>::Error(where + "unknown property type " + Quote(tok[1]));
       record_binary += size;
       record_ascii += 2;
-      if (in_vertex) {
-        h.vertex_properties.emplace_back(tok[2]);
-        h.vertex_stride += size;
-      }
+      if (in_vertex) h.vertex_properties.emplace_back(tok[2]);
     }
   }
   return Result<PlyHeader>::Error(path + ": the PLY header has no end_header line");

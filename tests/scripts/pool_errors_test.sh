@@ -53,9 +53,9 @@ mkdir -p "$tmp/res-1/SPDT/mix/enforcenet/G1"
 { echo "$header"; echo "1,1.0,0.5,1,0,0,-0.4,0,0,0,-1,0.5,5,3,12,max_iterations,30"; } > "$tmp/res-1/SPDT/mix/enforcenet/G1/T2_J1_K0.errors.csv"
 out=$("$script" --by-sequence "$tmp/res-1" "$tmp/res-2")
 echo "$out"
-[[ "$out" == *"enforcenet: G0/T1_J0_K0: 6 frames, E_trans mean 0.170 m median 0.170 m, |E_z| mean 0.210 m; the others' mean 0.500 m"* ]] ||
+[[ "$out" == *"enforcenet: G0/T1_J0_K0: 6 frames, E_trans mean 0.170 m median 0.170 m, |E_z| mean 0.210 m, E_pitch mean +0.650 deg; the others' mean 0.500 m"* ]] ||
   { echo "expected the G0 sequence line"; exit 1; }
-[[ "$out" == *"enforcenet: G1/T2_J1_K0: 1 frames, E_trans mean 0.500 m median 0.500 m, |E_z| mean 0.400 m; the others' mean 0.170 m"* ]] ||
+[[ "$out" == *"enforcenet: G1/T2_J1_K0: 1 frames, E_trans mean 0.500 m median 0.500 m, |E_z| mean 0.400 m, E_pitch mean +0.000 deg; the others' mean 0.170 m"* ]] ||
   { echo "expected the G1 sequence line"; exit 1; }
 [[ "$("$script" "$tmp/res-1" "$tmp/res-2")" != *"G1/T2_J1_K0"* ]] || { echo "sequence lines without --by-sequence"; exit 1; }
 rm -r "$tmp/res-1/SPDT/mix/enforcenet/G1"

@@ -432,7 +432,7 @@ INSTANTIATE_TEST_SUITE_P(
         // words were separated by vertical tabs, and would on an indented one.
         BadPcd{"ply_vertical_tab.ply",
                "ply\nformat ascii 1.0\n\x0b\x0bobj_info\x0b.59\nelement vertex 0\nend_header\n",
-               ":3: control or non-ASCII character 0x0b in the header"},
+               ":3: control or non-ASCII character '\\x0b' in the header"},
         BadPcd{"ply_indented.ply", "ply\nformat ascii 1.0\n obj_info x\nelement vertex 0\nend_header\n",
                ":3: header line begins with white space"},
         BadPcd{"ply_unknown_keyword.ply", "ply\nformat ascii 1.0\nafoyartply\nelement vertex 0\nend_header\n",

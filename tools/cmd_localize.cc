@@ -428,6 +428,9 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "Angular tolerance of each coarse-to-fine level, degrees (default 2 0.5)");
   app.add_option("--manhattan-max-correction", a->manhattan_max_correction_deg,
                  "Largest turn searched, degrees (default 1.5)");
+  app.add_option("--manhattan-narrow-correction", a->manhattan_narrow_correction_deg,
+                 "With a larger --manhattan-max-correction, a second search within this turn runs beside it and "
+                 "each level keeps the end that scores higher (degrees, 0 = none; default 1.5)");
   app.add_option("--manhattan-width", a->manhattan_width,
                  "Width at which line segments are found, pixels (0 = the image's own; default 0)");
   app.add_option("--manhattan-min-length", a->manhattan_min_length_px,

@@ -39,6 +39,8 @@ Status ManhattanOptions::Check() const {
   if (!(step_deg > 0) || !std::isfinite(step_deg)) return Status::Error("Manhattan step_deg must be > 0");
   if (max_evaluations_per_level < 1) return Status::Error("Manhattan max_evaluations_per_level must be >= 1");
   if (!(max_correction_deg > 0)) return Status::Error("Manhattan max_correction_deg must be > 0");
+  if (!(narrow_correction_deg >= 0) || !std::isfinite(narrow_correction_deg))
+    return Status::Error("Manhattan narrow_correction_deg must be finite and >= 0 (0 = no narrow search)");
   if (lsd_scales.empty()) return Status::Error("Manhattan lsd_scales must not be empty");
   for (const double l : lsd_scales)
     if (!(l > 0 && l <= 1)) return Status::Error("Manhattan lsd_scales must be in (0, 1]");
@@ -141,6 +143,13 @@ Result<LocalizationResult> ManhattanLocalizer::Localize(const Frame& frame, cons
                           options_.length_weight_exponent);
   };
 
+  // One search per turn limit, each coarse to fine from its own previous level; a level
+  // reports the better of them at its sigma (so that its first k levels alone give the same
+  // trace, which the GUI's stepping relies on).
+  std::vector<double> limits_deg{options_.max_correction_deg};
+  if (options_.narrow_correction_deg > 0 && options_.narrow_correction_deg < options_.max_correction_deg)
+    limits_deg.push_back(options_.narrow_correction_deg);
+  std::vector<Eigen::Vector3d> ends(limits_deg.size(), Eigen::Vector3d::Zero());
   Eigen::Vector3d best = Eigen::Vector3d::Zero();
   const int levels = static_cast<int>(options_.sigma_deg.size());
   const bool enough = static_cast<int>(segments.size()) >= options_.min_segments;
@@ -156,34 +165,45 @@ Result<LocalizationResult> ManhattanLocalizer::Localize(const Frame& frame, cons
     start.value = score_at(best, sigma);
     start.corrected = start.world_from_camera;
     tr.candidates.push_back(start);
+    tr.chosen = 0;
     int evaluations = 1;
     double best_value = start.value;
-    if (enough) {
-      NelderMeadOptions nm;
-      nm.max_evaluations = options_.max_evaluations_per_level;
-      nm.f_tolerance = 1e-6;
-      nm.x_tolerance = step * 0.02;
-      const double limit = options_.max_correction_deg * kDegToRad;
-      const Objective f = [&](const Eigen::VectorXd& x) {
-        const Eigen::Vector3d w = x.head<3>();
-        if (w.norm() > limit) return 1.0;  // outside the trusted region: worse than any score
-        return -score_at(w, sigma);
-      };
-      const NelderMeadResult r = MinimizeNelderMead(f, best, Eigen::Vector3d::Constant(step), nm);
-      evaluations += r.evaluations;
-      if (-r.f > start.value) {
-        best = r.x.head<3>();
-        best_value = -r.f;
+    Eigen::Vector3d level_best = best;
+    for (size_t k = 0; k < limits_deg.size(); ++k) {
+      double value = score_at(ends[k], sigma);
+      ++evaluations;
+      if (enough) {
+        NelderMeadOptions nm;
+        nm.max_evaluations = options_.max_evaluations_per_level;
+        nm.f_tolerance = 1e-6;
+        nm.x_tolerance = step * 0.02;
+        const double limit = limits_deg[k] * kDegToRad;
+        const Objective f = [&](const Eigen::VectorXd& x) {
+          const Eigen::Vector3d w = x.head<3>();
+          if (w.norm() > limit) return 1.0;  // outside the trusted region: worse than any score
+          return -score_at(w, sigma);
+        };
+        const NelderMeadResult r = MinimizeNelderMead(f, ends[k], Eigen::Vector3d::Constant(step), nm);
+        evaluations += r.evaluations;
+        if (-r.f > value) {
+          ends[k] = r.x.head<3>();
+          value = -r.f;
+        }
+      }
+      CandidateTrace c;
+      c.world_from_camera = Pose(rotation_at(ends[k]), initial.translation());
+      c.value = value;  // scored by the search already
+      c.corrected = c.world_from_camera;
+      tr.candidates.push_back(c);
+      if (value > best_value) {
+        best_value = value;
+        level_best = ends[k];
+        tr.chosen = static_cast<int>(tr.candidates.size()) - 1;
       }
     }
-    CandidateTrace after;
-    after.world_from_camera = Pose(rotation_at(best), initial.translation());
-    after.value = best_value;  // scored by the search already
-    after.corrected = after.world_from_camera;
-    tr.candidates.push_back(after);
-    tr.chosen = 1;
-    tr.pose_after = after.world_from_camera;
-    tr.value = after.value;
+    best = level_best;
+    tr.pose_after = tr.candidates[static_cast<size_t>(tr.chosen)].world_from_camera;
+    tr.value = best_value;
     PoseStep(tr.pose_before, tr.pose_after, &tr.step_trans_m, &tr.step_rot_deg);
     tr.spread_rot_deg = step / kDegToRad;
     tr.predict_ms = level_timer.Millis() + (level == 0 ? segment_ms : 0);

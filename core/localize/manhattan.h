@@ -55,8 +55,16 @@ struct ManhattanOptions {
   double step_deg = 1.0;              // first level's simplex step; later levels a third
   int max_evaluations_per_level = 120;
   // No turn larger than this (degrees, from the guess) is searched: the axes repeat every
-  // 90 degrees, and an image with few lines can be fitted by a wrong turn.
+  // 90 degrees, and an image with few lines can be fitted by a wrong turn. (The learned
+  // stages leave a few frames 2-6 degrees off; a wider search, e.g. 6 with sigma_deg
+  // {4, 2, 0.5}, brings most of them back but turns some frames of dark, noisy images the
+  // wrong way: README "A wider Manhattan search".)
   double max_correction_deg = 1.5;
+  // When max_correction_deg is larger than this, a second search runs within this smaller
+  // turn (0: none), from the same guess, and at each level the end with the higher score
+  // is kept: a search is local, and the wide one can settle on a lower maximum than the
+  // narrow one finds.
+  double narrow_correction_deg = 1.5;
 
   Status Check() const;
   // The options of level `level` alone (0-based, < sigma_deg.size()): its σ and its simplex

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 
 #include "core/dataset/dataset.h"
@@ -132,10 +133,15 @@ TEST(Manhattan, TurnsRotatedGuessesBackAndKeepsTheCameraCentre) {
       EXPECT_LT(RotationErrorDeg(r->iterations.front().pose_before, initial), 1e-9);
       for (size_t i = 1; i < r->iterations.size(); ++i)
         EXPECT_LT(RotationErrorDeg(r->iterations[i].pose_before, r->iterations[i - 1].pose_after), 1e-9);
+      // Candidates: the level's start and the search's end (the default runs one search);
+      // the chosen one scores best.
       for (const auto& it : r->iterations) {
         ASSERT_EQ(it.candidates.size(), 2u);
-        EXPECT_GE(it.candidates[1].value, it.candidates[0].value);
-        EXPECT_EQ(it.value, it.candidates[1].value);
+        ASSERT_GE(it.chosen, 0);
+        ASSERT_LT(it.chosen, 2);
+        for (const auto& c : it.candidates) EXPECT_LE(c.value, it.value);
+        EXPECT_EQ(it.value, it.candidates[static_cast<size_t>(it.chosen)].value);
+        EXPECT_LT(RotationErrorDeg(it.pose_after, it.candidates[static_cast<size_t>(it.chosen)].world_from_camera), 1e-12);
       }
       EXPECT_LT(RotationErrorDeg(r->iterations.back().pose_after, r->world_from_camera), 1e-12);
       EXPECT_FALSE(r->has_value());
@@ -252,11 +258,64 @@ TEST(Manhattan, KeepsTheGuessWithoutLinesOrBeyondTheTrustedTurn) {
   auto limited = ManhattanLocalizer().Localize(frame, far);
   ASSERT_TRUE(limited.ok()) << limited.message();
   EXPECT_LE(RotationErrorDeg(far, limited->world_from_camera), 1.5 + 1e-9);
+  EXPECT_GT(RotationErrorDeg(truth, limited->world_from_camera), 1.4);
+  // A 5 deg limit (with the narrow search beside it) turns it back.
   ManhattanOptions wide;
   wide.max_correction_deg = 5;
   auto found = ManhattanLocalizer(wide).Localize(frame, far);
   ASSERT_TRUE(found.ok()) << found.message();
   EXPECT_LT(RotationErrorDeg(truth, found->world_from_camera), 0.15);
+}
+
+// With a limit wider than narrow_correction_deg, a wide and a narrow search run from the
+// same guess, and each level keeps the end that scores higher: its ends are those of the
+// two searches run alone.
+TEST(Manhattan, KeepsTheBetterOfTheWideAndTheNarrowSearch) {
+  const camloc::testing::DemoGarage garage(12);
+  ASSERT_TRUE(garage.status().ok()) << garage.status().message();
+  auto seq = garage.OpenSequence();
+  ASSERT_TRUE(seq.ok()) << seq.message();
+  ManhattanOptions both_searches, wide_only, narrow_only;
+  both_searches.max_correction_deg = 6;
+  both_searches.sigma_deg = {4, 2, 0.5};
+  wide_only = both_searches;
+  wide_only.narrow_correction_deg = 0;
+  narrow_only = both_searches;
+  narrow_only.max_correction_deg = both_searches.narrow_correction_deg;
+  int narrow_won = 0, wide_won = 0;
+  std::vector<double> errors_both, errors_narrow;
+  for (int i = 0; i < seq->size(); ++i) {
+    auto image = seq->LoadImage(i);
+    ASSERT_TRUE(image.ok()) << image.message();
+    const Frame frame{*image, seq->calibration().camera, i, 0};
+    PoseSampler sampler(5000 + static_cast<uint64_t>(i));
+    const Pose initial = sampler.Perturb(seq->world_from_camera().poses[i], PerturbationRange::Symmetric(0, 3.0));
+    auto both = ManhattanLocalizer(both_searches).Localize(frame, initial);
+    auto w = ManhattanLocalizer(wide_only).Localize(frame, initial);
+    auto n = ManhattanLocalizer(narrow_only).Localize(frame, initial);
+    ASSERT_TRUE(both.ok() && w.ok() && n.ok());
+    ASSERT_EQ(both->iterations.size(), w->iterations.size());
+    for (size_t l = 0; l < both->iterations.size(); ++l) {
+      const IterationTrace& it = both->iterations[l];
+      ASSERT_EQ(it.candidates.size(), 3u);
+      // Candidate 1 is the wide search's end at this level, candidate 2 the narrow one's.
+      EXPECT_LT(RotationErrorDeg(it.candidates[1].world_from_camera, w->iterations[l].pose_after), 1e-9);
+      EXPECT_LT(RotationErrorDeg(it.candidates[2].world_from_camera, n->iterations[l].pose_after), 1e-9);
+    }
+    const double vw = w->iterations.back().value, vn = n->iterations.back().value;
+    EXPECT_DOUBLE_EQ(both->iterations.back().value, std::max(vw, vn));
+    const Pose& kept = vw >= vn ? w->world_from_camera : n->world_from_camera;
+    EXPECT_LT(RotationErrorDeg(both->world_from_camera, kept), 1e-9);
+    (vn > vw ? narrow_won : wide_won) += 1;
+    const Pose& truth = seq->world_from_camera().poses[i];
+    errors_both.push_back(RotationErrorDeg(truth, both->world_from_camera));
+    errors_narrow.push_back(RotationErrorDeg(truth, n->world_from_camera));
+  }
+  std::printf("guesses 3 deg off, %d frames: the wide search's end kept %d times, the narrow one's %d; median E_rot "
+              "%.2f deg (both) vs %.2f deg (narrow alone)\n",
+              seq->size(), wide_won, narrow_won, eval::Median(errors_both), eval::Median(errors_narrow));
+  EXPECT_GT(wide_won, 0);
+  EXPECT_LT(eval::Median(errors_both), eval::Median(errors_narrow));
 }
 
 TEST(Manhattan, BadFramesAndOptionsAreErrors) {
@@ -278,6 +337,8 @@ TEST(Manhattan, BadFramesAndOptionsAreErrors) {
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.sigma_deg.clear(); }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.sigma_deg = {2, 0}; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.max_correction_deg = 0; }).ok());
+  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.narrow_correction_deg = -1; }).ok());
+  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.narrow_correction_deg = std::nan(""); }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scales = {0.6, 0}; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scales = {1.5}; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scales.clear(); }).ok());
@@ -313,7 +374,7 @@ TEST(Manhattan, InAChainTheValueOfTheStageBeforeStays) {
   EXPECT_EQ(r->value, -0.25);
   EXPECT_EQ(r->method, "value+manhattan");
   EXPECT_LT(RotationErrorDeg(truth, r->world_from_camera), 0.15);
-  ASSERT_EQ(r->iterations.size(), 3u);
+  ASSERT_EQ(r->iterations.size(), 1 + ManhattanOptions().sigma_deg.size());
   EXPECT_EQ(r->iterations.back().stage, 1);
 }
 

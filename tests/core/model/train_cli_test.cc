@@ -324,6 +324,31 @@ TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
 
   const std::string model = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet.pt";
   const std::string refine = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-refine.pt";
+  // A wider search: the narrow one runs beside it (a level's candidates: its start, the
+  // wide end, the narrow end) unless --manhattan-narrow-correction 0. (A learned chain's
+  // trace holds the candidates.)
+  for (const std::string narrow : {"", " --manhattan-narrow-correction 0"}) {
+    ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --manhattan --manhattan-max-correction 6 "
+                  "--manhattan-sigma 4 2 0.5 --frames 0:2 --threads 1 --quiet --out " + out + " --trace " + trace +
+                  narrow),
+              0)
+        << err_;
+    auto wide = localize::ReadTraceJson(trace);
+    ASSERT_TRUE(wide.ok()) << wide.message();
+    ASSERT_EQ(wide->size(), 2u);
+    for (const auto& f : *wide) {
+      int levels = 0;
+      for (const auto& it : f.result.iterations) {
+        if (it.stage != 1) continue;
+        ++levels;
+        EXPECT_EQ(it.candidates.size(), narrow.empty() ? 3u : 2u);
+      }
+      EXPECT_EQ(levels, 3);
+    }
+  }
+  EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-narrow-correction -1 --out " + out), 0);
+  EXPECT_THAT(err_, HasSubstr("narrow_correction_deg must be finite and >= 0"));
+
   ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --refine-model " + refine + " --manhattan "
                 "--frames 0:2 --threads 1 --quiet --out " + *root_ + "/chain.tum --trace " + trace),
             0)

@@ -149,8 +149,8 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
   const bool manhattan_options = a.manhattan_yaw != "auto" || !a.manhattan_sigma_deg.empty() ||
                                  std::isfinite(a.manhattan_min_length_px) || a.manhattan_width != -1 ||
                                  std::isfinite(a.manhattan_length_exponent) ||
-                                 std::isfinite(a.manhattan_max_correction_deg) || !std::isnan(a.manhattan_narrow_correction_deg) ||
-                                 !a.manhattan_lsd_scales.empty();
+                                 std::isfinite(a.manhattan_max_correction_deg) ||
+                                 !std::isnan(a.manhattan_narrow_correction_deg) || !a.manhattan_lsd_scales.empty();
   if (manhattan_options && !manhattan_stage)
     return Err("the --manhattan-* options need --manhattan (or --method manhattan)");
   if (manhattan_stage) {

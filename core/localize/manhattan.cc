@@ -170,8 +170,11 @@ Result<LocalizationResult> ManhattanLocalizer::Localize(const Frame& frame, cons
     double best_value = start.value;
     Eigen::Vector3d level_best = best;
     for (size_t k = 0; k < limits_deg.size(); ++k) {
-      double value = score_at(ends[k], sigma);
-      ++evaluations;
+      double value = start.value;  // a search that begins at the level's start
+      if (ends[k] != best) {
+        value = score_at(ends[k], sigma);
+        ++evaluations;
+      }
       if (enough) {
         NelderMeadOptions nm;
         nm.max_evaluations = options_.max_evaluations_per_level;

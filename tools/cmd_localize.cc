@@ -431,6 +431,9 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
   app.add_option("--manhattan-narrow-correction", a->manhattan_narrow_correction_deg,
                  "With a larger --manhattan-max-correction, a second search within this turn runs beside it and "
                  "each level keeps the end that scores higher (degrees, 0 = none; default 1.5)");
+  app.add_option("--manhattan-wide-turn-penalty", a->manhattan_wide_turn_penalty,
+                 "With both searches, an end turned beyond the narrow limit must score higher by this fraction "
+                 "per degree beyond it (default 0.02)");
   app.add_option("--manhattan-width", a->manhattan_width,
                  "Width at which line segments are found, pixels (0 = the image's own; default 0)");
   app.add_option("--manhattan-min-length", a->manhattan_min_length_px,

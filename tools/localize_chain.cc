@@ -150,7 +150,8 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
                                  std::isfinite(a.manhattan_min_length_px) || a.manhattan_width != -1 ||
                                  std::isfinite(a.manhattan_length_exponent) ||
                                  std::isfinite(a.manhattan_max_correction_deg) ||
-                                 !std::isnan(a.manhattan_narrow_correction_deg) || !a.manhattan_lsd_scales.empty();
+                                 !std::isnan(a.manhattan_narrow_correction_deg) ||
+                                 !std::isnan(a.manhattan_wide_turn_penalty) || !a.manhattan_lsd_scales.empty();
   if (manhattan_options && !manhattan_stage)
     return Err("the --manhattan-* options need --manhattan (or --method manhattan)");
   if (manhattan_stage) {
@@ -179,6 +180,7 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
     if (a.manhattan_width != -1) mo.max_width = a.manhattan_width;
     if (std::isfinite(a.manhattan_max_correction_deg)) mo.max_correction_deg = a.manhattan_max_correction_deg;
     if (!std::isnan(a.manhattan_narrow_correction_deg)) mo.narrow_correction_deg = a.manhattan_narrow_correction_deg;
+    if (!std::isnan(a.manhattan_wide_turn_penalty)) mo.wide_turn_penalty = a.manhattan_wide_turn_penalty;
     if (const Status st = mo.Check(); !st.ok()) return Err("--manhattan-*: " + st.message());
     auto manhattan = std::make_shared<const localize::ManhattanLocalizer>(mo);
     manhattan_stage_ptr = manhattan;

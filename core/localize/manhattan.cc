@@ -41,6 +41,8 @@ Status ManhattanOptions::Check() const {
   if (!(max_correction_deg > 0)) return Status::Error("Manhattan max_correction_deg must be > 0");
   if (!(narrow_correction_deg >= 0) || !std::isfinite(narrow_correction_deg))
     return Status::Error("Manhattan narrow_correction_deg must be finite and >= 0 (0 = no narrow search)");
+  if (!(wide_turn_penalty >= 0) || !std::isfinite(wide_turn_penalty))
+    return Status::Error("Manhattan wide_turn_penalty must be finite and >= 0");
   if (lsd_scales.empty()) return Status::Error("Manhattan lsd_scales must not be empty");
   for (const double l : lsd_scales)
     if (!(l > 0 && l <= 1)) return Status::Error("Manhattan lsd_scales must be in (0, 1]");
@@ -150,6 +152,13 @@ Result<LocalizationResult> ManhattanLocalizer::Localize(const Frame& frame, cons
   if (options_.narrow_correction_deg > 0 && options_.narrow_correction_deg < options_.max_correction_deg)
     limits_deg.push_back(options_.narrow_correction_deg);
   std::vector<Eigen::Vector3d> ends(limits_deg.size(), Eigen::Vector3d::Zero());
+  // With both searches, a turn beyond the narrow limit must score higher by
+  // wide_turn_penalty per degree beyond it to be kept (a prior for the guess).
+  const auto ranked = [&](const Eigen::Vector3d& w, double value) {
+    if (limits_deg.size() < 2) return value;
+    const double beyond_deg = std::max(0.0, w.norm() / kDegToRad - options_.narrow_correction_deg);
+    return value / (1.0 + options_.wide_turn_penalty * beyond_deg);
+  };
   Eigen::Vector3d best = Eigen::Vector3d::Zero();
   const int levels = static_cast<int>(options_.sigma_deg.size());
   const bool enough = static_cast<int>(segments.size()) >= options_.min_segments;
@@ -167,7 +176,7 @@ Result<LocalizationResult> ManhattanLocalizer::Localize(const Frame& frame, cons
     tr.candidates.push_back(start);
     tr.chosen = 0;
     int evaluations = 1;
-    double best_value = start.value;
+    double best_value = start.value, best_rank = ranked(best, start.value);
     Eigen::Vector3d level_best = best;
     for (size_t k = 0; k < limits_deg.size(); ++k) {
       double value = start.value;  // a search that begins at the level's start
@@ -198,7 +207,8 @@ Result<LocalizationResult> ManhattanLocalizer::Localize(const Frame& frame, cons
       c.value = value;  // scored by the search already
       c.corrected = c.world_from_camera;
       tr.candidates.push_back(c);
-      if (value > best_value) {
+      if (ranked(ends[k], value) > best_rank) {
+        best_rank = ranked(ends[k], value);
         best_value = value;
         level_best = ends[k];
         tr.chosen = static_cast<int>(tr.candidates.size()) - 1;

@@ -65,6 +65,10 @@ struct ManhattanOptions {
   // is kept: a search is local, and the wide one can settle on a lower maximum than the
   // narrow one finds.
   double narrow_correction_deg = 1.5;
+  // With both searches, an end turned beyond narrow_correction_deg must score higher by
+  // this fraction per degree beyond it to be kept (0: the higher score wins). 0.02 was
+  // chosen on the tuning frames: README "A wider Manhattan search".
+  double wide_turn_penalty = 0.02;
 
   Status Check() const;
   // The options of level `level` alone (0-based, < sigma_deg.size()): its σ and its simplex

@@ -278,6 +278,7 @@ TEST(Manhattan, KeepsTheBetterOfTheWideAndTheNarrowSearch) {
   ManhattanOptions both_searches, wide_only, narrow_only;
   both_searches.max_correction_deg = 6;
   both_searches.sigma_deg = {4, 2, 0.5};
+  both_searches.wide_turn_penalty = 0;  // the higher score wins (the penalty: the next test)
   wide_only = both_searches;
   wide_only.narrow_correction_deg = 0;
   narrow_only = both_searches;
@@ -318,6 +319,35 @@ TEST(Manhattan, KeepsTheBetterOfTheWideAndTheNarrowSearch) {
   EXPECT_LT(eval::Median(errors_both), eval::Median(errors_narrow));
 }
 
+// wide_turn_penalty: an end turned beyond the narrow limit needs a score higher by that
+// fraction per degree. Made prohibitive, nothing beyond the narrow limit is kept; at the
+// default some of the 3-degree guesses still come back further than it.
+TEST(Manhattan, TurnsBeyondTheNarrowLimitPayThePenalty) {
+  const camloc::testing::DemoGarage garage(12);
+  ASSERT_TRUE(garage.status().ok()) << garage.status().message();
+  auto seq = garage.OpenSequence();
+  ASSERT_TRUE(seq.ok()) << seq.message();
+  ManhattanOptions prohibitive, usual;
+  usual.max_correction_deg = 6;
+  usual.sigma_deg = {4, 2, 0.5};
+  prohibitive = usual;
+  prohibitive.wide_turn_penalty = 1e6;
+  int beyond = 0;
+  for (int i = 0; i < seq->size(); ++i) {
+    auto image = seq->LoadImage(i);
+    ASSERT_TRUE(image.ok()) << image.message();
+    const Frame frame{*image, seq->calibration().camera, i, 0};
+    PoseSampler sampler(5000 + static_cast<uint64_t>(i));
+    const Pose initial = sampler.Perturb(seq->world_from_camera().poses[i], PerturbationRange::Symmetric(0, 3.0));
+    auto p = ManhattanLocalizer(prohibitive).Localize(frame, initial);
+    auto u = ManhattanLocalizer(usual).Localize(frame, initial);
+    ASSERT_TRUE(p.ok() && u.ok());
+    EXPECT_LE(RotationErrorDeg(initial, p->world_from_camera), usual.narrow_correction_deg + 1e-6) << i;
+    if (RotationErrorDeg(initial, u->world_from_camera) > usual.narrow_correction_deg + 1e-6) ++beyond;
+  }
+  EXPECT_GT(beyond, 0);
+}
+
 TEST(Manhattan, BadFramesAndOptionsAreErrors) {
   const PinholeCamera cam = TestCamera();
   const Frame wrong_size{cv::Mat(100, 100, CV_8UC1, cv::Scalar(0)), cam, 0, 0};
@@ -339,6 +369,7 @@ TEST(Manhattan, BadFramesAndOptionsAreErrors) {
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.max_correction_deg = 0; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.narrow_correction_deg = -1; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.narrow_correction_deg = std::nan(""); }).ok());
+  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.wide_turn_penalty = -0.1; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scales = {0.6, 0}; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scales = {1.5}; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scales.clear(); }).ok());

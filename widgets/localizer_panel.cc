@@ -72,6 +72,12 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   manhattan_->setToolTip(tr("Learned methods: a last stage that corrects the rotation alone from the image's straight "
                             "lines along the garage's three axes (vertical, and the two horizontal ones); the "
                             "position is kept. No map rendering, no learning"));
+  manhattan_wider_ = new QCheckBox(tr("up to 6°"), this);
+  manhattan_wider_->setChecked(false);
+  manhattan_wider_->setToolTip(tr("The Manhattan stage turns up to 6 degrees instead of 1.5 (a search within 1.5 "
+                                  "degrees beside it; turns beyond 1.5 kept only if they fit the lines clearly "
+                                  "better): brings back frames the learned stages left a few degrees off, but can "
+                                  "turn dark, noisy images the wrong way"));
   translation_model_ = new QLabel(this);
   translation_model_->setToolTip(tr("After the Manhattan stage: one iteration of each of these networks in order, "
                                     "their translation alone"));
@@ -82,6 +88,7 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   translation_iterations_->setToolTip(tr("Translation stages: the translation models in order, the last repeated"));
   auto* manhattan_row = new QHBoxLayout();
   manhattan_row->addWidget(manhattan_);
+  manhattan_row->addWidget(manhattan_wider_);
   manhattan_row->addWidget(translation_model_, 1);
   manhattan_row->addWidget(translation_iterations_);
   form->addRow(tr("Manhattan"), manhattan_row);
@@ -186,6 +193,7 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   v->addWidget(status_);
 
   connect(method_, &QComboBox::currentTextChanged, this, [this] { UpdateEnabled(); });
+  connect(manhattan_, &QCheckBox::toggled, this, [this] { UpdateEnabled(); });
   connect(wide_, &QCheckBox::toggled, this, [this](bool on) {
     // The far-guess chain's translation stages are the default chain's: left as they are.
     if (on) {
@@ -216,6 +224,7 @@ LocalizerPanelValues LocalizerPanel::values() const {
   v.max_iterations = max_iterations_->value();
   v.refine_iterations = refine_iterations_->value();
   v.manhattan = manhattan_->isChecked();
+  v.manhattan_wider = manhattan_wider_->isChecked();
   v.wide = wide_->isChecked();
   v.translation_iterations = translation_iterations_->value();
   v.starts = starts_->value();
@@ -246,6 +255,7 @@ void LocalizerPanel::SetMaxIterations(int n) { max_iterations_->setValue(n); }
 void LocalizerPanel::SetRefineIterations(int n) { refine_iterations_->setValue(n); }
 
 void LocalizerPanel::SetManhattan(bool on) { manhattan_->setChecked(on); }
+void LocalizerPanel::SetManhattanWider(bool on) { manhattan_wider_->setChecked(on); }
 
 void LocalizerPanel::SetTranslationModel(const QString& name) {
   // The first model's name and how many follow (several names would widen the dock); all
@@ -291,6 +301,7 @@ void LocalizerPanel::UpdateEnabled() {
   for (QWidget* w : std::initializer_list<QWidget*>{candidates_, fusion_, max_iterations_}) w->setEnabled(!nmi);
   refine_iterations_->setEnabled(!nmi && has_refine_model_);
   manhattan_->setEnabled(!nmi);
+  manhattan_wider_->setEnabled(!nmi && manhattan_->isChecked());
   wide_->setEnabled(!nmi && has_wide_model_);
   nmi_channel_->setEnabled(nmi);
 }

@@ -23,6 +23,10 @@ struct LocalizerPanelValues {
   int max_iterations = 3;   // learned: Run stops after this many iterations
   int refine_iterations = 1;  // learned, with a refine model open: its iterations after those (0: off)
   bool manhattan = true;    // learned: the Manhattan rotation stage last (core/localize/manhattan.h)
+  // The Manhattan stage turns up to 6 deg (coarse level sigma 4 deg, the 1.5 deg search beside
+  // it, turns beyond 1.5 deg penalised) instead of 1.5 deg: camloc-cli localize
+  // --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5 (README "A wider Manhattan search").
+  bool manhattan_wider = false;
   // Learned, with a wide model open: it takes the model's place as the first stage (far
   // guesses). Checking it sets 1 candidate and 3 refine iterations (the far-guess chain; its
   // translation stages are the default chain's); unchecking it puts back what was set before.
@@ -59,6 +63,7 @@ class LocalizerPanel : public QWidget {
   void SetMaxIterations(int n);
   void SetRefineIterations(int n);
   void SetManhattan(bool on);
+  void SetManhattanWider(bool on);
   // The translation stages' file names (run after the Manhattan stage), empty when none.
   void SetTranslationModel(const QString& name);
   // How many translation stages run (the models open in order, the last repeated).
@@ -101,6 +106,7 @@ class LocalizerPanel : public QWidget {
   QSpinBox* refine_iterations_;
   QLabel* refine_model_;
   QCheckBox* manhattan_;
+  QCheckBox* manhattan_wider_;
   QLabel* translation_model_;
   QCheckBox* wide_;
   QSpinBox* translation_iterations_;

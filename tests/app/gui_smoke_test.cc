@@ -493,6 +493,33 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
                          " --translation-model " + model("enforcenet-translate320-fine.pt") + " --seed 1",
                      "cli-two");
 #endif
+  // "up to 6°": the Manhattan stage's three levels, each with its start, the wide and the
+  // narrow search's ends; Steps give the Run, and Run sequence gives camloc-cli localize
+  // with --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5.
+  window.localizer_panel()->SetManhattanWider(true);
+  EXPECT_TRUE(window.localizer_panel()->values().manhattan_wider);
+  window.localizer_controller()->Run();
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  {
+    const auto& its = window.localizer_controller()->iterations();
+    int levels = 0;
+    for (int row = 1; row <= static_cast<int>(its.size()); ++row) {
+      if (row_stage(row) != "manhattan") continue;
+      ++levels;
+      EXPECT_EQ(its[static_cast<size_t>(row - 1)].candidates.size(), 3u) << row;
+    }
+    EXPECT_EQ(levels, 3);
+  }
+  expect_steps_give_the_run();
+#ifdef CAMLOC_CLI_PATH
+  sequence_gives_cli("--model " + model("enforcenet.pt") + " --candidates 8 --fusion mean --iterations 1 " +
+                         "--refine-model " + model("enforcenet.pt") + " --refine-model " + model("enforcenet.pt") +
+                         " --refine-iterations 1 --manhattan --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5" +
+                         " --translation-model " + model("enforcenet-translate320.pt") +
+                         " --translation-model " + model("enforcenet-translate320-fine.pt") + " --seed 1",
+                     "cli-wider");
+#endif
+  window.localizer_panel()->SetManhattanWider(false);
   // A bad file is logged; the stages open stay.
   window.localizer_controller()->OpenTranslationModel("/nonexistent/translate.pt");
   ASSERT_TRUE(jobs.WaitForIdle(60000));

@@ -207,8 +207,8 @@ Result<LocalizationResult> ManhattanLocalizer::Localize(const Frame& frame, cons
       c.value = value;  // scored by the search already
       c.corrected = c.world_from_camera;
       tr.candidates.push_back(c);
-      if (ranked(ends[k], value) > best_rank) {
-        best_rank = ranked(ends[k], value);
+      if (const double rank = ranked(ends[k], value); rank > best_rank) {
+        best_rank = rank;
         best_value = value;
         level_best = ends[k];
         tr.chosen = static_cast<int>(tr.candidates.size()) - 1;

@@ -486,12 +486,13 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_EQ(row_stage(static_cast<int>(its.size())), "translation 2");
   }
 #ifdef CAMLOC_CLI_PATH
-  sequence_gives_cli("--model " + model("enforcenet.pt") + " --candidates 8 --fusion mean --iterations 1 " +
-                         "--refine-model " + model("enforcenet.pt") + " --refine-model " + model("enforcenet.pt") +
-                         " --refine-iterations 1 --manhattan" +
-                         " --translation-model " + model("enforcenet-translate320.pt") +
-                         " --translation-model " + model("enforcenet-translate320-fine.pt") + " --seed 1",
-                     "cli-two");
+  // The chain open now, as camloc-cli localize options.
+  const std::string two_translation_stages =
+      "--model " + model("enforcenet.pt") + " --candidates 8 --fusion mean --iterations 1 " + "--refine-model " +
+      model("enforcenet.pt") + " --refine-model " + model("enforcenet.pt") + " --refine-iterations 1 --manhattan" +
+      " --translation-model " + model("enforcenet-translate320.pt") + " --translation-model " +
+      model("enforcenet-translate320-fine.pt") + " --seed 1";
+  sequence_gives_cli(two_translation_stages, "cli-two");
 #endif
   // "up to 6°": the Manhattan stage's three levels, each with its start, the wide and the
   // narrow search's ends; Steps give the Run, and Run sequence gives camloc-cli localize
@@ -512,12 +513,7 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   }
   expect_steps_give_the_run();
 #ifdef CAMLOC_CLI_PATH
-  sequence_gives_cli("--model " + model("enforcenet.pt") + " --candidates 8 --fusion mean --iterations 1 " +
-                         "--refine-model " + model("enforcenet.pt") + " --refine-model " + model("enforcenet.pt") +
-                         " --refine-iterations 1 --manhattan --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5" +
-                         " --translation-model " + model("enforcenet-translate320.pt") +
-                         " --translation-model " + model("enforcenet-translate320-fine.pt") + " --seed 1",
-                     "cli-wider");
+  sequence_gives_cli(two_translation_stages + " --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5", "cli-wider");
 #endif
   window.localizer_panel()->SetManhattanWider(false);
   // A bad file is logged; the stages open stay.

@@ -267,17 +267,54 @@ TEST(Manhattan, KeepsTheGuessWithoutLinesOrBeyondTheTrustedTurn) {
   EXPECT_LT(RotationErrorDeg(truth, found->world_from_camera), 0.15);
 }
 
+// The demo garage's frames, each with its ground truth and a guess turned by up to +-3 deg
+// per angle (seeded); empty, with a failure added, when the garage cannot be read.
+struct TurnedFrame {
+  Frame frame;
+  Pose truth, guess;
+};
+std::vector<TurnedFrame> DemoFramesTurned3Deg(const camloc::testing::DemoGarage& garage) {
+  std::vector<TurnedFrame> out;
+  if (!garage.status().ok()) {
+    ADD_FAILURE() << garage.status().message();
+    return out;
+  }
+  auto seq = garage.OpenSequence();
+  if (!seq.ok()) {
+    ADD_FAILURE() << seq.message();
+    return out;
+  }
+  for (int i = 0; i < seq->size(); ++i) {
+    auto image = seq->LoadImage(i);
+    if (!image.ok()) {
+      ADD_FAILURE() << image.message();
+      return {};
+    }
+    PoseSampler sampler(5000 + static_cast<uint64_t>(i));
+    const Pose truth = seq->world_from_camera().poses[i];
+    out.push_back({Frame{*image, seq->calibration().camera, i, 0}, truth,
+                   sampler.Perturb(truth, PerturbationRange::Symmetric(0, 3.0))});
+  }
+  return out;
+}
+
+// The wider search of README "A wider Manhattan search" (camloc-cli localize
+// --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5).
+ManhattanOptions WideSearch() {
+  ManhattanOptions o;
+  o.max_correction_deg = 6;
+  o.sigma_deg = {4, 2, 0.5};
+  return o;
+}
+
 // With a limit wider than narrow_correction_deg, a wide and a narrow search run from the
 // same guess, and each level keeps the end that scores higher: its ends are those of the
 // two searches run alone.
 TEST(Manhattan, KeepsTheBetterOfTheWideAndTheNarrowSearch) {
   const camloc::testing::DemoGarage garage(12);
-  ASSERT_TRUE(garage.status().ok()) << garage.status().message();
-  auto seq = garage.OpenSequence();
-  ASSERT_TRUE(seq.ok()) << seq.message();
-  ManhattanOptions both_searches, wide_only, narrow_only;
-  both_searches.max_correction_deg = 6;
-  both_searches.sigma_deg = {4, 2, 0.5};
+  const std::vector<TurnedFrame> frames = DemoFramesTurned3Deg(garage);
+  ASSERT_FALSE(frames.empty());
+  ManhattanOptions both_searches = WideSearch(), wide_only, narrow_only;
   both_searches.wide_turn_penalty = 0;  // the higher score wins (the penalty: the next test)
   wide_only = both_searches;
   wide_only.narrow_correction_deg = 0;
@@ -285,15 +322,10 @@ TEST(Manhattan, KeepsTheBetterOfTheWideAndTheNarrowSearch) {
   narrow_only.max_correction_deg = both_searches.narrow_correction_deg;
   int narrow_won = 0, wide_won = 0;
   std::vector<double> errors_both, errors_narrow;
-  for (int i = 0; i < seq->size(); ++i) {
-    auto image = seq->LoadImage(i);
-    ASSERT_TRUE(image.ok()) << image.message();
-    const Frame frame{*image, seq->calibration().camera, i, 0};
-    PoseSampler sampler(5000 + static_cast<uint64_t>(i));
-    const Pose initial = sampler.Perturb(seq->world_from_camera().poses[i], PerturbationRange::Symmetric(0, 3.0));
-    auto both = ManhattanLocalizer(both_searches).Localize(frame, initial);
-    auto w = ManhattanLocalizer(wide_only).Localize(frame, initial);
-    auto n = ManhattanLocalizer(narrow_only).Localize(frame, initial);
+  for (const TurnedFrame& f : frames) {
+    auto both = ManhattanLocalizer(both_searches).Localize(f.frame, f.guess);
+    auto w = ManhattanLocalizer(wide_only).Localize(f.frame, f.guess);
+    auto n = ManhattanLocalizer(narrow_only).Localize(f.frame, f.guess);
     ASSERT_TRUE(both.ok() && w.ok() && n.ok());
     ASSERT_EQ(both->iterations.size(), w->iterations.size());
     for (size_t l = 0; l < both->iterations.size(); ++l) {
@@ -308,13 +340,12 @@ TEST(Manhattan, KeepsTheBetterOfTheWideAndTheNarrowSearch) {
     const Pose& kept = vw >= vn ? w->world_from_camera : n->world_from_camera;
     EXPECT_LT(RotationErrorDeg(both->world_from_camera, kept), 1e-9);
     (vn > vw ? narrow_won : wide_won) += 1;
-    const Pose& truth = seq->world_from_camera().poses[i];
-    errors_both.push_back(RotationErrorDeg(truth, both->world_from_camera));
-    errors_narrow.push_back(RotationErrorDeg(truth, n->world_from_camera));
+    errors_both.push_back(RotationErrorDeg(f.truth, both->world_from_camera));
+    errors_narrow.push_back(RotationErrorDeg(f.truth, n->world_from_camera));
   }
-  std::printf("guesses 3 deg off, %d frames: the wide search's end kept %d times, the narrow one's %d; median E_rot "
+  std::printf("guesses 3 deg off, %zu frames: the wide search's end kept %d times, the narrow one's %d; median E_rot "
               "%.2f deg (both) vs %.2f deg (narrow alone)\n",
-              seq->size(), wide_won, narrow_won, eval::Median(errors_both), eval::Median(errors_narrow));
+              frames.size(), wide_won, narrow_won, eval::Median(errors_both), eval::Median(errors_narrow));
   EXPECT_GT(wide_won, 0);
   EXPECT_LT(eval::Median(errors_both), eval::Median(errors_narrow));
 }
@@ -324,26 +355,18 @@ TEST(Manhattan, KeepsTheBetterOfTheWideAndTheNarrowSearch) {
 // default some of the 3-degree guesses still come back further than it.
 TEST(Manhattan, TurnsBeyondTheNarrowLimitPayThePenalty) {
   const camloc::testing::DemoGarage garage(12);
-  ASSERT_TRUE(garage.status().ok()) << garage.status().message();
-  auto seq = garage.OpenSequence();
-  ASSERT_TRUE(seq.ok()) << seq.message();
-  ManhattanOptions prohibitive, usual;
-  usual.max_correction_deg = 6;
-  usual.sigma_deg = {4, 2, 0.5};
-  prohibitive = usual;
+  const std::vector<TurnedFrame> frames = DemoFramesTurned3Deg(garage);
+  ASSERT_FALSE(frames.empty());
+  const ManhattanOptions usual = WideSearch();
+  ManhattanOptions prohibitive = usual;
   prohibitive.wide_turn_penalty = 1e6;
   int beyond = 0;
-  for (int i = 0; i < seq->size(); ++i) {
-    auto image = seq->LoadImage(i);
-    ASSERT_TRUE(image.ok()) << image.message();
-    const Frame frame{*image, seq->calibration().camera, i, 0};
-    PoseSampler sampler(5000 + static_cast<uint64_t>(i));
-    const Pose initial = sampler.Perturb(seq->world_from_camera().poses[i], PerturbationRange::Symmetric(0, 3.0));
-    auto p = ManhattanLocalizer(prohibitive).Localize(frame, initial);
-    auto u = ManhattanLocalizer(usual).Localize(frame, initial);
+  for (const TurnedFrame& f : frames) {
+    auto p = ManhattanLocalizer(prohibitive).Localize(f.frame, f.guess);
+    auto u = ManhattanLocalizer(usual).Localize(f.frame, f.guess);
     ASSERT_TRUE(p.ok() && u.ok());
-    EXPECT_LE(RotationErrorDeg(initial, p->world_from_camera), usual.narrow_correction_deg + 1e-6) << i;
-    if (RotationErrorDeg(initial, u->world_from_camera) > usual.narrow_correction_deg + 1e-6) ++beyond;
+    EXPECT_LE(RotationErrorDeg(f.guess, p->world_from_camera), usual.narrow_correction_deg + 1e-6) << f.frame.index;
+    if (RotationErrorDeg(f.guess, u->world_from_camera) > usual.narrow_correction_deg + 1e-6) ++beyond;
   }
   EXPECT_GT(beyond, 0);
 }

@@ -221,10 +221,7 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   const bool manhattan = values.manhattan && axes_yaw.has_value();
   localize::ManhattanOptions manhattan_options;
   manhattan_options.axes_yaw_rad = axes_yaw.value_or(0.0);
-  if (values.manhattan_wider) {  // camloc-cli localize --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5
-    manhattan_options.max_correction_deg = 6;
-    manhattan_options.sigma_deg = {4, 2, 0.5};
-  }
+  if (values.manhattan_wider) manhattan_options = manhattan_options.WithWideSearch();
   const bool translation = manhattan && !translation_nets_.empty();
 
   // The learned stages in order, as camloc-cli localize chains them: the model (in its

@@ -56,6 +56,13 @@ ManhattanOptions ManhattanOptions::Level(int level) const {
   return o;
 }
 
+ManhattanOptions ManhattanOptions::WithWideSearch() const {
+  ManhattanOptions o = *this;
+  o.max_correction_deg = 6;
+  o.sigma_deg = {4, 2, 0.5};
+  return o;
+}
+
 std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, const PinholeCamera& camera,
                                                        const ManhattanOptions& options) {
   cv::Mat grey;

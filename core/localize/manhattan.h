@@ -56,9 +56,9 @@ struct ManhattanOptions {
   int max_evaluations_per_level = 120;
   // No turn larger than this (degrees, from the guess) is searched: the axes repeat every
   // 90 degrees, and an image with few lines can be fitted by a wrong turn. (The learned
-  // stages leave a few frames 2-6 degrees off; a wider search, e.g. 6 with sigma_deg
-  // {4, 2, 0.5}, brings most of them back but turns some frames of dark, noisy images the
-  // wrong way: README "A wider Manhattan search".)
+  // stages leave a few frames 2-6 degrees off; a wider search, WithWideSearch(), brings
+  // most of them back but turns some frames of dark, noisy images the wrong way: README
+  // "A wider Manhattan search".)
   double max_correction_deg = 1.5;
   // When max_correction_deg is larger than this, a second search runs within this smaller
   // turn (0: none), from the same guess, and at each level the end with the higher score
@@ -74,6 +74,11 @@ struct ManhattanOptions {
   // The options of level `level` alone (0-based, < sigma_deg.size()): its σ and its simplex
   // step (step_deg / 3^level), so that a viewer can run the levels one at a time.
   ManhattanOptions Level(int level) const;
+  // These options with the wider search of README "A wider Manhattan search": turns up to
+  // 6 degrees, a sigma = 4 degree level first ({4, 2, 0.5}); the narrow search and the
+  // penalty as set. camloc-cli localize --manhattan-max-correction 6 --manhattan-sigma 4 2
+  // 0.5; the GUI's "up to 6°".
+  ManhattanOptions WithWideSearch() const;
 };
 
 // One straight edge: its midpoint (x, y, 1) and unit direction in normalised image

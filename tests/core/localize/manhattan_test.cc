@@ -298,15 +298,6 @@ std::vector<TurnedFrame> DemoFramesTurned3Deg(const camloc::testing::DemoGarage&
   return out;
 }
 
-// The wider search of README "A wider Manhattan search" (camloc-cli localize
-// --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5).
-ManhattanOptions WideSearch() {
-  ManhattanOptions o;
-  o.max_correction_deg = 6;
-  o.sigma_deg = {4, 2, 0.5};
-  return o;
-}
-
 // With a limit wider than narrow_correction_deg, a wide and a narrow search run from the
 // same guess, and each level keeps the end that scores higher: its ends are those of the
 // two searches run alone.
@@ -314,7 +305,7 @@ TEST(Manhattan, KeepsTheBetterOfTheWideAndTheNarrowSearch) {
   const camloc::testing::DemoGarage garage(12);
   const std::vector<TurnedFrame> frames = DemoFramesTurned3Deg(garage);
   ASSERT_FALSE(frames.empty());
-  ManhattanOptions both_searches = WideSearch(), wide_only, narrow_only;
+  ManhattanOptions both_searches = ManhattanOptions().WithWideSearch(), wide_only, narrow_only;
   both_searches.wide_turn_penalty = 0;  // the higher score wins (the penalty: the next test)
   wide_only = both_searches;
   wide_only.narrow_correction_deg = 0;
@@ -357,7 +348,7 @@ TEST(Manhattan, TurnsBeyondTheNarrowLimitPayThePenalty) {
   const camloc::testing::DemoGarage garage(12);
   const std::vector<TurnedFrame> frames = DemoFramesTurned3Deg(garage);
   ASSERT_FALSE(frames.empty());
-  const ManhattanOptions usual = WideSearch();
+  const ManhattanOptions usual = ManhattanOptions().WithWideSearch();
   ManhattanOptions prohibitive = usual;
   prohibitive.wide_turn_penalty = 1e6;
   int beyond = 0;

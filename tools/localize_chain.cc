@@ -147,9 +147,9 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
   const bool manhattan_stage = a.method == "manhattan" || a.manhattan;
   std::shared_ptr<const localize::Localizer> manhattan_stage_ptr;  // reused by --nmi-polish
   const bool manhattan_options = a.manhattan_yaw != "auto" || !a.manhattan_sigma_deg.empty() ||
-                                 std::isfinite(a.manhattan_min_length_px) || a.manhattan_width != -1 ||
-                                 std::isfinite(a.manhattan_length_exponent) ||
-                                 std::isfinite(a.manhattan_max_correction_deg) ||
+                                 !std::isnan(a.manhattan_min_length_px) || a.manhattan_width != -1 ||
+                                 !std::isnan(a.manhattan_length_exponent) ||
+                                 !std::isnan(a.manhattan_max_correction_deg) ||
                                  !std::isnan(a.manhattan_narrow_correction_deg) ||
                                  !std::isnan(a.manhattan_wide_turn_penalty) || !a.manhattan_lsd_scales.empty();
   if (manhattan_options && !manhattan_stage)
@@ -174,11 +174,12 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
       mo.axes_yaw_rad = deg * M_PI / 180.0;
     }
     if (!a.manhattan_sigma_deg.empty()) mo.sigma_deg = a.manhattan_sigma_deg;
-    if (std::isfinite(a.manhattan_min_length_px)) mo.min_length_px = a.manhattan_min_length_px;
-    if (std::isfinite(a.manhattan_length_exponent)) mo.length_weight_exponent = a.manhattan_length_exponent;
+    // NaN = not given; anything else, inf included, goes to the options' check.
+    if (!std::isnan(a.manhattan_min_length_px)) mo.min_length_px = a.manhattan_min_length_px;
+    if (!std::isnan(a.manhattan_length_exponent)) mo.length_weight_exponent = a.manhattan_length_exponent;
     if (!a.manhattan_lsd_scales.empty()) mo.lsd_scales = a.manhattan_lsd_scales;
     if (a.manhattan_width != -1) mo.max_width = a.manhattan_width;
-    if (std::isfinite(a.manhattan_max_correction_deg)) mo.max_correction_deg = a.manhattan_max_correction_deg;
+    if (!std::isnan(a.manhattan_max_correction_deg)) mo.max_correction_deg = a.manhattan_max_correction_deg;
     if (!std::isnan(a.manhattan_narrow_correction_deg)) mo.narrow_correction_deg = a.manhattan_narrow_correction_deg;
     if (!std::isnan(a.manhattan_wide_turn_penalty)) mo.wide_turn_penalty = a.manhattan_wide_turn_penalty;
     if (const Status st = mo.Check(); !st.ok()) return Err("--manhattan-*: " + st.message());

@@ -350,6 +350,9 @@ TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
   EXPECT_THAT(err_, HasSubstr("narrow_correction_deg must be finite and >= 0"));
   EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-wide-turn-penalty -1 --out " + out), 0);
   EXPECT_THAT(err_, HasSubstr("wide_turn_penalty must be finite and >= 0"));
+  // inf is a value, not "not given": refused where the options need a finite one.
+  EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-min-length inf --out " + out), 0);
+  EXPECT_THAT(err_, HasSubstr("min_length_px must be finite and >= 0"));
 
   ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --refine-model " + refine + " --manhattan "
                 "--frames 0:2 --threads 1 --quiet --out " + *root_ + "/chain.tum --trace " + trace),

@@ -178,9 +178,11 @@ int main(int argc, char** argv) {
   if (cli.isSet(translation_opt)) {
     window.localizer_controller()->OpenTranslationModels(cli.values(translation_opt));
   } else if (!cli.isSet(model_opt)) {
-    // The bundled translation stages (those present, in order).
+    // The bundled translation stages (those present, in order), the finer one three times
+    // (README "The finer stage three times").
     QStringList bundled;
     for (const char* name : {"models/enforcenet-translate320.pt", "models/enforcenet-translate320-fine.pt",
+                             "models/enforcenet-translate320-finer.pt", "models/enforcenet-translate320-finer.pt",
                              "models/enforcenet-translate320-finer.pt"}) {
       const QString path = QString::fromStdString(camloc::ResourcePath(name));
       if (!QFileInfo::exists(path)) break;

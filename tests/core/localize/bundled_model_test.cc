@@ -1,8 +1,8 @@
 // The learned localizer with the bundled model (resources/models/enforcenet.pt) and then its
 // two bundled refine stages (resources/models/enforcenet-refine.pt, then enforcenet-refine2.pt,
 // one plain-regression iteration each), the Manhattan stage and the bundled translation stages
-// (enforcenet-translate320.pt, then enforcenet-translate320-fine.pt and -finer.pt, their
-// translation alone),
+// (enforcenet-translate320.pt, then enforcenet-translate320-fine.pt and -finer.pt three
+// times, their translation alone),
 // as the GUI runs them, on a garage the
 // models never saw: a demo-size one
 // generated here with another seed, imaged by the paper preset's forward camera at half
@@ -100,15 +100,16 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   const LearnedLocalizer fine(renderer,
                               MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*fine_net))),
                               LearnedLocalizerOptions().TranslationStage(/*stage=*/3, /*last=*/false));
-  // And the finer one (guesses within +-0.06 m / +-0.1 deg).
-  const LearnedLocalizer finer(renderer,
-                               MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*finer_net))),
-                               LearnedLocalizerOptions().TranslationStage(/*stage=*/4));
+  // And the finer one (guesses within +-0.06 m / +-0.1 deg), three times.
+  const auto finer_predictor = MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*finer_net)));
+  const LearnedLocalizer finer(renderer, finer_predictor, LearnedLocalizerOptions().TranslationStage(/*stage=*/4, false));
+  const LearnedLocalizer finer2(renderer, finer_predictor, LearnedLocalizerOptions().TranslationStage(5, false));
+  const LearnedLocalizer finer3(renderer, finer_predictor, LearnedLocalizerOptions().TranslationStage(6));
 
   const Trajectory& gt = seq->world_from_camera();
   // Each stage from the estimate of the one before; errors [0] of the guess, [k] after stage k.
-  const Localizer* stages[] = {&localizer, &refine, &refine2, &manhattan, &translate, &fine, &finer};
-  constexpr int kStages = 7;
+  const Localizer* stages[] = {&localizer, &refine, &refine2, &manhattan, &translate, &fine, &finer, &finer2, &finer3};
+  constexpr int kStages = 9;
   std::vector<double> trans[kStages + 1], rot[kStages + 1];
   for (int i = 0; i < seq->size(); ++i) {
     auto image = seq->LoadImage(i);
@@ -135,10 +136,12 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   const double mt2 = Median(trans[2]), mr2 = Median(rot[2]), mt3 = Median(trans[3]), mr3 = Median(rot[3]);
   const double mt4 = Median(trans[4]), mr4 = Median(rot[4]), mt5 = Median(trans[5]), mr5 = Median(rot[5]);
   const double mt6 = Median(trans[6]), mr6 = Median(rot[6]), mt7 = Median(trans[7]), mr7 = Median(rot[7]);
+  const double mt9 = Median(trans[9]), mr9 = Median(rot[9]);  // after the finer stage's third pass
   std::printf("bundled model, unseen demo-size garage, %zu frames: median E_trans %.3f m -> %.3f m, E_rot %.2f -> %.2f deg; "
               "refined %.3f m, %.2f deg; second refine stage %.3f m, %.2f deg; Manhattan stage %.3f m, %.2f deg; "
-              "translation stage %.3f m, %.2f deg; fine translation stage %.3f m, %.2f deg; finer %.3f m, %.2f deg\n",
-              trans[0].size(), mt0, mt1, mr0, mr1, mt2, mr2, mt3, mr3, mt4, mr4, mt5, mr5, mt6, mr6, mt7, mr7);
+              "translation stage %.3f m, %.2f deg; fine translation stage %.3f m, %.2f deg; finer %.3f m, %.2f deg; "
+              "finer three times %.3f m, %.2f deg\n",
+              trans[0].size(), mt0, mt1, mr0, mr1, mt2, mr2, mt3, mr3, mt4, mr4, mt5, mr5, mt6, mr6, mt7, mr7, mt9, mr9);
   RecordProperty("median_trans_before_m", std::to_string(mt0));
   RecordProperty("median_trans_after_m", std::to_string(mt1));
   RecordProperty("median_rot_before_deg", std::to_string(mr0));
@@ -187,10 +190,18 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   // against it breaking: translation below 1.02x, rotation exactly the same.
   EXPECT_LT(mt6, 1.02 * mt5);
   EXPECT_DOUBLE_EQ(mr6, mr5);
-  // The finer translation stage after that: over seeds 1-5 translation 0.86-0.98x of the
-  // fine stage's (0.95x with seed 5). So: translation must fall, rotation exactly the same.
+  // The finer translation stage after that: over seeds 1-5 translation 0.94-0.98x of the
+  // fine stage's (0.98x with seed 5; 0.86-0.98x with the finer file of eight garages). So:
+  // translation must fall, rotation exactly the same.
   EXPECT_LT(mt7, 1.00 * mt6);
   EXPECT_DOUBLE_EQ(mr7, mr6);
+  // The finer stage twice more (the default chain's): on the paper garages it takes the
+  // three-seed medians from 0.063 to 0.059 m and 0.086 to 0.074 m (README); here, where the
+  // estimates are still about 0.25 m off (far outside the +-0.06 m it was trained on), over
+  // seeds 1-5 translation 0.93-1.03x of one pass's (0.99x with seed 5). So this guards
+  // against it breaking: translation below 1.06x, rotation exactly the same.
+  EXPECT_LT(mt9, 1.06 * mt7);
+  EXPECT_DOUBLE_EQ(mr9, mr7);
 }
 
 // The bundled wide first stage (resources/models/enforcenet-wide.pt, trained on guesses

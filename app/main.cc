@@ -181,9 +181,8 @@ int main(int argc, char** argv) {
     // The bundled translation stages (those present, in order), the finer one three times
     // (README "The finer stage three times").
     QStringList bundled;
-    for (const char* name : {"models/enforcenet-translate320.pt", "models/enforcenet-translate320-fine.pt",
-                             "models/enforcenet-translate320-finer.pt", "models/enforcenet-translate320-finer.pt",
-                             "models/enforcenet-translate320-finer.pt"}) {
+    const char* const finer = "models/enforcenet-translate320-finer.pt";
+    for (const char* name : {"models/enforcenet-translate320.pt", "models/enforcenet-translate320-fine.pt", finer, finer, finer}) {
       const QString path = QString::fromStdString(camloc::ResourcePath(name));
       if (!QFileInfo::exists(path)) break;
       bundled << path;

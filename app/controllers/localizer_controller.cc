@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 
 #include "app/job_runner.h"
 #include "app/session.h"
@@ -126,6 +127,11 @@ void LocalizerController::LoadStageModels(const QString& what, const QStringList
     for (int i = 0; i < paths.size(); ++i) {
       auto& slot = nets[static_cast<size_t>(i)];
       if (slot) continue;
+      // A file given for several stages (the bundled finer stage, three times) is read once.
+      if (const int first = paths.indexOf(paths[i]); first < i) {
+        slot = nets[static_cast<size_t>(first)];
+        continue;
+      }
       auto net = model::PoseNet::Load(paths[i].toStdString());
       if (!net.ok()) throw std::runtime_error(net.message());
       slot = std::make_shared<const model::PoseNet>(std::move(*net));
@@ -148,6 +154,12 @@ void LocalizerController::LoadRefineModel() {
     refine_paths_ = paths;
     panel_->SetRefineModel(FileNames(paths));
   });
+}
+
+int LocalizerController::translation_network_count() const {
+  std::set<const model::PoseNet*> distinct;
+  for (const auto& n : translation_nets_) distinct.insert(n.get());
+  return static_cast<int>(distinct.size());
 }
 
 void LocalizerController::OpenTranslationModel(const QString& path) { OpenTranslationModels({path}); }

@@ -55,6 +55,8 @@ class LocalizerController : public QObject {
   void AddTranslationModel(const QString& path);
   bool translation_model_loaded() const { return !translation_nets_.empty(); }
   int translation_model_count() const { return static_cast<int>(translation_nets_.size()); }
+  // How many different networks the translation stages use (a file given twice is read once).
+  int translation_network_count() const;
   // The first stage for far guesses (a network trained on guesses up to +-2 m / +-10 deg),
   // run in the model's place when the panel's "wide stage first" is checked; read off the
   // GUI thread, a bad file logged and the stage already open kept.

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
+#include <string>
 #include <utility>
 
 #include "core/io/io_util.h"
@@ -209,12 +211,17 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
     if (!learned) return Err("--translation-model needs a learned --method (enforcenet or poseregression)");
     const size_t n = a.translation_models.size();
     std::shared_ptr<const localize::PosePredictor> last_predictor;
+    std::map<std::string, std::shared_ptr<const localize::PosePredictor>> by_path;  // a file given twice is read once
     for (size_t i = 0; i < n; ++i) {
       const std::string& path = a.translation_models[i];
-      auto net = model::PoseNet::Load(path);
-      if (!net.ok()) return Err("--translation-model: " + net.message());
-      last_predictor = localize::MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net)),
-                                                          /*mirror=*/a.translation_mirror != "off");
+      auto& predictor = by_path[path];
+      if (!predictor) {
+        auto net = model::PoseNet::Load(path);
+        if (!net.ok()) return Err("--translation-model: " + net.message());
+        predictor = localize::MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net)),
+                                                       /*mirror=*/a.translation_mirror != "off");
+      }
+      last_predictor = predictor;
       append_stage(std::make_shared<const localize::LearnedLocalizer>(
           renderer, last_predictor,
           learned_options.TranslationStage(static_cast<int>(a.refine_models.size() + i),

@@ -178,11 +178,14 @@ int main(int argc, char** argv) {
   if (cli.isSet(translation_opt)) {
     window.localizer_controller()->OpenTranslationModels(cli.values(translation_opt));
   } else if (!cli.isSet(model_opt)) {
-    // The bundled translation stages (those present, in order), the finer one three times
-    // (README "The finer stage three times").
+    // The bundled translation stages (those present, in order): the finer one three times
+    // (README "The finer stage three times"), then the 480x360 one three times (README
+    // "A 480x360 stage").
     QStringList bundled;
     const char* const finer = "models/enforcenet-translate320-finer.pt";
-    for (const char* name : {"models/enforcenet-translate320.pt", "models/enforcenet-translate320-fine.pt", finer, finer, finer}) {
+    const char* const at480 = "models/enforcenet-translate480.pt";
+    for (const char* name : {"models/enforcenet-translate320.pt", "models/enforcenet-translate320-fine.pt", finer, finer,
+                             finer, at480, at480, at480}) {
       const QString path = QString::fromStdString(camloc::ResourcePath(name));
       if (!QFileInfo::exists(path)) break;
       bundled << path;

@@ -82,7 +82,7 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   translation_model_->setToolTip(tr("After the Manhattan stage: one iteration of each of these networks in order, "
                                     "their translation alone"));
   translation_iterations_ = new QSpinBox(this);
-  translation_iterations_->setRange(1, 8);
+  translation_iterations_->setRange(1, 12);
   translation_iterations_->setValue(1);
   translation_iterations_->setPrefix(QString::fromUtf8("× "));
   translation_iterations_->setToolTip(tr("Translation stages: the translation models in order, the last repeated"));

@@ -421,20 +421,21 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   ASSERT_FALSE(window.localizer_controller()->wide_model_loaded());
   const QString models = QString(CAMLOC_SOURCE_DIR) + "/resources/models/";
   window.localizer_controller()->OpenWideModel(models + "enforcenet-wide.pt");
-  // The bundled translation stages as the GUI opens them without --model: the finer one
-  // three times (read once, shared by its three stages).
-  const QString finer = models + "enforcenet-translate320-finer.pt";
-  window.localizer_controller()->OpenTranslationModels(
-      {models + "enforcenet-translate320.pt", models + "enforcenet-translate320-fine.pt", finer, finer, finer});
+  // The bundled translation stages as the GUI opens them without --model: the finer one and
+  // the 480x360 one three times each (each file read once, shared by its three stages).
+  const QString finer = models + "enforcenet-translate320-finer.pt", at480 = models + "enforcenet-translate480.pt";
+  window.localizer_controller()->OpenTranslationModels({models + "enforcenet-translate320.pt",
+                                                        models + "enforcenet-translate320-fine.pt", finer, finer, finer,
+                                                        at480, at480, at480});
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_TRUE(window.localizer_controller()->wide_model_loaded());
-  ASSERT_EQ(window.localizer_controller()->translation_model_count(), 5);
-  EXPECT_EQ(window.localizer_controller()->translation_network_count(), 3);
+  ASSERT_EQ(window.localizer_controller()->translation_model_count(), 8);
+  EXPECT_EQ(window.localizer_controller()->translation_network_count(), 4);
   window.localizer_panel()->SetMaxIterations(2);
   window.localizer_panel()->SetWide(true);
   EXPECT_EQ(window.localizer_panel()->values().candidates, 1);
   EXPECT_EQ(window.localizer_panel()->values().refine_iterations, 3);
-  EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 5);
+  EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 8);
   window.localizer_controller()->Run();
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
@@ -444,9 +445,9 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_EQ(its.front().stage, 0);
     EXPECT_EQ(its.front().candidates.size(), 1u);
     EXPECT_EQ(row_stage(1), "wide");
-    EXPECT_EQ(its.back().stage, 8);  // wide, refine, refine 2, manhattan, translation, translation 2 to 5
-    EXPECT_EQ(row_stage(static_cast<int>(its.size())), "translation 5");
-    EXPECT_EQ(row_stage(static_cast<int>(its.size()) - 1), "translation 4");
+    EXPECT_EQ(its.back().stage, 11);  // wide, refine, refine 2, manhattan, translation, translation 2 to 8
+    EXPECT_EQ(row_stage(static_cast<int>(its.size())), "translation 8");
+    EXPECT_EQ(row_stage(static_cast<int>(its.size()) - 1), "translation 7");
     for (size_t k = 1; k < its.size(); ++k) {
       EXPECT_GE(its[k].stage, its[k - 1].stage);
       EXPECT_EQ(its[k].pose_before.translation(), its[k - 1].pose_after.translation());
@@ -463,13 +464,16 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
                          " --translation-model " + model("enforcenet-translate320-fine.pt") +
                          " --translation-model " + model("enforcenet-translate320-finer.pt") +
                          " --translation-model " + model("enforcenet-translate320-finer.pt") +
-                         " --translation-model " + model("enforcenet-translate320-finer.pt") + " --seed 1",
+                         " --translation-model " + model("enforcenet-translate320-finer.pt") +
+                         " --translation-model " + model("enforcenet-translate480.pt") +
+                         " --translation-model " + model("enforcenet-translate480.pt") +
+                         " --translation-model " + model("enforcenet-translate480.pt") + " --seed 1",
                      "cli-wide");
 #endif
   window.localizer_panel()->SetWide(false);
   EXPECT_EQ(window.localizer_panel()->values().candidates, 8);
   EXPECT_EQ(window.localizer_panel()->values().refine_iterations, 1);
-  EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 5);
+  EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 8);
   window.localizer_controller()->OpenTranslationModel(models + "enforcenet-translate320.pt");
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 1);

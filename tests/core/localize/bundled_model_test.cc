@@ -1,8 +1,8 @@
 // The learned localizer with the bundled model (resources/models/enforcenet.pt) and then its
 // two bundled refine stages (resources/models/enforcenet-refine.pt, then enforcenet-refine2.pt,
 // one plain-regression iteration each), the Manhattan stage and the bundled translation stages
-// (enforcenet-translate320.pt, then enforcenet-translate320-fine.pt and -finer.pt three
-// times, their translation alone),
+// (enforcenet-translate320.pt, then enforcenet-translate320-fine.pt, -finer.pt three times
+// and enforcenet-translate480.pt three times, their translation alone),
 // as the GUI runs them, on a garage the
 // models never saw: a demo-size one
 // generated here with another seed, imaged by the paper preset's forward camera at half
@@ -82,6 +82,8 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   ASSERT_TRUE(fine_net.ok()) << fine_net.message();
   auto finer_net = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-translate320-finer.pt");
   ASSERT_TRUE(finer_net.ok()) << finer_net.message();
+  auto net480 = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-translate480.pt");
+  ASSERT_TRUE(net480.ok()) << net480.message();
   const auto& renderer = *renderer_;
   const dataset::Sequence* seq = seq_;
 
@@ -104,12 +106,18 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   const auto finer_predictor = MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*finer_net)));
   const LearnedLocalizer finer(renderer, finer_predictor, LearnedLocalizerOptions().TranslationStage(/*stage=*/4, false));
   const LearnedLocalizer finer2(renderer, finer_predictor, LearnedLocalizerOptions().TranslationStage(5, false));
-  const LearnedLocalizer finer3(renderer, finer_predictor, LearnedLocalizerOptions().TranslationStage(6));
+  const LearnedLocalizer finer3(renderer, finer_predictor, LearnedLocalizerOptions().TranslationStage(6, false));
+  // Then the 480x360 one (the finer one fine-tuned at 480x360), three times.
+  const auto predictor480 = MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net480)));
+  const LearnedLocalizer at480(renderer, predictor480, LearnedLocalizerOptions().TranslationStage(7, false));
+  const LearnedLocalizer at480_2(renderer, predictor480, LearnedLocalizerOptions().TranslationStage(8, false));
+  const LearnedLocalizer at480_3(renderer, predictor480, LearnedLocalizerOptions().TranslationStage(9));
 
   const Trajectory& gt = seq->world_from_camera();
   // Each stage from the estimate of the one before; errors [0] of the guess, [k] after stage k.
-  const Localizer* stages[] = {&localizer, &refine, &refine2, &manhattan, &translate, &fine, &finer, &finer2, &finer3};
-  constexpr int kStages = 9;
+  const Localizer* stages[] = {&localizer, &refine, &refine2, &manhattan, &translate, &fine,
+                               &finer,     &finer2, &finer3,  &at480,     &at480_2,   &at480_3};
+  constexpr int kStages = 12;
   std::vector<double> trans[kStages + 1], rot[kStages + 1];
   for (int i = 0; i < seq->size(); ++i) {
     auto image = seq->LoadImage(i);
@@ -137,11 +145,13 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   const double mt4 = Median(trans[4]), mr4 = Median(rot[4]), mt5 = Median(trans[5]), mr5 = Median(rot[5]);
   const double mt6 = Median(trans[6]), mr6 = Median(rot[6]), mt7 = Median(trans[7]), mr7 = Median(rot[7]);
   const double mt9 = Median(trans[9]), mr9 = Median(rot[9]);  // after the finer stage's third pass
+  const double mt12 = Median(trans[12]), mr12 = Median(rot[12]);  // after the 480x360 stage's third
   std::printf("bundled model, unseen demo-size garage, %zu frames: median E_trans %.3f m -> %.3f m, E_rot %.2f -> %.2f deg; "
               "refined %.3f m, %.2f deg; second refine stage %.3f m, %.2f deg; Manhattan stage %.3f m, %.2f deg; "
               "translation stage %.3f m, %.2f deg; fine translation stage %.3f m, %.2f deg; finer %.3f m, %.2f deg; "
-              "finer three times %.3f m, %.2f deg\n",
-              trans[0].size(), mt0, mt1, mr0, mr1, mt2, mr2, mt3, mr3, mt4, mr4, mt5, mr5, mt6, mr6, mt7, mr7, mt9, mr9);
+              "finer three times %.3f m, %.2f deg; 480x360 three times %.3f m, %.2f deg\n",
+              trans[0].size(), mt0, mt1, mr0, mr1, mt2, mr2, mt3, mr3, mt4, mr4, mt5, mr5, mt6, mr6, mt7, mr7, mt9, mr9,
+              mt12, mr12);
   RecordProperty("median_trans_before_m", std::to_string(mt0));
   RecordProperty("median_trans_after_m", std::to_string(mt1));
   RecordProperty("median_rot_before_deg", std::to_string(mr0));
@@ -202,6 +212,13 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   // against it breaking: translation below 1.06x, rotation exactly the same.
   EXPECT_LT(mt9, 1.06 * mt7);
   EXPECT_DOUBLE_EQ(mr9, mr7);
+  // The 480x360 stage three times after it (the default chain's; on the paper garages the
+  // three-seed medians 0.059 -> 0.047 m and 0.074 -> 0.069 m: README): over seeds 1-5
+  // translation 0.80-1.09x of the finer stage's three passes (0.89x with seed 5; these
+  // estimates are still about 0.25 m off, far outside its training guesses). So this guards
+  // against it breaking: translation below 1.12x, rotation exactly the same.
+  EXPECT_LT(mt12, 1.12 * mt9);
+  EXPECT_DOUBLE_EQ(mr12, mr9);
 }
 
 // The bundled wide first stage (resources/models/enforcenet-wide.pt, trained on guesses

@@ -140,9 +140,12 @@ void LocalizerController::LoadStageModels(const QString& what, const QStringList
       if (this_load != *generation) return;  // a later load is on its way
       keep(nets, paths);
       for (size_t i = 0; i < nets.size(); ++i)
-        Q_EMIT session_->Log(0, tr("%1 %2: %3, %4 parameters").arg(what, paths[static_cast<int>(i)],
-                                     QString::fromStdString(model::ArchitectureName(nets[i]->config().arch)))
-                                     .arg(nets[i]->parameter_count()));
+        Q_EMIT session_->Log(0, tr("%1 %2: %3, %4 parameters, input %5x%6")
+                                    .arg(what, paths[static_cast<int>(i)],
+                                         QString::fromStdString(model::ArchitectureName(nets[i]->config().arch)))
+                                    .arg(nets[i]->parameter_count())
+                                    .arg(nets[i]->config().input_width)
+                                    .arg(nets[i]->config().input_height));
     };
   });
 }

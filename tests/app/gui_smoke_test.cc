@@ -60,10 +60,11 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   MainWindow window(&session, &jobs);
   window.resize(1200, 900);
   window.show();
-  std::vector<QString> errors, warnings;
+  std::vector<QString> errors, warnings, infos;
   QObject::connect(&session, &Session::Log, [&](int level, const QString& m) {
     if (level >= 2) errors.push_back(m);
     if (level == 1) warnings.push_back(m);
+    if (level == 0) infos.push_back(m);
   });
   // Steps make a Run's iterations one at a time: the same stages and poses, then, past the
   // end, the last stage again.
@@ -431,6 +432,12 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   ASSERT_TRUE(window.localizer_controller()->wide_model_loaded());
   ASSERT_EQ(window.localizer_controller()->translation_model_count(), 8);
   EXPECT_EQ(window.localizer_controller()->translation_network_count(), 4);
+  // The log names each stage's file and the input size it runs at.
+  const auto logged = [&](const QString& text) {
+    return std::any_of(infos.begin(), infos.end(), [&](const QString& m) { return m.contains(text); });
+  };
+  EXPECT_TRUE(logged("enforcenet-translate480.pt: enforcenet, 687079 parameters, input 480x360"));
+  EXPECT_TRUE(logged("enforcenet-translate320-finer.pt: enforcenet, 687079 parameters, input 320x240"));
   window.localizer_panel()->SetMaxIterations(2);
   window.localizer_panel()->SetWide(true);
   EXPECT_EQ(window.localizer_panel()->values().candidates, 1);

@@ -269,7 +269,11 @@ void LocalizerPanel::SetTranslationModel(const QString& name) {
                                     "their translation alone: %1").arg(name.isEmpty() ? tr("none open") : name));
 }
 
-void LocalizerPanel::SetTranslationIterations(int n) { translation_iterations_->setValue(n); }
+void LocalizerPanel::SetTranslationIterations(int n) {
+  // More models open than the box holds: it grows, so that none of them is left out.
+  if (n > translation_iterations_->maximum()) translation_iterations_->setMaximum(n);
+  translation_iterations_->setValue(n);
+}
 
 void LocalizerPanel::SetStarts(int n, double spread_m, double spread_deg) {
   starts_->setValue(n);

@@ -481,6 +481,13 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   EXPECT_EQ(window.localizer_panel()->values().candidates, 8);
   EXPECT_EQ(window.localizer_panel()->values().refine_iterations, 1);
   EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 8);
+  // More translation models than the count box held (12): it grows to hold them all.
+  QStringList thirteen;
+  for (int k = 0; k < 13; ++k) thirteen << finer;
+  window.localizer_controller()->OpenTranslationModels(thirteen);
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  ASSERT_EQ(window.localizer_controller()->translation_model_count(), 13);
+  EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 13);
   window.localizer_controller()->OpenTranslationModel(models + "enforcenet-translate320.pt");
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 1);

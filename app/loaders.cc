@@ -87,4 +87,10 @@ std::string MapPathForSequence(const std::string& sequence_dir) {
   return (fs::path(sequence_dir).parent_path() / "map.pcd").string();
 }
 
+std::vector<std::string> BundledTranslationModels() {
+  const std::string finer = "models/enforcenet-translate320-finer.pt", at480 = "models/enforcenet-translate480.pt";
+  return {"models/enforcenet-translate320.pt", "models/enforcenet-translate320-fine.pt", finer, finer, finer,
+          at480, at480, at480};
+}
+
 }  // namespace camloc::app

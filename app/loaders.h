@@ -23,4 +23,10 @@ Result<SequenceData> LoadSequence(const std::string& dir);
 // The map of a sequence: <garage>/map.pcd, the sequence's parent.
 std::string MapPathForSequence(const std::string& sequence_dir);
 
+// The bundled translation stages the GUI opens when started without --model, in order, as
+// paths below the resources folder ("models/NAME.pt"; camloc::ResourcePath finds them): the
+// 320x240 stage, the fine one, the finer one three times and the 480x360 one three times
+// (README, "The finer stage three times" and "A 480x360 stage").
+std::vector<std::string> BundledTranslationModels();
+
 }  // namespace camloc::app

@@ -22,6 +22,7 @@
 #include "app/controllers/localizer_controller.h"
 #include "app/controllers/open_controller.h"
 #include "app/job_runner.h"
+#include "app/loaders.h"
 #include "app/main_window.h"
 #include "app/session.h"
 #include "widgets/calibration_panel.h"
@@ -178,14 +179,9 @@ int main(int argc, char** argv) {
   if (cli.isSet(translation_opt)) {
     window.localizer_controller()->OpenTranslationModels(cli.values(translation_opt));
   } else if (!cli.isSet(model_opt)) {
-    // The bundled translation stages (those present, in order): the finer one three times
-    // (README "The finer stage three times"), then the 480x360 one three times (README
-    // "A 480x360 stage").
+    // The bundled translation stages (those present, in order).
     QStringList bundled;
-    const char* const finer = "models/enforcenet-translate320-finer.pt";
-    const char* const at480 = "models/enforcenet-translate480.pt";
-    for (const char* name : {"models/enforcenet-translate320.pt", "models/enforcenet-translate320-fine.pt", finer, finer,
-                             finer, at480, at480, at480}) {
+    for (const std::string& name : camloc::app::BundledTranslationModels()) {
       const QString path = QString::fromStdString(camloc::ResourcePath(name));
       if (!QFileInfo::exists(path)) break;
       bundled << path;

@@ -113,6 +113,8 @@ MainWindow::MainWindow(Session* session, JobRunner* jobs, QWidget* parent)
   log_dock->setObjectName("log");
   log_dock->setWidget(log_);
   addDockWidget(Qt::RightDockWidgetArea, log_dock);
+  // The right-hand docks wide enough for the error plots' axes and a log line of a model path.
+  plots_->setMinimumWidth(280);
 
   // Status bar: files, frame and pose, job progress with cancel.
   status_files_ = new QLabel(this);

@@ -30,6 +30,7 @@
 #include "widgets/annotation_panel.h"
 #include "app/controllers/timeline_controller.h"
 #include "app/job_runner.h"
+#include "app/loaders.h"
 #include "app/main_window.h"
 #include "app/session.h"
 #include "core/io/calibration_io.h"
@@ -424,10 +425,13 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   window.localizer_controller()->OpenWideModel(models + "enforcenet-wide.pt");
   // The bundled translation stages as the GUI opens them without --model: the finer one and
   // the 480x360 one three times each (each file read once, shared by its three stages).
-  const QString finer = models + "enforcenet-translate320-finer.pt", at480 = models + "enforcenet-translate480.pt";
-  window.localizer_controller()->OpenTranslationModels({models + "enforcenet-translate320.pt",
-                                                        models + "enforcenet-translate320-fine.pt", finer, finer, finer,
-                                                        at480, at480, at480});
+  QStringList bundled;
+  std::string bundled_cli;  // the same as camloc-cli localize options
+  for (const std::string& name : BundledTranslationModels()) {
+    bundled << QString(CAMLOC_SOURCE_DIR) + "/resources/" + QString::fromStdString(name);
+    bundled_cli += " --translation-model " + bundled.back().toStdString();
+  }
+  window.localizer_controller()->OpenTranslationModels(bundled);
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_TRUE(window.localizer_controller()->wide_model_loaded());
   ASSERT_EQ(window.localizer_controller()->translation_model_count(), 8);
@@ -466,15 +470,7 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   // chain (the far-guess chain's shape, with the test's refine stages).
   sequence_gives_cli("--model " + model("enforcenet-wide.pt") + " --candidates 1 --fusion mean --iterations 2 " +
                          "--refine-model " + model("enforcenet.pt") + " --refine-model " + model("enforcenet.pt") +
-                         " --refine-iterations 3 3 --refine-candidates 1 1 --manhattan" +
-                         " --translation-model " + model("enforcenet-translate320.pt") +
-                         " --translation-model " + model("enforcenet-translate320-fine.pt") +
-                         " --translation-model " + model("enforcenet-translate320-finer.pt") +
-                         " --translation-model " + model("enforcenet-translate320-finer.pt") +
-                         " --translation-model " + model("enforcenet-translate320-finer.pt") +
-                         " --translation-model " + model("enforcenet-translate480.pt") +
-                         " --translation-model " + model("enforcenet-translate480.pt") +
-                         " --translation-model " + model("enforcenet-translate480.pt") + " --seed 1",
+                         " --refine-iterations 3 3 --refine-candidates 1 1 --manhattan" + bundled_cli + " --seed 1",
                      "cli-wide");
 #endif
   window.localizer_panel()->SetWide(false);
@@ -482,9 +478,7 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   EXPECT_EQ(window.localizer_panel()->values().refine_iterations, 1);
   EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 8);
   // More translation models than the count box held (12): it grows to hold them all.
-  QStringList thirteen;
-  for (int k = 0; k < 13; ++k) thirteen << finer;
-  window.localizer_controller()->OpenTranslationModels(thirteen);
+  window.localizer_controller()->OpenTranslationModels(QVector<QString>(13, bundled.back()).toList());
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_EQ(window.localizer_controller()->translation_model_count(), 13);
   EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 13);

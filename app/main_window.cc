@@ -21,6 +21,11 @@
 #include <QProgressBar>
 #include <QSplitter>
 #include <QStatusBar>
+#include <algorithm>
+
+#include <QGuiApplication>
+#include <QScreen>
+#include <QTimer>
 #include <QToolBar>
 #include <QToolButton>
 #include <QVBoxLayout>
@@ -186,7 +191,13 @@ MainWindow::MainWindow(Session* session, JobRunner* jobs, QWidget* parent)
 
   BuildMenus();
   UpdateStatus();
-  resize(1600, 1000);
+  // As large as the screen allows, up to 1800 x 1000, the localizer dock and the error plots
+  // given room beside the views once the window is laid out.
+  const QRect screen = QGuiApplication::primaryScreen()->availableGeometry();
+  resize(std::min(1800, screen.width()), std::min(1000, screen.height()));
+  QTimer::singleShot(0, this, [this, loc_dock, plot_dock] {
+    resizeDocks({loc_dock, plot_dock}, {640, 280}, Qt::Horizontal);
+  });
 }
 
 void MainWindow::BuildMenus() {

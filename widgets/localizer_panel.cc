@@ -45,7 +45,11 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
                        "sets 1 candidate and 3 refine iterations (the far-guess chain); "
                        "unchecking puts back the earlier values. From guesses within 0.5 m / 5 degrees it does "
                        "harm: leave it off"));
+  // The model-name labels may be cut short rather than widen the dock (and with it the
+  // window, past a laptop's screen, once long chains are open); their tooltips hold the names.
+  const auto shrinkable = [](QLabel* label) { label->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred); };
   wide_model_ = new QLabel(tr("no wide model"), this);
+  shrinkable(wide_model_);
   auto* wide_row = new QHBoxLayout();
   wide_row->addWidget(wide_);
   wide_row->addWidget(wide_model_, 1);
@@ -64,6 +68,7 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   refine_iterations_->setToolTip(tr("Learned methods: iterations of each refine stage (File > Open refine model, Add refine stage), "
                                     "plain regression from the first model's estimate; 0: off"));
   refine_model_ = new QLabel(tr("no refine model"), this);
+  shrinkable(refine_model_);
   refine->addWidget(refine_iterations_);
   refine->addWidget(refine_model_, 1);
   form->addRow(tr("Refine"), refine);
@@ -79,6 +84,7 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
                                   "better): brings back frames the learned stages left a few degrees off, but can "
                                   "turn dark, noisy images the wrong way"));
   translation_model_ = new QLabel(this);
+  shrinkable(translation_model_);
   translation_model_->setToolTip(tr("After the Manhattan stage: one iteration of each of these networks in order, "
                                     "their translation alone"));
   translation_iterations_ = new QSpinBox(this);
@@ -284,12 +290,14 @@ void LocalizerPanel::SetStarts(int n, double spread_m, double spread_deg) {
 void LocalizerPanel::SetRefineModel(const QString& name) {
   has_refine_model_ = !name.isEmpty();
   refine_model_->setText(has_refine_model_ ? name : tr("no refine model"));
+  refine_model_->setToolTip(refine_model_->text());
   UpdateEnabled();
 }
 
 void LocalizerPanel::SetWideModel(const QString& name) {
   has_wide_model_ = !name.isEmpty();
   wide_model_->setText(has_wide_model_ ? name : tr("no wide model"));
+  wide_model_->setToolTip(wide_model_->text());
   UpdateEnabled();
 }
 

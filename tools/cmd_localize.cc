@@ -12,6 +12,8 @@
 // --manhattan-early runs it also between the first stage and the refine stages.
 // --translation-model adds, after everything, a translation-only iteration of a network
 // trained on guesses with little rotation error (what the Manhattan stage leaves).
+// --forward-model adds, after the translation stages, an iteration of a network of which
+// only the forward (camera z) part of the predicted translation is applied.
 // --nmi-polish then adds NMI in a small region, the Manhattan stage again and the last
 // translation stage again.
 //
@@ -440,14 +442,21 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "Shortest line segment used, pixels (default 15)");
   app.add_option("--manhattan-length-exponent", a->manhattan_length_exponent,
                  "A segment weighs its length to this power in the score (default 1.5)");
+  app.add_option("--manhattan-segment-tolerance", a->manhattan_segment_tolerance_px,
+                 "A segment's direction is trusted to within this many pixels over its length: its tolerance "
+                 "is sqrt(sigma^2 + (PX / length)^2), so short segments pull less (0: sigma for all; default 0.5)");
   app.add_option("--manhattan-lsd-scale", a->manhattan_lsd_scales,
                  "Scales at which LSD finds the segments at the image's own size, each in (0, 1]; the segments "
                  "of all of them count (its Gaussian smoothing grows as the scale falls; default 0.6)");
   app.add_option("--translation-model", a->translation_models,
                  "A last stage (after --manhattan): one plain-regression iteration of this model whose "
                  "translation alone is applied; repeatable");
+  app.add_option("--forward-model", a->forward_models,
+                 "After the --translation-model stages: one plain-regression iteration of this model whose "
+                 "forward (camera z) translation alone is applied, the sideways and vertical parts dropped; "
+                 "repeatable (README: \"A 640x480 forward stage\")");
   app.add_option("--translation-mirror", a->translation_mirror,
-                 "The --translation-model stage averages its prediction over the image and its mirror image "
+                 "The --translation-model and --forward-model stages average its prediction over the image and its mirror image "
                  "(core/localize/pose_predictor.h): on (default) or off")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--starts", a->starts,

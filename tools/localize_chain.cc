@@ -151,6 +151,7 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
   const bool manhattan_options = a.manhattan_yaw != "auto" || !a.manhattan_sigma_deg.empty() ||
                                  !std::isnan(a.manhattan_min_length_px) || a.manhattan_width != -1 ||
                                  !std::isnan(a.manhattan_length_exponent) ||
+                                 !std::isnan(a.manhattan_segment_tolerance_px) ||
                                  !std::isnan(a.manhattan_max_correction_deg) ||
                                  !std::isnan(a.manhattan_narrow_correction_deg) ||
                                  !std::isnan(a.manhattan_wide_turn_penalty) || !a.manhattan_lsd_scales.empty();
@@ -179,6 +180,7 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
     // NaN = not given; anything else, inf included, goes to the options' check.
     if (!std::isnan(a.manhattan_min_length_px)) mo.min_length_px = a.manhattan_min_length_px;
     if (!std::isnan(a.manhattan_length_exponent)) mo.length_weight_exponent = a.manhattan_length_exponent;
+    if (!std::isnan(a.manhattan_segment_tolerance_px)) mo.segment_tolerance_px = a.manhattan_segment_tolerance_px;
     if (!a.manhattan_lsd_scales.empty()) mo.lsd_scales = a.manhattan_lsd_scales;
     if (a.manhattan_width != -1) mo.max_width = a.manhattan_width;
     if (!std::isnan(a.manhattan_max_correction_deg)) mo.max_correction_deg = a.manhattan_max_correction_deg;
@@ -207,25 +209,32 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
   if (a.nmi_levels != -1 && a.method == "nmi") return Err("--nmi-levels is --nmi-polish's; --method nmi takes --iterations");
   if (a.nmi_polish && a.translation_models.empty())
     return Err("--nmi-polish needs --translation-model (it runs after the translation stages and repeats the last)");
+  if (!a.forward_models.empty() && a.translation_models.empty())
+    return Err("--forward-model needs --translation-model (it runs after the translation stages)");
   if (!a.translation_models.empty()) {
     if (!learned) return Err("--translation-model needs a learned --method (enforcenet or poseregression)");
-    const size_t n = a.translation_models.size();
-    std::shared_ptr<const localize::PosePredictor> last_predictor;
+    // The translation stages, then the forward stages (the forward translation alone).
+    std::vector<std::pair<std::string, bool>> stage_models;  // path, forward only
+    for (const std::string& path : a.translation_models) stage_models.emplace_back(path, false);
+    for (const std::string& path : a.forward_models) stage_models.emplace_back(path, true);
+    const size_t n = stage_models.size();
+    std::shared_ptr<const localize::PosePredictor> last_predictor;  // the last translation stage's
     std::map<std::string, std::shared_ptr<const localize::PosePredictor>> by_path;  // a file given twice is read once
     for (size_t i = 0; i < n; ++i) {
-      const std::string& path = a.translation_models[i];
+      const auto& [path, forward] = stage_models[i];
       auto& predictor = by_path[path];
       if (!predictor) {
         auto net = model::PoseNet::Load(path);
-        if (!net.ok()) return Err("--translation-model: " + net.message());
+        if (!net.ok()) return Err((forward ? "--forward-model: " : "--translation-model: ") + net.message());
         predictor = localize::MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net)),
                                                        /*mirror=*/a.translation_mirror != "off");
       }
-      last_predictor = predictor;
+      if (!forward) last_predictor = predictor;
+      const int stage = static_cast<int>(a.refine_models.size() + i);
+      const bool last = i + 1 == n && !a.nmi_polish;
       append_stage(std::make_shared<const localize::LearnedLocalizer>(
-          renderer, last_predictor,
-          learned_options.TranslationStage(static_cast<int>(a.refine_models.size() + i),
-                                           /*last=*/i + 1 == n && !a.nmi_polish)));
+          renderer, predictor,
+          forward ? learned_options.ForwardStage(stage, last) : learned_options.TranslationStage(stage, last)));
     }
     if (a.nmi_polish) {
       // NMI over the six degrees of freedom from the chain's estimate, in a small region;

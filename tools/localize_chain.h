@@ -40,11 +40,13 @@ struct LocalizeArgs {
   // Manhattan stage options; NaN / -1 / empty = not given (ManhattanOptions' defaults).
   std::string manhattan_yaw = "auto";
   double manhattan_min_length_px = std::nan(""), manhattan_length_exponent = std::nan(""),
+         manhattan_segment_tolerance_px = std::nan(""),
          manhattan_max_correction_deg = std::nan(""), manhattan_narrow_correction_deg = std::nan(""),
          manhattan_wide_turn_penalty = std::nan("");
   std::vector<double> manhattan_lsd_scales;
   std::vector<double> manhattan_sigma_deg;
   std::vector<std::string> translation_models;
+  std::vector<std::string> forward_models;  // after the translation stages: the forward translation alone
   int manhattan_width = -1;
   int starts = 1;                   // runs from the guess and around it (MultiStartLocalizer)
   std::string start_spread = "0.5,5";

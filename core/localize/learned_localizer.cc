@@ -60,6 +60,8 @@ Status LearnedLocalizerOptions::Check() const {
   CAMLOC_RETURN_IF_ERROR(Field(std::isfinite(value_temperature) && value_temperature > 0,
                                "value_temperature must be finite and > 0"));
   CAMLOC_RETURN_IF_ERROR(Field(threads >= 0, "threads must be >= 0"));
+  CAMLOC_RETURN_IF_ERROR(Field(!(forward_only && correct_rotation),
+                               "forward_only applies the forward translation alone: it needs correct_rotation false"));
   const Status r = render.Check();
   if (!r.ok()) return Status::Error("learned localizer options: render: " + r.message());
   return Status::Ok();
@@ -84,6 +86,12 @@ LearnedLocalizerOptions LearnedLocalizerOptions::RefineStage(int iterations, int
 LearnedLocalizerOptions LearnedLocalizerOptions::TranslationStage(int stage, bool last) const {
   LearnedLocalizerOptions r = RefineStage(1, 1, stage, last);
   r.correct_rotation = false;
+  return r;
+}
+
+LearnedLocalizerOptions LearnedLocalizerOptions::ForwardStage(int stage, bool last) const {
+  LearnedLocalizerOptions r = TranslationStage(stage, last);
+  r.forward_only = true;
   return r;
 }
 
@@ -242,8 +250,13 @@ Result<LocalizationResult> LearnedLocalizer::Localize(const Frame& frame, const 
       CandidateTrace& c = tr.candidates[j];
       c.world_from_camera = poses[j];
       c.delta = pred[j].delta();
-      c.corrected = poses[j] * (options_.correct_rotation ? c.delta
-                                                          : Pose(Eigen::Quaterniond::Identity(), c.delta.translation()));
+      if (options_.correct_rotation) {
+        c.corrected = poses[j] * c.delta;
+      } else {
+        const Eigen::Vector3d t = options_.forward_only ? Eigen::Vector3d(0, 0, c.delta.translation().z())
+                                                        : c.delta.translation();
+        c.corrected = poses[j] * Pose(Eigen::Quaterniond::Identity(), t);
+      }
       c.value = pred[j].has_value ? pred[j].value : kNoValue;
       if (value_used && std::isfinite(c.value) && !(tr.candidates[best].value >= c.value)) best = static_cast<int>(j);
     }

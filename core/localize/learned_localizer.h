@@ -56,6 +56,11 @@ struct LearnedLocalizerOptions {
   // false: a candidate is corrected by the predicted translation only, its rotation kept
   // (for a stage trained for translation, whose rotation output is weighted little).
   bool correct_rotation = true;
+  // With correct_rotation false: only the forward (camera z) part of the predicted
+  // translation is applied, the sideways and vertical parts dropped (a stage that sees the
+  // forward error best but whose sideways estimate is worse than the stages before it:
+  // README "A 640x480 forward stage"). Check() refuses it with correct_rotation.
+  bool forward_only = false;
   uint64_t seed = 1;
   // Rendering of the depth images the network sees (size: the network's input size).
   // Keep it as the training pairs were rendered (core/dataset/pair_sampler.h). The splat
@@ -82,6 +87,10 @@ struct LearnedLocalizerOptions {
   // Manhattan stage): RefineStage(1, 1, stage, last) that applies only the predicted
   // translation (correct_rotation = false), so the rotation of the stage before stays.
   LearnedLocalizerOptions TranslationStage(int stage, bool last = true) const;
+  // A forward stage (camloc-cli localize --forward-model, the GUI's stage after the
+  // translation stages): TranslationStage(stage, last) that applies only the forward part
+  // of the predicted translation (forward_only = true).
+  LearnedLocalizerOptions ForwardStage(int stage, bool last = true) const;
 };
 
 class LearnedLocalizer : public Localizer {

@@ -32,6 +32,8 @@ Status ManhattanOptions::Check() const {
     return Status::Error("Manhattan min_length_px must be finite and >= 0");
   if (!(length_weight_exponent >= 0) || !std::isfinite(length_weight_exponent))
     return Status::Error("Manhattan length_weight_exponent must be finite and >= 0");
+  if (!(segment_tolerance_px >= 0) || !std::isfinite(segment_tolerance_px))
+    return Status::Error("Manhattan segment_tolerance_px must be finite and >= 0");
   if (min_segments < 1) return Status::Error("Manhattan min_segments must be >= 1");
   if (sigma_deg.empty()) return Status::Error("Manhattan sigma_deg needs at least one level");
   for (double s : sigma_deg)
@@ -109,12 +111,14 @@ std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, con
 }
 
 double ManhattanScore(const std::vector<ManhattanSegment>& segments, const Eigen::Matrix3d& camera_from_world,
-                      double axes_yaw_rad, double sigma_deg, double length_weight_exponent) {
+                      double axes_yaw_rad, double sigma_deg, double length_weight_exponent,
+                      double segment_tolerance_px) {
   const Eigen::Matrix3d d = camera_from_world * AxesInWorld(axes_yaw_rad);  // columns: directions in camera
   const double s = sigma_deg * kDegToRad;
-  const double inv = 1.0 / (2 * s * s);
   double sum = 0, total = 0;
   for (const ManhattanSegment& g : segments) {
+    const double own = segment_tolerance_px > 0 ? segment_tolerance_px / g.length_px : 0.0;  // radians
+    const double inv = 1.0 / (2 * (s * s + own * own));
     double best = 0;
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d l = g.midpoint.cross(d.col(k));
@@ -149,7 +153,7 @@ Result<LocalizationResult> ManhattanLocalizer::Localize(const Frame& frame, cons
   const auto rotation_at = [&](const Eigen::Vector3d& w) { return Eigen::Matrix3d(r0 * SmallRotation(w)); };
   const auto score_at = [&](const Eigen::Vector3d& w, double sigma) {
     return ManhattanScore(segments, rotation_at(w).transpose(), options_.axes_yaw_rad, sigma,
-                          options_.length_weight_exponent);
+                          options_.length_weight_exponent, options_.segment_tolerance_px);
   };
 
   // One search per turn limit, each coarse to fine from its own previous level; a level

@@ -49,6 +49,12 @@ struct ManhattanOptions {
   // surer; 1.5 was chosen on frames 20-49 of the seed-3 garages and the demo garage: README
   // "The Manhattan stage").
   double length_weight_exponent = 1.5;
+  // A segment's direction is trusted to within this many pixels over its length: at a level
+  // of tolerance sigma its own tolerance is sqrt(sigma^2 + (segment_tolerance_px / length)^2)
+  // radians, so at the fine levels a short segment, whose direction the image's noise turns
+  // most, pulls the rotation less than a long one (0: sigma for every segment). 0.5 was
+  // chosen on frames 20-49 of the seed-3 garages: README "Each segment's own tolerance".
+  double segment_tolerance_px = 0.5;
   int min_segments = 10;  // fewer: the guess is returned unchanged (nothing to measure)
   // Angular tolerance of the score, degrees, one entry per coarse-to-fine level.
   std::vector<double> sigma_deg{2.0, 0.5};
@@ -98,7 +104,8 @@ std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, con
 // without segments.
 double ManhattanScore(const std::vector<ManhattanSegment>& segments, const Eigen::Matrix3d& camera_from_world,
                       double axes_yaw_rad, double sigma_deg,
-                      double length_weight_exponent = ManhattanOptions{}.length_weight_exponent);
+                      double length_weight_exponent = ManhattanOptions{}.length_weight_exponent,
+                      double segment_tolerance_px = ManhattanOptions{}.segment_tolerance_px);
 
 class ManhattanLocalizer : public Localizer {
  public:

@@ -264,6 +264,35 @@ TEST_F(LearnedLocalizerTest, TranslationOnlyCorrectionKeepsTheRotation) {
   EXPECT_GT(r->world_from_camera.rotation().angularDistance(truth.rotation()), 0.01);
 }
 
+// forward_only: of the oracle's translation only the forward (camera z) part is applied;
+// the guess keeps its rotation and its sideways and vertical position in its own frame.
+TEST_F(LearnedLocalizerTest, ForwardOnlyCorrectionAppliesTheForwardPartAlone) {
+  const Pose truth = Truth(2);
+  PoseSampler sampler(6);
+  // Little rotation error (as after the Manhattan stage), so that the guess's forward axis
+  // is the truth's.
+  const Pose initial = sampler.Perturb(truth, PerturbationRange::Symmetric(0.3, 0.1));
+  const LearnedLocalizerOptions o = LearnedLocalizerOptions().ForwardStage(0);
+  const LearnedLocalizer localizer(renderer_, std::make_shared<OraclePredictor>(truth, false, 0.0), o);
+  auto r = localizer.Localize(MakeFrame(truth), initial);
+  ASSERT_TRUE(r.ok()) << r.message();
+  ASSERT_EQ(r->iterations.size(), 1u);
+  const Eigen::Vector3d t = r->iterations[0].candidates[0].delta.translation();
+  ASSERT_GT(std::abs(t.x()), 0.01);  // a sideways and a vertical part were predicted ...
+  ASSERT_GT(std::abs(t.y()), 0.01);
+  ASSERT_GT(std::abs(t.z()), 0.01);
+  const Pose moved = initial.Inverse() * r->world_from_camera;  // ... and only z applied
+  EXPECT_LT(moved.rotation().angularDistance(Eigen::Quaterniond::Identity()), 1e-12);
+  EXPECT_NEAR(moved.translation().x(), 0, 1e-12);
+  EXPECT_NEAR(moved.translation().y(), 0, 1e-12);
+  EXPECT_NEAR(moved.translation().z(), t.z(), 1e-12);
+  // The forward error itself falls to the oracle's noise (about 2 mm), the others stay.
+  const Eigen::Vector3d before = (truth.Inverse() * initial).translation(),
+                        after = (truth.Inverse() * r->world_from_camera).translation();
+  EXPECT_LT(std::abs(after.z()), std::min(0.01, 0.2 * std::abs(before.z())));
+  EXPECT_GT(after.head<2>().norm(), 0.5 * before.head<2>().norm());
+}
+
 // One iteration with fusion `f`: the estimate and the candidates it came from.
 IterationTrace OneFusedIteration(const std::shared_ptr<const render::DepthRenderer>& renderer, const Frame& frame,
                                  const Pose& truth, const Pose& initial, bool with_value, CandidateFusion f,
@@ -515,8 +544,20 @@ TEST(LearnedLocalizerOptions, TranslationStageIsAOneIterationRefineStageWithoutR
     EXPECT_EQ(t.seed, r.seed);
     EXPECT_EQ(t.score_final, last);
     EXPECT_EQ(t.threads, 3);
+    EXPECT_FALSE(t.forward_only);
     EXPECT_TRUE(t.Check().ok());
+    // A forward stage is the same stage applying the forward translation alone.
+    const LearnedLocalizerOptions f = o.ForwardStage(2, last);
+    EXPECT_TRUE(f.forward_only);
+    EXPECT_FALSE(f.correct_rotation);
+    EXPECT_EQ(f.seed, t.seed);
+    EXPECT_EQ(f.score_final, last);
+    EXPECT_TRUE(f.Check().ok());
   }
+  LearnedLocalizerOptions bad;
+  bad.forward_only = true;  // with correct_rotation still true
+  EXPECT_FALSE(bad.Check().ok());
+  EXPECT_THAT(bad.Check().message(), ::testing::HasSubstr("forward_only"));
 }
 
 }  // namespace

@@ -474,6 +474,51 @@ TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
   EXPECT_THAT(err_, HasSubstr("lsd_scales must be in (0, 1]"));
   EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan-lsd-scale 0.5 --out " + out), 0);
   EXPECT_THAT(err_, HasSubstr("need --manhattan"));
+  // So does each segment's own tolerance (its check names it).
+  EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-segment-tolerance -1 --out " + out), 0);
+  EXPECT_THAT(err_, HasSubstr("segment_tolerance_px must be finite and >= 0"));
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan-segment-tolerance 0 --out " + out), 0);
+  EXPECT_THAT(err_, HasSubstr("need --manhattan"));
+}
+
+// --forward-model: after the translation stages, a stage that moves the estimate along its
+// own forward axis alone.
+TEST_F(TrainCliTest, ForwardStagesAfterTheTranslationStages) {
+  const std::string seq = *root_ + "/data/G0/T1_J0_K0", trace = *root_ + "/forward.json";
+  const std::string models = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/";
+  const std::string chain = "localize --data " + seq + " --model " + models + "enforcenet.pt --manhattan --frames 0:2 "
+                            "--threads 1 --quiet ";
+  const std::string translate = "--translation-model " + models + "enforcenet-translate320.pt ";
+  ASSERT_EQ(Run(chain + translate + "--forward-model " + models + "enforcenet-translate480.pt --forward-model " + models +
+                "enforcenet-translate480.pt --out " + *root_ + "/forward.tum --trace " + trace),
+            0)
+      << err_;
+  auto frames = localize::ReadTraceJson(trace);
+  ASSERT_TRUE(frames.ok()) << frames.message();
+  ASSERT_EQ(frames->size(), 2u);
+  for (const auto& f : *frames) {
+    const auto& r = f.result;
+    EXPECT_EQ(r.method, "enforcenet+manhattan+enforcenet+enforcenet+enforcenet");
+    int forward_stages = 0;
+    for (const auto& it : r.iterations) {
+      if (it.stage < 3) continue;
+      ++forward_stages;
+      // No turn, and no move but along the camera's own z axis.
+      EXPECT_LT(it.pose_before.rotation().angularDistance(it.pose_after.rotation()), 1e-12);
+      const Eigen::Vector3d moved = (it.pose_before.Inverse() * it.pose_after).translation();
+      EXPECT_LT(moved.head<2>().norm(), 1e-9) << moved.transpose();
+      EXPECT_GT(std::abs(moved.z()), 0.0);
+      ASSERT_EQ(it.candidates.size(), 1u);
+      EXPECT_NEAR(moved.z(), it.candidates[0].delta.translation().z(), 1e-9);
+    }
+    EXPECT_EQ(forward_stages, 2);
+    EXPECT_TRUE(std::isfinite(r.value));  // the last forward stage scores its pose
+  }
+  const std::string out = " --out " + *root_ + "/x.tum";
+  EXPECT_NE(Run(chain + "--forward-model " + models + "enforcenet-translate480.pt" + out), 0);
+  EXPECT_THAT(err_, HasSubstr("--forward-model needs --translation-model"));
+  EXPECT_NE(Run(chain + translate + "--forward-model " + *root_ + "/missing.pt" + out), 0);
+  EXPECT_THAT(err_, HasSubstr("--forward-model: "));
 }
 
 // The Manhattan stage's axes come from the map unless --manhattan-yaw gives them; a map

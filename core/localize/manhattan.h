@@ -38,10 +38,12 @@ struct ManhattanOptions {
   // LSD runs at each of these scales at the camera's size, and every segment found counts.
   // Its Gaussian subsampling, sigma 0.6 / scale, smooths the image noise before the
   // gradients are taken: at 0.6 the noise of darker images stays out of the segments
-  // (OpenCV's default is 0.8; 0.6 and 0.8 together did better on the tuning frames but not
-  // on the test frames; README "LSD's smoothing in the Manhattan stage"). Not used when
-  // max_width shrinks the image (then LSD runs once at scale 1).
-  std::vector<double> lsd_scales{0.6};
+  // (OpenCV's default is 0.8; README "LSD's smoothing in the Manhattan stage"). The segments
+  // found at 0.8 as well count since each segment has its own tolerance
+  // (segment_tolerance_px; before it, 0.6 and 0.8 together did better on the tuning frames
+  // but not on the test frames; README "Both LSD scales again"). Not used when max_width
+  // shrinks the image (then LSD runs once at scale 1).
+  std::vector<double> lsd_scales{0.6, 0.8};
   // Segments shorter than this (pixels of the camera image) are left out: their direction
   // is too uncertain.
   double min_length_px = 15;

@@ -499,10 +499,9 @@ TEST(Manhattan, ReducesRotationErrorOnAGeneratedGarage) {
   }
   const double b = eval::Median(before), a = eval::Median(after);
   std::printf("Manhattan stage, demo garage, %zu frames: median E_rot %.2f -> %.2f deg\n", before.size(), b, a);
-  // 0.96 -> 0.50 deg; 0.46 deg without each segment's own tolerance (segment_tolerance_px 0),
-  // which helps the 640x480 camera and not this 320x240 one (README "Each segment's own
-  // tolerance").
-  EXPECT_LT(a, 0.6 * b);
+  // 0.96 -> 0.38 deg (LSD at 0.6 alone: 0.46 deg without each segment's own tolerance,
+  // 0.50 deg with it; README "Each segment's own tolerance", "Both LSD scales again").
+  EXPECT_LT(a, 0.5 * b);
 }
 
 // LSD's smoothing (lsd_scales) keeps the rendered images' noise out of the segments: started at

@@ -427,9 +427,9 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "or auto: found from the map's walls (camloc-cli info MAP shows them)")
       ->capture_default_str();
   app.add_option("--manhattan-sigma", a->manhattan_sigma_deg,
-                 "Angular tolerance of each coarse-to-fine level, degrees (default 2 0.5)");
+                 "Angular tolerance of each coarse-to-fine level, degrees (default 4 2 0.5; 2 0.5 with a limit of 1.5)");
   app.add_option("--manhattan-max-correction", a->manhattan_max_correction_deg,
-                 "Largest turn searched, degrees (default 1.5)");
+                 "Largest turn searched, degrees (default 6; 1.5: the narrow search alone, the default before)");
   app.add_option("--manhattan-narrow-correction", a->manhattan_narrow_correction_deg,
                  "With a larger --manhattan-max-correction, a second search within this turn runs beside it and "
                  "each level keeps the end that scores higher (degrees, 0 = none; default 1.5)");

@@ -78,11 +78,11 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
                             "lines along the garage's three axes (vertical, and the two horizontal ones); the "
                             "position is kept. No map rendering, no learning"));
   manhattan_wider_ = new QCheckBox(tr("up to 6°"), this);
-  manhattan_wider_->setChecked(false);
-  manhattan_wider_->setToolTip(tr("The Manhattan stage turns up to 6 degrees instead of 1.5 (a search within 1.5 "
-                                  "degrees beside it; turns beyond 1.5 kept only if they fit the lines clearly "
-                                  "better): brings back frames the learned stages left a few degrees off, but can "
-                                  "turn dark, noisy images the wrong way"));
+  manhattan_wider_->setChecked(true);
+  manhattan_wider_->setToolTip(tr("The Manhattan stage turns up to 6 degrees, not 1.5 (a search within 1.5 degrees "
+                                  "beside it; turns beyond 1.5 kept only if they fit the lines clearly better): "
+                                  "brings back frames the learned stages left a few degrees off. Unticked: 1.5 "
+                                  "degrees at most, the default before"));
   translation_model_ = new QLabel(this);
   shrinkable(translation_model_);
   translation_model_->setToolTip(tr("After the Manhattan stage: one iteration of each of these networks in order, "

@@ -236,7 +236,8 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   const bool manhattan = values.manhattan && axes_yaw.has_value();
   localize::ManhattanOptions manhattan_options;
   manhattan_options.axes_yaw_rad = axes_yaw.value_or(0.0);
-  if (values.manhattan_wider) manhattan_options = manhattan_options.WithWideSearch();
+  manhattan_options =
+      values.manhattan_wider ? manhattan_options.WithWideSearch() : manhattan_options.WithNarrowSearch();
   const bool translation = manhattan && !translation_nets_.empty();
 
   // The learned stages in order, as camloc-cli localize chains them: the model (in its

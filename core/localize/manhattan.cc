@@ -65,6 +65,13 @@ ManhattanOptions ManhattanOptions::WithWideSearch() const {
   return o;
 }
 
+ManhattanOptions ManhattanOptions::WithNarrowSearch() const {
+  ManhattanOptions o = *this;
+  o.max_correction_deg = 1.5;
+  o.sigma_deg = {2, 0.5};
+  return o;
+}
+
 std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, const PinholeCamera& camera,
                                                        const ManhattanOptions& options) {
   cv::Mat grey;

@@ -58,16 +58,18 @@ struct ManhattanOptions {
   // chosen on frames 20-49 of the seed-3 garages: README "Each segment's own tolerance".
   double segment_tolerance_px = 0.5;
   int min_segments = 10;  // fewer: the guess is returned unchanged (nothing to measure)
-  // Angular tolerance of the score, degrees, one entry per coarse-to-fine level.
-  std::vector<double> sigma_deg{2.0, 0.5};
+  // Angular tolerance of the score, degrees, one entry per coarse-to-fine level (the first,
+  // 4 degrees, for the wide search below; WithNarrowSearch() gives {2, 0.5}).
+  std::vector<double> sigma_deg{4.0, 2.0, 0.5};
   double step_deg = 1.0;              // first level's simplex step; later levels a third
   int max_evaluations_per_level = 120;
   // No turn larger than this (degrees, from the guess) is searched: the axes repeat every
-  // 90 degrees, and an image with few lines can be fitted by a wrong turn. (The learned
-  // stages leave a few frames 2-6 degrees off; a wider search, WithWideSearch(), brings
-  // most of them back but turns some frames of dark, noisy images the wrong way: README
-  // "A wider Manhattan search".)
-  double max_correction_deg = 1.5;
+  // 90 degrees, and an image with few lines can be fitted by a wrong turn. The learned
+  // stages leave a few frames 2-6 degrees off, which the wide search brings back; it used to
+  // turn some frames of dark, noisy images the wrong way, and since each segment has its own
+  // tolerance and LSD runs at two scales it gains on the garages never seen too (README "A
+  // wider Manhattan search", "The wider search again"). WithNarrowSearch(): 1.5 degrees.
+  double max_correction_deg = 6;
   // When max_correction_deg is larger than this, a second search runs within this smaller
   // turn (0: none), from the same guess, and at each level the end with the higher score
   // is kept: a search is local, and the wide one can settle on a lower maximum than the
@@ -82,11 +84,15 @@ struct ManhattanOptions {
   // The options of level `level` alone (0-based, < sigma_deg.size()): its σ and its simplex
   // step (step_deg / 3^level), so that a viewer can run the levels one at a time.
   ManhattanOptions Level(int level) const;
-  // These options with the wider search of README "A wider Manhattan search": turns up to
-  // 6 degrees, a sigma = 4 degree level first ({4, 2, 0.5}); the narrow search and the
-  // penalty as set. camloc-cli localize --manhattan-max-correction 6 --manhattan-sigma 4 2
-  // 0.5; the GUI's "up to 6°".
+  // These options with the wider search of README "A wider Manhattan search" (the default):
+  // turns up to 6 degrees, a sigma = 4 degree level first ({4, 2, 0.5}); the narrow search
+  // and the penalty as set. camloc-cli localize --manhattan-max-correction 6
+  // --manhattan-sigma 4 2 0.5; the GUI's "up to 6°".
   ManhattanOptions WithWideSearch() const;
+  // These options with the narrow search alone (the default until "The wider search
+  // again"): turns up to 1.5 degrees, levels {2, 0.5}. camloc-cli localize
+  // --manhattan-max-correction 1.5 --manhattan-sigma 2 0.5; the GUI's "up to 6°" unticked.
+  ManhattanOptions WithNarrowSearch() const;
 };
 
 // One straight edge: its midpoint (x, y, 1) and unit direction in normalised image

@@ -186,8 +186,10 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     for (const auto& c : it.candidates) mean += c.corrected.translation() / 8.0;
     EXPECT_LT((it.pose_after.translation() - mean).norm(), 1e-9);
   }
-  // The Manhattan stage is on by default; off until its own checks below.
+  // The Manhattan stage is on by default, with its wide search ("up to 6°"); off until its
+  // own checks below.
   EXPECT_TRUE(window.localizer_panel()->values().manhattan);
+  EXPECT_TRUE(window.localizer_panel()->values().manhattan_wider);
   window.localizer_panel()->SetManhattan(false);
   // Run stops after the panel's iteration count (3 by default).
   window.localizer_panel()->SetMaxIterations(1);
@@ -363,9 +365,11 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   window.localizer_panel()->SetCandidates(8, "mean");
   window.localizer_panel()->SetMaxIterations(1);
   expect_steps_give_the_run();
-  // The Manhattan stage runs last: its two levels after the learned iterations, turning
-  // the estimate and keeping its position; Steps past the learned ones run its levels.
+  // The Manhattan stage runs last: its levels after the learned iterations (two with "up
+  // to 6°" unticked, the narrow search alone), turning the estimate and keeping its
+  // position; Steps past the learned ones run its levels.
   window.localizer_panel()->SetManhattan(true);
+  window.localizer_panel()->SetManhattanWider(false);
   window.localizer_controller()->Run();
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
@@ -416,6 +420,7 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   EXPECT_EQ(row_stage(7), "translation");
   window.localizer_panel()->SetRefineIterations(1);
   expect_steps_give_the_run();
+  window.localizer_panel()->SetManhattanWider(true);  // the default again from here on
   // Far guesses: with "wide stage first" checked the wide model takes the model's place,
   // with the far-guess chain's settings (1 candidate, 3 refine iterations; the translation
   // stages as they are: here the bundled three), and its rows are named; unchecked, the
@@ -511,9 +516,10 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
       model("enforcenet-translate320-fine.pt") + " --seed 1";
   sequence_gives_cli(two_translation_stages, "cli-two");
 #endif
-  // "up to 6°": the Manhattan stage's three levels, each with its start, the wide and the
-  // narrow search's ends; Steps give the Run, and Run sequence gives camloc-cli localize
-  // with --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5.
+  // "up to 6°" (the default): the Manhattan stage's three levels, each with its start, the
+  // wide and the narrow search's ends; Steps give the Run, and Run sequence gives
+  // camloc-cli localize with --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5 (its
+  // defaults, as "cli-two" above showed); unticked, with 1.5 and 2 0.5.
   window.localizer_panel()->SetManhattanWider(true);
   EXPECT_TRUE(window.localizer_panel()->values().manhattan_wider);
   window.localizer_controller()->Run();
@@ -533,6 +539,10 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   sequence_gives_cli(two_translation_stages + " --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5", "cli-wider");
 #endif
   window.localizer_panel()->SetManhattanWider(false);
+#ifdef CAMLOC_CLI_PATH
+  sequence_gives_cli(two_translation_stages + " --manhattan-max-correction 1.5 --manhattan-sigma 2 0.5", "cli-narrow");
+#endif
+  window.localizer_panel()->SetManhattanWider(true);
   // A bad file is logged; the stages open stay.
   window.localizer_controller()->OpenTranslationModel("/nonexistent/translate.pt");
   ASSERT_TRUE(jobs.WaitForIdle(60000));

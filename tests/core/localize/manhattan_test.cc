@@ -133,12 +133,12 @@ TEST(Manhattan, TurnsRotatedGuessesBackAndKeepsTheCameraCentre) {
       EXPECT_LT(RotationErrorDeg(r->iterations.front().pose_before, initial), 1e-9);
       for (size_t i = 1; i < r->iterations.size(); ++i)
         EXPECT_LT(RotationErrorDeg(r->iterations[i].pose_before, r->iterations[i - 1].pose_after), 1e-9);
-      // Candidates: the level's start and the search's end (the default runs one search);
-      // the chosen one scores best.
+      // Candidates: the level's start, the wide search's end and the narrow one's (the
+      // default runs both); the chosen one scores best.
       for (const auto& it : r->iterations) {
-        ASSERT_EQ(it.candidates.size(), 2u);
+        ASSERT_EQ(it.candidates.size(), 3u);
         ASSERT_GE(it.chosen, 0);
-        ASSERT_LT(it.chosen, 2);
+        ASSERT_LT(it.chosen, 3);
         for (const auto& c : it.candidates) EXPECT_LE(c.value, it.value);
         EXPECT_EQ(it.value, it.candidates[static_cast<size_t>(it.chosen)].value);
         EXPECT_LT(RotationErrorDeg(it.pose_after, it.candidates[static_cast<size_t>(it.chosen)].world_from_camera), 1e-12);
@@ -305,19 +305,27 @@ TEST(Manhattan, KeepsTheGuessWithoutLinesOrBeyondTheTrustedTurn) {
   auto r = ManhattanLocalizer().Localize(blank, initial);
   ASSERT_TRUE(r.ok()) << r.message();
   EXPECT_LT(RotationErrorDeg(initial, r->world_from_camera), 1e-12);
-  // A guess 3 deg off with the default 1.5 deg limit: never more than the limit away.
+  // A guess 3 deg off with the narrow search's 1.5 deg limit: never more than the limit away.
   const Frame frame{DrawScene(cam, truth), cam, 0, 0};
   const Pose far = Turned(truth, Eigen::Vector3d(0, 1, 0), 3.0);
-  auto limited = ManhattanLocalizer().Localize(frame, far);
+  const ManhattanOptions narrow = ManhattanOptions().WithNarrowSearch();
+  EXPECT_EQ(narrow.max_correction_deg, 1.5);
+  EXPECT_EQ(narrow.sigma_deg, (std::vector<double>{2, 0.5}));
+  auto limited = ManhattanLocalizer(narrow).Localize(frame, far);
   ASSERT_TRUE(limited.ok()) << limited.message();
   EXPECT_LE(RotationErrorDeg(far, limited->world_from_camera), 1.5 + 1e-9);
   EXPECT_GT(RotationErrorDeg(truth, limited->world_from_camera), 1.4);
-  // A 5 deg limit (with the narrow search beside it) turns it back.
-  ManhattanOptions wide;
+  // A 5 deg limit (with the narrow search beside it) turns it back, and so does the
+  // default, 6 deg with a 4 deg level first.
+  ManhattanOptions wide = narrow;
   wide.max_correction_deg = 5;
   auto found = ManhattanLocalizer(wide).Localize(frame, far);
   ASSERT_TRUE(found.ok()) << found.message();
   EXPECT_LT(RotationErrorDeg(truth, found->world_from_camera), 0.15);
+  EXPECT_EQ(ManhattanOptions().max_correction_deg, 6);
+  auto by_default = ManhattanLocalizer().Localize(frame, far);
+  ASSERT_TRUE(by_default.ok()) << by_default.message();
+  EXPECT_LT(RotationErrorDeg(truth, by_default->world_from_camera), 0.15);
 }
 
 // The demo garage's frames, each with its ground truth and a guess turned by up to +-3 deg

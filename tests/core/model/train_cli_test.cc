@@ -251,7 +251,7 @@ TEST_F(TrainCliTest, NmiPolishAfterTheTranslationStages) {
       if (it.stage == 4) manhattan2.push_back(&it);
     }
     ASSERT_FALSE(nmi.empty());
-    ASSERT_EQ(manhattan2.size(), 2u);  // its two levels
+    ASSERT_EQ(manhattan2.size(), 3u);  // its three levels
     // NMI starts where the translation stage ended and stays within --nmi-max-offset.
     const Pose start = nmi.front()->pose_before;
     const Pose nmi_end = manhattan2.front()->pose_before;
@@ -320,17 +320,25 @@ TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
   auto frames = localize::ReadTraceJson(trace);
   ASSERT_TRUE(frames.ok()) << frames.message();
   ASSERT_EQ(frames->size(), 3u);
-  for (const auto& f : *frames) EXPECT_EQ(f.result.iterations.size(), 2u);  // two levels
+  for (const auto& f : *frames) EXPECT_EQ(f.result.iterations.size(), 3u);  // three levels (the wide search's)
 
   const std::string model = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet.pt";
   const std::string refine = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-refine.pt";
-  // A wider search: the narrow one runs beside it (a level's candidates: its start, the
-  // wide end, the narrow end) unless --manhattan-narrow-correction 0. (A learned chain's
-  // trace holds the candidates.)
-  for (const std::string narrow : {"", " --manhattan-narrow-correction 0"}) {
-    ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --manhattan --manhattan-max-correction 6 "
-                  "--manhattan-sigma 4 2 0.5 --frames 0:2 --threads 1 --quiet --out " + out + " --trace " + trace +
-                  narrow),
+  // The wide search (the default, as its options spell it): the narrow one runs beside it
+  // (a level's candidates: its start, the wide end, the narrow end) unless
+  // --manhattan-narrow-correction 0; with a 1.5 deg limit and two levels the narrow search
+  // runs alone. (A learned chain's trace holds the candidates.)
+  struct Search {
+    std::string options;
+    size_t levels, candidates;
+  };
+  for (const Search& search : {Search{"", 3, 3}, Search{" --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5", 3, 3},
+                               Search{" --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5 "
+                                      "--manhattan-narrow-correction 0",
+                                      3, 2},
+                               Search{" --manhattan-max-correction 1.5 --manhattan-sigma 2 0.5", 2, 2}}) {
+    ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --manhattan --frames 0:2 --threads 1 --quiet --out " +
+                  out + " --trace " + trace + search.options),
               0)
         << err_;
     auto wide = localize::ReadTraceJson(trace);
@@ -341,9 +349,9 @@ TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
       for (const auto& it : f.result.iterations) {
         if (it.stage != 1) continue;
         ++levels;
-        EXPECT_EQ(it.candidates.size(), narrow.empty() ? 3u : 2u);
+        EXPECT_EQ(it.candidates.size(), search.candidates) << search.options;
       }
-      EXPECT_EQ(levels, 3);
+      EXPECT_EQ(levels, static_cast<int>(search.levels)) << search.options;
     }
   }
   EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-narrow-correction -1 --out " + out), 0);
@@ -385,12 +393,13 @@ TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
       for (const auto& it : r.iterations) stages.push_back(it.stage);
       size_t first_iterations = 0;
       while (first_iterations < stages.size() && stages[first_iterations] == 0) ++first_iterations;
-      ASSERT_GE(stages.size(), first_iterations + 5);  // + 2 levels, >= 1 refine iteration, 2 levels
-      EXPECT_EQ(stages[first_iterations], 1);      // the early Manhattan stage's two levels
+      ASSERT_GE(stages.size(), first_iterations + 7);  // + 3 levels, >= 1 refine iteration, 3 levels
+      EXPECT_EQ(stages[first_iterations], 1);      // the early Manhattan stage's three levels
       EXPECT_EQ(stages[first_iterations + 1], 1);
-      EXPECT_EQ(stages[first_iterations + 2], 2);  // the refine stage, from the early stage's pose
-      EXPECT_EQ(r.iterations[first_iterations + 2].pose_before.translation(),
-                r.iterations[first_iterations + 1].pose_after.translation());
+      EXPECT_EQ(stages[first_iterations + 2], 1);
+      EXPECT_EQ(stages[first_iterations + 3], 2);  // the refine stage, from the early stage's pose
+      EXPECT_EQ(r.iterations[first_iterations + 3].pose_before.translation(),
+                r.iterations[first_iterations + 2].pose_after.translation());
       EXPECT_EQ(stages.back(), 3);
       // The first stage ran as without the early stage.
       const auto& plain = (*frames)[k].result;

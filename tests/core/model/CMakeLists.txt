@@ -13,4 +13,9 @@ if(TARGET camloc-cli)
   camloc_add_test(NAME model_train_cli_test SRCS train_cli_test.cc DEPS camloc::model camloc::localize camloc::io camloc::testing)
   target_compile_definitions(model_train_cli_test PRIVATE CAMLOC_CLI_PATH="$<TARGET_FILE:camloc-cli>")
   add_dependencies(model_train_cli_test camloc-cli)
+  # The chain's later stages (Manhattan, translation, forward, NMI polish) with the bundled models.
+  camloc_add_test(NAME model_localize_chain_cli_test SRCS localize_chain_cli_test.cc
+    DEPS camloc::localize camloc::io camloc::testing)
+  target_compile_definitions(model_localize_chain_cli_test PRIVATE CAMLOC_CLI_PATH="$<TARGET_FILE:camloc-cli>")
+  add_dependencies(model_localize_chain_cli_test camloc-cli)
 endif()

@@ -1,5 +1,7 @@
 // End to end: `camloc-cli generate --preset tiny`, `camloc-cli train` (loss weights, logs,
-// resume checks) and `camloc-cli localize` with the model it wrote (candidate fusion).
+// resume checks) and `camloc-cli localize` with the model it wrote (candidate fusion,
+// frames in parallel, several starts). The later stages of the chain (Manhattan,
+// translation, forward, NMI polish): localize_chain_cli_test.cc.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -11,10 +13,10 @@
 #include <opencv2/core.hpp>
 
 #include "core/geometry/pose.h"
-#include "core/io/point_cloud_io.h"
 #include "core/io/trajectory_io.h"
 #include "core/localize/trace_io.h"
 #include "core/model/pose_net.h"
+#include "tests/testing/cli_fixture.h"
 #include "tests/testing/testing.h"
 
 namespace camloc {
@@ -22,28 +24,12 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-using ::testing::Not;
 
-class TrainCliTest : public ::testing::Test {
+class TrainCliTest : public testing::CliFixture<TrainCliTest> {
+ public:
+  static constexpr const char* kTempPrefix = "camloc-train-cli";
+
  protected:
-  static void SetUpTestSuite() {
-    root_ = new std::string(testing::MakeTempDir("camloc-train-cli"));
-    const std::string cmd = std::string(CAMLOC_CLI_PATH) + " generate --preset tiny --quiet --out " + *root_ +
-                            "/data >/dev/null 2>&1";
-    ASSERT_EQ(testing::RunCommand(cmd), 0) << cmd;
-  }
-  static void TearDownTestSuite() {
-    fs::remove_all(*root_);
-    delete root_;
-  }
-  // Runs camloc-cli with `args`; returns the exit code, stderr in err_.
-  int Run(const std::string& args) {
-    const std::string cmd = std::string(CAMLOC_CLI_PATH) + " " + args + " >" + *root_ + "/out.txt 2>" + *root_ +
-                            "/err.txt";
-    const int rc = testing::RunCommand(cmd);
-    err_ = testing::ReadTextFile(*root_ + "/err.txt");
-    return rc;
-  }
   static int Lines(const std::string& path) {
     std::ifstream in(path);
     std::string line;
@@ -77,11 +63,7 @@ class TrainCliTest : public ::testing::Test {
     return "train --data " + *root_ + "/data --setting SPDT-mix --out " + out +
            " --epochs 2 --steps 3 --batch 2 --val-pairs 4 --threads 1 --base-channels 4 --seed 3 " + extra;
   }
-
-  static std::string* root_;
-  std::string err_;
 };
-std::string* TrainCliTest::root_ = nullptr;
 
 TEST_F(TrainCliTest, InputSizeIsStoredAndTheLocalizerRendersAtIt) {
   const std::string model = *root_ + "/small-input.pt";
@@ -226,337 +208,6 @@ TEST_F(TrainCliTest, TrainsWithLossWeightsAndTheLocalizerUsesTheModel) {
 
   EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --fusion median --out " + *root_ + "/x.tum"), 0);
   EXPECT_THAT(err_, HasSubstr("best, mean or weighted"));
-}
-
-// --nmi-polish: after the translation stages, NMI within its region of the chain's
-// estimate, the Manhattan stage again from NMI's pose and the last translation stage again
-// (rotation kept); --method nmi's region option; the options' errors.
-TEST_F(TrainCliTest, NmiPolishAfterTheTranslationStages) {
-  const std::string seq = *root_ + "/data/G0/T1_J0_K0", trace = *root_ + "/polish.json";
-  const std::string model = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet.pt";
-  const std::string translate = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-translate320.pt";
-  const std::string chain = "localize --data " + seq + " --model " + model + " --manhattan --translation-model " +
-                            translate + " --frames 0:2 --threads 1 --quiet ";
-  ASSERT_EQ(Run(chain + "--nmi-polish --nmi-max-offset 0.04,0.4 --out " + *root_ + "/polish.tum --trace " + trace), 0)
-      << err_;
-  auto frames = localize::ReadTraceJson(trace);
-  ASSERT_TRUE(frames.ok()) << frames.message();
-  ASSERT_EQ(frames->size(), 2u);
-  for (const auto& f : *frames) {
-    const auto& r = f.result;
-    EXPECT_EQ(r.method, "enforcenet+manhattan+enforcenet+nmi+manhattan+enforcenet");
-    std::vector<const localize::IterationTrace*> nmi, manhattan2;
-    for (const auto& it : r.iterations) {
-      if (it.stage == 3) nmi.push_back(&it);
-      if (it.stage == 4) manhattan2.push_back(&it);
-    }
-    ASSERT_FALSE(nmi.empty());
-    ASSERT_EQ(manhattan2.size(), 3u);  // its three levels
-    // NMI starts where the translation stage ended and stays within --nmi-max-offset.
-    const Pose start = nmi.front()->pose_before;
-    const Pose nmi_end = manhattan2.front()->pose_before;
-    const PoseError moved = ComputePoseError(nmi_end, start);
-    EXPECT_LE(moved.trans_m, 0.04 + 1e-9);
-    EXPECT_LE(moved.rot_deg(), 0.4 + 1e-9);
-    // The Manhattan stage keeps NMI's centre; the last stage keeps the Manhattan rotation.
-    EXPECT_LT((manhattan2.back()->pose_after.translation() - nmi_end.translation()).norm(), 1e-9);
-    const auto& last = r.iterations.back();
-    EXPECT_EQ(last.stage, 5);
-    EXPECT_LT(last.pose_before.rotation().angularDistance(manhattan2.back()->pose_after.rotation()), 1e-9);
-    EXPECT_LT(last.pose_before.rotation().angularDistance(last.pose_after.rotation()), 1e-9);
-    EXPECT_TRUE(std::isfinite(r.value));  // the last translation stage's value
-  }
-
-  // --method nmi keeps to its region too.
-  const std::string nmi_out = *root_ + "/nmi_region.tum";
-  ASSERT_EQ(Run("localize --data " + seq + " --method nmi --iterations 1 --nmi-steps 0.1,1 --nmi-max-offset 0.01,0.1 "
-                "--frames 0:2 --threads 1 --quiet --out " + nmi_out),
-            0)
-      << err_;
-  auto est = io::ReadTrajectory(nmi_out), init = io::ReadTrajectory(*root_ + "/nmi_region.init.txt");
-  ASSERT_TRUE(est.ok() && init.ok());
-  ASSERT_EQ(est->size(), 2u);
-  for (size_t i = 0; i < 2; ++i) {
-    const PoseError d = ComputePoseError(est->poses[i], init->poses[i]);
-    EXPECT_LE(d.trans_m, 0.01 + 1e-9) << i;
-    EXPECT_LE(d.rot_deg(), 0.1 + 1e-9) << i;
-  }
-
-  const std::string out = " --out " + *root_ + "/x.tum";
-  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan --nmi-polish" + out), 0);
-  EXPECT_THAT(err_, HasSubstr("--nmi-polish needs --translation-model"));
-  EXPECT_NE(Run("localize --data " + seq + " --method nmi --nmi-polish" + out), 0);
-  EXPECT_THAT(err_, HasSubstr("--nmi-polish needs a learned --method"));
-  EXPECT_NE(Run(chain + "--nmi-steps 0.1,1" + out), 0);
-  EXPECT_THAT(err_, HasSubstr("need --method nmi or --nmi-polish"));
-  EXPECT_NE(Run(chain + "--nmi-polish --nmi-steps 0.1" + out), 0);
-  EXPECT_THAT(err_, HasSubstr("--nmi-steps: expected T,R (metres, degrees), got '0.1'"));
-  EXPECT_NE(Run(chain + "--nmi-polish --nmi-max-offset 0.1,2x" + out), 0);
-  EXPECT_THAT(err_, HasSubstr("--nmi-max-offset: expected T,R"));
-  EXPECT_NE(Run(chain + "--nmi-polish --nmi-steps -0.1,1" + out), 0);
-  EXPECT_THAT(err_, HasSubstr("--nmi-polish: "));
-  EXPECT_NE(Run("localize --data " + seq + " --method nmi --nmi-levels 2" + out), 0);
-  EXPECT_THAT(err_, HasSubstr("--nmi-levels is --nmi-polish's"));
-}
-
-// The Manhattan rotation stage: alone from --init (rotation only, no value), after the
-// learned stages (the chain's last stage, the learned value kept), followed by a
-// translation-only stage, and the options' errors.
-TEST_F(TrainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
-  const std::string seq = *root_ + "/data/G0/T1_J0_K0", out = *root_ + "/manhattan.tum", trace = *root_ + "/m.json";
-  ASSERT_EQ(Run("localize --data " + seq + " --method manhattan --init gt-noise --trans-noise 0.1 --rot-noise 1 "
-                "--frames 0:3 --quiet --out " + out + " --trace " + trace),
-            0)
-      << err_;
-  auto est = io::ReadTrajectory(out);
-  auto init = io::ReadTrajectory(*root_ + "/manhattan.init.txt");
-  ASSERT_TRUE(est.ok()) << est.message();
-  ASSERT_TRUE(init.ok()) << init.message();
-  ASSERT_EQ(est->size(), 3u);
-  ASSERT_EQ(init->size(), 3u);
-  for (size_t i = 0; i < est->size(); ++i)
-    EXPECT_LT((est->poses[i].translation() - init->poses[i].translation()).norm(), 1e-9) << i;
-  EXPECT_THAT(testing::ReadTextFile(*root_ + "/manhattan.values.txt"), HasSubstr("none: the Manhattan stage has no value"));
-  auto frames = localize::ReadTraceJson(trace);
-  ASSERT_TRUE(frames.ok()) << frames.message();
-  ASSERT_EQ(frames->size(), 3u);
-  for (const auto& f : *frames) EXPECT_EQ(f.result.iterations.size(), 3u);  // three levels (the wide search's)
-
-  const std::string model = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet.pt";
-  const std::string refine = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-refine.pt";
-  // The wide search (the default, as its options spell it): the narrow one runs beside it
-  // (a level's candidates: its start, the wide end, the narrow end) unless
-  // --manhattan-narrow-correction 0; with a 1.5 deg limit and two levels the narrow search
-  // runs alone. (A learned chain's trace holds the candidates.)
-  struct Search {
-    std::string options;
-    size_t levels, candidates;
-  };
-  for (const Search& search : {Search{"", 3, 3}, Search{" --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5", 3, 3},
-                               Search{" --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5 "
-                                      "--manhattan-narrow-correction 0",
-                                      3, 2},
-                               Search{" --manhattan-max-correction 1.5 --manhattan-sigma 2 0.5", 2, 2}}) {
-    ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --manhattan --frames 0:2 --threads 1 --quiet --out " +
-                  out + " --trace " + trace + search.options),
-              0)
-        << err_;
-    auto wide = localize::ReadTraceJson(trace);
-    ASSERT_TRUE(wide.ok()) << wide.message();
-    ASSERT_EQ(wide->size(), 2u);
-    for (const auto& f : *wide) {
-      int levels = 0;
-      for (const auto& it : f.result.iterations) {
-        if (it.stage != 1) continue;
-        ++levels;
-        EXPECT_EQ(it.candidates.size(), search.candidates) << search.options;
-      }
-      EXPECT_EQ(levels, static_cast<int>(search.levels)) << search.options;
-    }
-  }
-  EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-narrow-correction -1 --out " + out), 0);
-  EXPECT_THAT(err_, HasSubstr("narrow_correction_deg must be finite and >= 0"));
-  EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-wide-turn-penalty -1 --out " + out), 0);
-  EXPECT_THAT(err_, HasSubstr("wide_turn_penalty must be finite and >= 0"));
-  // inf is a value, not "not given": refused where the options need a finite one.
-  EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-min-length inf --out " + out), 0);
-  EXPECT_THAT(err_, HasSubstr("min_length_px must be finite and >= 0"));
-
-  ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --refine-model " + refine + " --manhattan "
-                "--frames 0:2 --threads 1 --quiet --out " + *root_ + "/chain.tum --trace " + trace),
-            0)
-      << err_;
-  frames = localize::ReadTraceJson(trace);
-  ASSERT_TRUE(frames.ok()) << frames.message();
-  ASSERT_EQ(frames->size(), 2u);
-  for (const auto& f : *frames) {
-    EXPECT_EQ(f.result.method, "enforcenet+enforcenet+manhattan");
-    ASSERT_GE(f.result.iterations.size(), 3u);
-    EXPECT_EQ(f.result.iterations.back().stage, 2);
-    EXPECT_TRUE(std::isfinite(f.result.value));  // the refine stage's value head
-  }
-
-  // --manhattan-early: the Manhattan stage also between the first stage and the refine
-  // stage, which starts from its pose; the first stage's own iterations as before.
-  ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --refine-model " + refine + " --manhattan "
-                "--manhattan-early --frames 0:2 --threads 1 --quiet --out " + *root_ + "/early.tum --trace " + trace),
-            0)
-      << err_;
-  {
-    auto early = localize::ReadTraceJson(trace);
-    ASSERT_TRUE(early.ok()) << early.message();
-    ASSERT_EQ(early->size(), 2u);
-    for (size_t k = 0; k < 2; ++k) {
-      const auto& r = (*early)[k].result;
-      EXPECT_EQ(r.method, "enforcenet+manhattan+enforcenet+manhattan");
-      std::vector<int> stages;
-      for (const auto& it : r.iterations) stages.push_back(it.stage);
-      size_t first_iterations = 0;
-      while (first_iterations < stages.size() && stages[first_iterations] == 0) ++first_iterations;
-      ASSERT_GE(stages.size(), first_iterations + 7);  // + 3 levels, >= 1 refine iteration, 3 levels
-      EXPECT_EQ(stages[first_iterations], 1);      // the early Manhattan stage's three levels
-      EXPECT_EQ(stages[first_iterations + 1], 1);
-      EXPECT_EQ(stages[first_iterations + 2], 1);
-      EXPECT_EQ(stages[first_iterations + 3], 2);  // the refine stage, from the early stage's pose
-      EXPECT_EQ(r.iterations[first_iterations + 3].pose_before.translation(),
-                r.iterations[first_iterations + 2].pose_after.translation());
-      EXPECT_EQ(stages.back(), 3);
-      // The first stage ran as without the early stage.
-      const auto& plain = (*frames)[k].result;
-      ASSERT_GE(plain.iterations.size(), first_iterations);
-      for (size_t i = 0; i < first_iterations; ++i)
-        EXPECT_EQ(plain.iterations[i].pose_after.translation(), r.iterations[i].pose_after.translation());
-    }
-  }
-  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan --manhattan-early --out " + out), 0);
-  EXPECT_THAT(err_, HasSubstr("--manhattan-early needs --manhattan and --refine-model"));
-  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --refine-model " + refine +
-                " --manhattan-early --out " + out), 0);
-  EXPECT_THAT(err_, HasSubstr("--manhattan-early needs --manhattan and --refine-model"));
-
-  // A translation-only stage after the Manhattan stage: it moves the estimate, never turns it.
-  ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --refine-model " + refine + " --manhattan "
-                "--translation-model " + refine + " --frames 0:2 --threads 1 --quiet --out " + *root_ +
-                "/chain2.tum --trace " + trace),
-            0)
-      << err_;
-  frames = localize::ReadTraceJson(trace);
-  ASSERT_TRUE(frames.ok()) << frames.message();
-  ASSERT_EQ(frames->size(), 2u);
-  for (const auto& f : *frames) {
-    EXPECT_EQ(f.result.method, "enforcenet+enforcenet+manhattan+enforcenet");
-    const auto& last = f.result.iterations.back();
-    EXPECT_EQ(last.stage, 3);
-    EXPECT_LT(last.pose_before.rotation().angularDistance(last.pose_after.rotation()), 1e-9);
-    EXPECT_GT((last.pose_before.translation() - last.pose_after.translation()).norm(), 0.0);
-    EXPECT_TRUE(std::isfinite(f.result.value));
-  }
-  // The translation stage is averaged over the mirror image unless told not to: the
-  // estimates differ, the rotation is still that of the stage before.
-  ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --refine-model " + refine + " --manhattan "
-                "--translation-model " + refine + " --translation-mirror off --frames 0:2 --threads 1 --quiet --out " +
-                *root_ + "/chain3.tum"),
-            0)
-      << err_;
-  auto mirrored = io::ReadTrajectory(*root_ + "/chain2.tum"), plain = io::ReadTrajectory(*root_ + "/chain3.tum");
-  ASSERT_TRUE(mirrored.ok() && plain.ok());
-  ASSERT_EQ(mirrored->size(), plain->size());
-  for (size_t i = 0; i < plain->size(); ++i) {
-    EXPECT_GT((mirrored->poses[i].translation() - plain->poses[i].translation()).norm(), 1e-6) << i;
-    EXPECT_LT(mirrored->poses[i].rotation().angularDistance(plain->poses[i].rotation()), 1e-9) << i;
-  }
-  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan --translation-model " + refine +
-                " --translation-mirror sideways --out " + out),
-            0);
-  EXPECT_THAT(err_, HasSubstr("--translation-mirror"));
-  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --translation-mirror off --out " + out), 0);
-  EXPECT_THAT(err_, HasSubstr("--translation-mirror needs --translation-model"));
-  // --translation-only on the first stage: the estimates keep the guesses' rotation.
-  ASSERT_EQ(Run("localize --data " + seq + " --model " + refine + " --method poseregression --candidates 1 "
-                "--iterations 1 --translation-only --frames 0:2 --threads 1 --quiet --out " + *root_ + "/tonly.tum"),
-            0)
-      << err_;
-  auto tonly = io::ReadTrajectory(*root_ + "/tonly.tum");
-  auto tonly_init = io::ReadTrajectory(*root_ + "/tonly.init.txt");
-  ASSERT_TRUE(tonly.ok()) << tonly.message();
-  ASSERT_TRUE(tonly_init.ok()) << tonly_init.message();
-  ASSERT_EQ(tonly->size(), 2u);
-  for (size_t i = 0; i < tonly->size(); ++i) {
-    EXPECT_LT(tonly->poses[i].rotation().angularDistance(tonly_init->poses[i].rotation()), 1e-9) << i;
-    EXPECT_GT((tonly->poses[i].translation() - tonly_init->poses[i].translation()).norm(), 0.0) << i;
-  }
-  EXPECT_NE(Run("localize --data " + seq + " --method manhattan --translation-model " + refine + " --out " + out), 0);
-  EXPECT_THAT(err_, HasSubstr("--translation-model needs a learned --method"));
-  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --translation-model " + *root_ +
-                "/missing.pt --out " + out),
-            0);
-  EXPECT_THAT(err_, HasSubstr("--translation-model: "));
-
-  EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-max-correction -1 --out " + out), 0);
-  EXPECT_THAT(err_, HasSubstr("max_correction_deg must be > 0"));
-  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan-width 320 --out " + out), 0);
-  EXPECT_THAT(err_, HasSubstr("need --manhattan"));
-  EXPECT_NE(Run("localize --data " + seq + " --method manhattan --refine-model " + refine + " --out " + out), 0);
-  EXPECT_THAT(err_, HasSubstr("--refine-model needs a learned --method"));
-  // The scale reaches the stage's options (their check names it).
-  EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-lsd-scale 0 --out " + out), 0);
-  EXPECT_THAT(err_, HasSubstr("lsd_scales must be in (0, 1]"));
-  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan-lsd-scale 0.5 --out " + out), 0);
-  EXPECT_THAT(err_, HasSubstr("need --manhattan"));
-  // So does each segment's own tolerance (its check names it).
-  EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-segment-tolerance -1 --out " + out), 0);
-  EXPECT_THAT(err_, HasSubstr("segment_tolerance_px must be finite and >= 0"));
-  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan-segment-tolerance 0 --out " + out), 0);
-  EXPECT_THAT(err_, HasSubstr("need --manhattan"));
-}
-
-// --forward-model: after the translation stages, a stage that moves the estimate along its
-// own forward axis alone.
-TEST_F(TrainCliTest, ForwardStagesAfterTheTranslationStages) {
-  const std::string seq = *root_ + "/data/G0/T1_J0_K0", trace = *root_ + "/forward.json";
-  const std::string models = std::string(CAMLOC_SOURCE_DIR) + "/resources/models/";
-  const std::string chain = "localize --data " + seq + " --model " + models + "enforcenet.pt --manhattan --frames 0:2 "
-                            "--threads 1 --quiet ";
-  const std::string translate = "--translation-model " + models + "enforcenet-translate320.pt ";
-  ASSERT_EQ(Run(chain + translate + "--forward-model " + models + "enforcenet-translate480.pt --forward-model " + models +
-                "enforcenet-translate480.pt --out " + *root_ + "/forward.tum --trace " + trace),
-            0)
-      << err_;
-  auto frames = localize::ReadTraceJson(trace);
-  ASSERT_TRUE(frames.ok()) << frames.message();
-  ASSERT_EQ(frames->size(), 2u);
-  for (const auto& f : *frames) {
-    const auto& r = f.result;
-    EXPECT_EQ(r.method, "enforcenet+manhattan+enforcenet+enforcenet+enforcenet");
-    int forward_stages = 0;
-    for (const auto& it : r.iterations) {
-      if (it.stage < 3) continue;
-      ++forward_stages;
-      // No turn, and no move but along the camera's own z axis.
-      EXPECT_LT(it.pose_before.rotation().angularDistance(it.pose_after.rotation()), 1e-12);
-      const Eigen::Vector3d moved = (it.pose_before.Inverse() * it.pose_after).translation();
-      EXPECT_LT(moved.head<2>().norm(), 1e-9) << moved.transpose();
-      EXPECT_GT(std::abs(moved.z()), 0.0);
-      ASSERT_EQ(it.candidates.size(), 1u);
-      EXPECT_NEAR(moved.z(), it.candidates[0].delta.translation().z(), 1e-9);
-    }
-    EXPECT_EQ(forward_stages, 2);
-    EXPECT_TRUE(std::isfinite(r.value));  // the last forward stage scores its pose
-  }
-  const std::string out = " --out " + *root_ + "/x.tum";
-  EXPECT_NE(Run(chain + "--forward-model " + models + "enforcenet-translate480.pt" + out), 0);
-  EXPECT_THAT(err_, HasSubstr("--forward-model needs --translation-model"));
-  EXPECT_NE(Run(chain + translate + "--forward-model " + *root_ + "/missing.pt" + out), 0);
-  EXPECT_THAT(err_, HasSubstr("--forward-model: "));
-}
-
-// The Manhattan stage's axes come from the map unless --manhattan-yaw gives them; a map
-// without walls along two directions is refused with the reason and the way round it.
-TEST_F(TrainCliTest, ManhattanAxesComeFromTheMap) {
-  const std::string seq = *root_ + "/data/G0/T1_J0_K0", out = *root_ + "/axes.tum";
-  const std::string common = "localize --data " + seq + " --method manhattan --init gt-noise --trans-noise 0 "
-                             "--rot-noise 1 --frames 0:2 --out ";
-  ASSERT_EQ(Run(common + out), 0) << err_;
-  const size_t at = err_.find("Manhattan axes: x and y turned ");
-  ASSERT_NE(at, std::string::npos) << err_;
-  const double yaw_deg = std::stod(err_.substr(at + std::string("Manhattan axes: x and y turned ").size()));
-  EXPECT_LT(std::abs(yaw_deg), 0.3);  // the generated garages are built along x and y
-  // Given by hand, they are not looked for.
-  ASSERT_EQ(Run(common + out + " --manhattan-yaw 30"), 0) << err_;
-  EXPECT_THAT(err_, Not(HasSubstr("Manhattan axes:")));
-
-  EXPECT_NE(Run(common + out + " --manhattan-yaw east"), 0);
-  EXPECT_THAT(err_, HasSubstr("--manhattan-yaw: expected degrees or auto, got 'east'"));
-  // A map that is one flat floor has no walls to read the axes from.
-  PointCloud floor;
-  for (int i = 0; i < 200; ++i)
-    for (int j = 0; j < 200; ++j) floor.xyz.emplace_back(0.1f * i, 0.1f * j, 0.0f);
-  const std::string floor_map = *root_ + "/floor.pcd";
-  ASSERT_TRUE(io::WritePcd(floor_map, floor, io::PcdEncoding::kBinary).ok());
-  EXPECT_NE(Run(common + out + " --map " + floor_map), 0);
-  EXPECT_THAT(err_, HasSubstr("floor.pcd: the Manhattan stage found no axes in the map: only 0 planar wall patches"));
-  EXPECT_THAT(err_, HasSubstr("--manhattan-yaw DEG"));
-  EXPECT_EQ(Run(common + out + " --map " + floor_map + " --manhattan-yaw 0 --quiet"), 0) << err_;
 }
 
 TEST_F(TrainCliTest, CustomRangeAndExportOfAnInterruptedRunsCheckpoint) {

@@ -516,12 +516,10 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
       model("enforcenet-translate320-fine.pt") + " --seed 1";
   sequence_gives_cli(two_translation_stages, "cli-two");
 #endif
-  // "up to 6°" (the default): the Manhattan stage's three levels, each with its start, the
-  // wide and the narrow search's ends; Steps give the Run, and Run sequence gives
-  // camloc-cli localize with --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5 (its
-  // defaults, as "cli-two" above showed); unticked, with 1.5 and 2 0.5.
-  window.localizer_panel()->SetManhattanWider(true);
-  EXPECT_TRUE(window.localizer_panel()->values().manhattan_wider);
+  // "up to 6°" (ticked, the default): the Manhattan stage's three levels, each with its
+  // start, the wide and the narrow search's ends; Steps give the Run, and "cli-two" above
+  // showed that Run sequence gives camloc-cli localize's defaults (limit 6, sigma 4 2 0.5).
+  // Unticked, Run sequence gives --manhattan-max-correction 1.5 --manhattan-sigma 2 0.5.
   window.localizer_controller()->Run();
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   {
@@ -535,14 +533,10 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_EQ(levels, 3);
   }
   expect_steps_give_the_run();
-#ifdef CAMLOC_CLI_PATH
-  sequence_gives_cli(two_translation_stages + " --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5", "cli-wider");
-#endif
   window.localizer_panel()->SetManhattanWider(false);
 #ifdef CAMLOC_CLI_PATH
   sequence_gives_cli(two_translation_stages + " --manhattan-max-correction 1.5 --manhattan-sigma 2 0.5", "cli-narrow");
 #endif
-  window.localizer_panel()->SetManhattanWider(true);
   // A bad file is logged; the stages open stay.
   window.localizer_controller()->OpenTranslationModel("/nonexistent/translate.pt");
   ASSERT_TRUE(jobs.WaitForIdle(60000));

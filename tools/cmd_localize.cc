@@ -447,7 +447,10 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "is sqrt(sigma^2 + (PX / length)^2), so short segments pull less (0: sigma for all; default 0.5)");
   app.add_option("--manhattan-lsd-scale", a->manhattan_lsd_scales,
                  "Scales at which LSD finds the segments at the image's own size, each in (0, 1]; the segments "
-                 "of all of them count (its Gaussian smoothing grows as the scale falls; default 0.6 0.8)");
+                 "of all of them count (its Gaussian smoothing grows as the scale falls; default 0.5 0.6)");
+  app.add_option("--manhattan-refine-sigma", a->manhattan_refine_sigma_px,
+                 "Refit each segment's line to the image's edge at sub-pixel precision, the image smoothed by a "
+                 "Gaussian of this sigma, pixels (0: LSD's lines as they are; default 0.7)");
   app.add_option("--translation-model", a->translation_models,
                  "A last stage (after --manhattan): one plain-regression iteration of this model whose "
                  "translation alone is applied; repeatable");

@@ -154,7 +154,8 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
                                  !std::isnan(a.manhattan_segment_tolerance_px) ||
                                  !std::isnan(a.manhattan_max_correction_deg) ||
                                  !std::isnan(a.manhattan_narrow_correction_deg) ||
-                                 !std::isnan(a.manhattan_wide_turn_penalty) || !a.manhattan_lsd_scales.empty();
+                                 !std::isnan(a.manhattan_wide_turn_penalty) ||
+                                 !std::isnan(a.manhattan_refine_sigma_px) || !a.manhattan_lsd_scales.empty();
   if (manhattan_options && !manhattan_stage)
     return Err("the --manhattan-* options need --manhattan (or --method manhattan)");
   if (manhattan_stage) {
@@ -186,6 +187,7 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
     if (!std::isnan(a.manhattan_max_correction_deg)) mo.max_correction_deg = a.manhattan_max_correction_deg;
     if (!std::isnan(a.manhattan_narrow_correction_deg)) mo.narrow_correction_deg = a.manhattan_narrow_correction_deg;
     if (!std::isnan(a.manhattan_wide_turn_penalty)) mo.wide_turn_penalty = a.manhattan_wide_turn_penalty;
+    if (!std::isnan(a.manhattan_refine_sigma_px)) mo.refine_sigma_px = a.manhattan_refine_sigma_px;
     if (const Status st = mo.Check(); !st.ok()) return Err("--manhattan-*: " + st.message());
     auto manhattan = std::make_shared<const localize::ManhattanLocalizer>(mo);
     manhattan_stage_ptr = manhattan;

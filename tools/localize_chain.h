@@ -42,7 +42,7 @@ struct LocalizeArgs {
   double manhattan_min_length_px = std::nan(""), manhattan_length_exponent = std::nan(""),
          manhattan_segment_tolerance_px = std::nan(""),
          manhattan_max_correction_deg = std::nan(""), manhattan_narrow_correction_deg = std::nan(""),
-         manhattan_wide_turn_penalty = std::nan("");
+         manhattan_wide_turn_penalty = std::nan(""), manhattan_refine_sigma_px = std::nan("");
   std::vector<double> manhattan_lsd_scales;
   std::vector<double> manhattan_sigma_deg;
   std::vector<std::string> translation_models;

@@ -45,6 +45,8 @@ Status ManhattanOptions::Check() const {
     return Status::Error("Manhattan narrow_correction_deg must be finite and >= 0 (0 = no narrow search)");
   if (!(wide_turn_penalty >= 0) || !std::isfinite(wide_turn_penalty))
     return Status::Error("Manhattan wide_turn_penalty must be finite and >= 0");
+  if (!(refine_sigma_px >= 0) || !std::isfinite(refine_sigma_px))
+    return Status::Error("Manhattan refine_sigma_px must be finite and >= 0 (0 = LSD's lines as they are)");
   if (lsd_scales.empty()) return Status::Error("Manhattan lsd_scales must not be empty");
   for (const double l : lsd_scales)
     if (!(l > 0 && l <= 1)) return Status::Error("Manhattan lsd_scales must be in (0, 1]");
@@ -72,6 +74,97 @@ ManhattanOptions ManhattanOptions::WithNarrowSearch() const {
   return o;
 }
 
+double LsdScaleShiftPx(double lsd_scale) { return lsd_scale < 1 ? 0.5 * (1 / lsd_scale - 1) : 0.0; }
+
+bool RefineSegment(const cv::Mat& gx, const cv::Mat& gy, cv::Vec4f* segment) {
+  const cv::Vec4f& l = *segment;
+  const Eigen::Vector2d p0(l[0], l[1]), p1(l[2], l[3]);
+  const double length = (p1 - p0).norm();
+  if (!(length >= 2)) return false;
+  const Eigen::Vector2d t = (p1 - p0) / length;
+  const Eigen::Vector2d n(-t.y(), t.x());
+  // The gradient across the segment at (x, y), bilinear; NaN outside the image.
+  const auto across = [&](const Eigen::Vector2d& q) {
+    const double x = q.x(), y = q.y();
+    if (!(x >= 0 && y >= 0 && x <= gx.cols - 1.001 && y <= gx.rows - 1.001)) return std::nan("");
+    const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+    const double fx = x - x0, fy = y - y0;
+    const auto at = [&](const cv::Mat& m) {
+      const float* r0 = m.ptr<float>(y0);
+      const float* r1 = m.ptr<float>(y0 + 1);
+      return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
+    };
+    return at(gx) * n.x() + at(gy) * n.y();
+  };
+  constexpr double kStep = 0.5;  // pixels across
+  constexpr int kHalf = 3;       // samples each side: +-1.5 px
+  const int along = static_cast<int>(std::floor(length));
+  // The edge's polarity: the sign of the summed gradient across the segment on LSD's line.
+  double polarity = 0;
+  for (int i = 0; i < along; ++i) {
+    const double g = across(p0 + (i + 0.5) * (length / along) * t);
+    if (std::isfinite(g)) polarity += g;
+  }
+  const double sign = polarity >= 0 ? 1.0 : -1.0;
+  std::vector<Eigen::Vector2d> points;
+  std::vector<double> weights;
+  points.reserve(static_cast<size_t>(along));
+  weights.reserve(static_cast<size_t>(along));
+  for (int i = 0; i < along; ++i) {
+    const Eigen::Vector2d c = p0 + (i + 0.5) * (length / along) * t;
+    double g[2 * kHalf + 1];
+    bool inside = true;
+    int best = 0;
+    for (int k = -kHalf; k <= kHalf; ++k) {
+      g[k + kHalf] = sign * across(c + k * kStep * n);
+      if (!std::isfinite(g[k + kHalf])) inside = false;
+      if (inside && g[k + kHalf] > g[best]) best = k + kHalf;
+    }
+    // A peak inside the window, of the segment's polarity.
+    if (!inside || best == 0 || best == 2 * kHalf || !(g[best] > 0)) continue;
+    const double gm = g[best - 1], g0 = g[best], gp = g[best + 1];
+    const double curvature = gm - 2 * g0 + gp;
+    const double offset = curvature < 0 ? 0.5 * (gm - gp) / curvature : 0.0;  // in samples, |offset| <= 0.5
+    points.push_back(c + ((best - kHalf) + offset) * kStep * n);
+    weights.push_back(g0);
+  }
+  if (points.size() < std::max<size_t>(3, static_cast<size_t>(along) / 2)) return false;
+  double wsum = 0;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (size_t i = 0; i < points.size(); ++i) {
+    mean += weights[i] * points[i];
+    wsum += weights[i];
+  }
+  mean /= wsum;
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2d d = points[i] - mean;
+    cov += weights[i] * d * d.transpose();
+  }
+  // The principal direction (the larger eigenvalue's eigenvector), turned like LSD's.
+  const double angle = 0.5 * std::atan2(2 * cov(0, 1), cov(0, 0) - cov(1, 1));
+  Eigen::Vector2d d(std::cos(angle), std::sin(angle));
+  if (d.dot(t) < 0) d = -d;
+  if (d.dot(t) < std::cos(5 * kDegToRad)) return false;  // not the same edge
+  const Eigen::Vector2d q0 = mean + (p0 - mean).dot(d) * d;
+  const Eigen::Vector2d q1 = mean + (p1 - mean).dot(d) * d;
+  *segment = cv::Vec4f(static_cast<float>(q0.x()), static_cast<float>(q0.y()), static_cast<float>(q1.x()),
+                       static_cast<float>(q1.y()));
+  return true;
+}
+
+int RefineSegments(const cv::Mat& grey, double sigma_px, std::vector<cv::Vec4f>* segments) {
+  if (segments->empty()) return 0;
+  cv::Mat smooth, gx, gy;
+  grey.convertTo(smooth, CV_32F);
+  cv::GaussianBlur(smooth, smooth, cv::Size(), sigma_px, sigma_px, cv::BORDER_REPLICATE);
+  cv::Sobel(smooth, gx, CV_32F, 1, 0, 3, 1.0 / 8, 0, cv::BORDER_REPLICATE);
+  cv::Sobel(smooth, gy, CV_32F, 0, 1, 3, 1.0 / 8, 0, cv::BORDER_REPLICATE);
+  int refitted = 0;
+  for (cv::Vec4f& l : *segments) refitted += RefineSegment(gx, gy, &l) ? 1 : 0;
+  return refitted;
+}
+
 std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, const PinholeCamera& camera,
                                                        const ManhattanOptions& options) {
   cv::Mat grey;
@@ -91,10 +184,20 @@ std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, con
   for (const double lsd_scale : scale > 1 ? std::vector<double>{1.0} : options.lsd_scales) {
     std::vector<cv::Vec4f> at_scale;
     cv::createLineSegmentDetector(cv::LSD_REFINE_STD, lsd_scale)->detect(grey, at_scale);
+    // LSD shrinks the image with cv::resize, whose pixel x' lies at (x' + 0.5) / s - 0.5 of
+    // the image, and returns x' / s: every end point lies 0.5 (1 / s - 1) pixels up and to the
+    // left of the edge (0.33 px at s = 0.6), which turns the rotation by about that over the
+    // focal length (0.04 degrees at f = 500). Put back (README "LSD's half-pixel shift").
+    const float shift = static_cast<float>(LsdScaleShiftPx(lsd_scale));
+    for (cv::Vec4f& l : at_scale)
+      for (int i = 0; i < 4; ++i) l[i] += shift;
     found.insert(found.end(), at_scale.begin(), at_scale.end());
   }
-  std::vector<ManhattanSegment> segments;
+  // The refit fits straight lines in the image: with lens distortion a 3-D line's image is
+  // a curve, whose fitted line leaves the end points off it (they are undone as points below).
   const bool distorted = !camera.distortion.IsZero();
+  if (options.refine_sigma_px > 0 && !distorted) RefineSegments(grey, options.refine_sigma_px, &found);
+  std::vector<ManhattanSegment> segments;
   for (cv::Vec4f l : found) {
     // Working pixel centres to camera pixel centres.
     for (int i = 0; i < 4; ++i) l[i] = static_cast<float>((l[i] + 0.5) * scale - 0.5);

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <opencv2/core.hpp>
 #include <vector>
 
 #include "core/localize/localizer.h"
@@ -37,13 +38,12 @@ struct ManhattanOptions {
   int max_width = 0;
   // LSD runs at each of these scales at the camera's size, and every segment found counts.
   // Its Gaussian subsampling, sigma 0.6 / scale, smooths the image noise before the
-  // gradients are taken: at 0.6 the noise of darker images stays out of the segments
-  // (OpenCV's default is 0.8; README "LSD's smoothing in the Manhattan stage"). The segments
-  // found at 0.8 as well count since each segment has its own tolerance
-  // (segment_tolerance_px; before it, 0.6 and 0.8 together did better on the tuning frames
-  // but not on the test frames; README "Both LSD scales again"). Not used when max_width
+  // gradients are taken, so that the noise of darker images stays out of the segments
+  // (OpenCV's default is 0.8; README "LSD's smoothing in the Manhattan stage"). With the
+  // segments refitted (refine_sigma_px) the scales 0.5 and 0.6 did best (README "Sub-pixel
+  // segments"; before, 0.6 and 0.8: "Both LSD scales again"). Not used when max_width
   // shrinks the image (then LSD runs once at scale 1).
-  std::vector<double> lsd_scales{0.6, 0.8};
+  std::vector<double> lsd_scales{0.5, 0.6};
   // Segments shorter than this (pixels of the camera image) are left out: their direction
   // is too uncertain.
   double min_length_px = 15;
@@ -57,6 +57,14 @@ struct ManhattanOptions {
   // most, pulls the rotation less than a long one (0: sigma for every segment). 0.5 was
   // chosen on frames 20-49 of the seed-3 garages: README "Each segment's own tolerance".
   double segment_tolerance_px = 0.5;
+  // Each segment's line refitted to the image's edge at sub-pixel precision (0 = LSD's line
+  // as it is): along the segment, every pixel, the edge's position across it is the peak of
+  // the gradient across it (the image smoothed by a Gaussian of this sigma, pixels; peak
+  // within 1.5 px of LSD's line, parabola through the three samples about it), and the line
+  // is the gradient-weighted total least-squares fit of those positions (RefineSegment).
+  // 0.7 was chosen on the tuning frames (README "Sub-pixel segments"). Not done for a camera
+  // with lens distortion (its straight 3-D lines are curves in the image).
+  double refine_sigma_px = 0.7;
   int min_segments = 10;  // fewer: the guess is returned unchanged (nothing to measure)
   // Angular tolerance of the score, degrees, one entry per coarse-to-fine level (the first,
   // 4 degrees, for the wide search below; WithNarrowSearch() gives {2, 0.5}).
@@ -102,6 +110,19 @@ struct ManhattanSegment {
   Eigen::Vector2d direction;
   double length_px = 0;
 };
+
+// What OpenCV's LSD at `lsd_scale` (< 1: it shrinks the image first) leaves out of its end
+// points, pixels in x and in y: 0.5 (1 / lsd_scale - 1), 0 at 1. ExtractManhattanSegments adds it.
+double LsdScaleShiftPx(double lsd_scale);
+
+// The edge along segment (x0, y0, x1, y1) (pixel centres at integers) refitted in
+// `gx`, `gy` (CV_32FC1 gradients of the smoothed image): ManhattanOptions::refine_sigma_px.
+// Returns false, leaving `segment` as it was, where fewer than half of its pixels find an
+// edge of its polarity.
+bool RefineSegment(const cv::Mat& gx, const cv::Mat& gy, cv::Vec4f* segment);
+// Every segment refitted in `grey` (8-bit, one channel) smoothed by a Gaussian of sigma_px:
+// the gradients (Sobel, 3x3) and RefineSegment. Returns how many were refitted.
+int RefineSegments(const cv::Mat& grey, double sigma_px, std::vector<cv::Vec4f>* segments);
 
 // The line segments of an image (8-bit grey or BGR, the camera's size) at least
 // options.min_length_px long. Lens distortion is undone at the segments' end points.

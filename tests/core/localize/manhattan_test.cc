@@ -1,7 +1,8 @@
 // The Manhattan rotation stage: line segments of a drawn scene of axis-aligned lines, its
 // score, the stage from rotated guesses (it turns them back and leaves the camera centre
 // alone), its guards (few segments, too large a correction), the turned-axes option, its
-// place in a chain (no value of its own), and on a generated garage's camera images.
+// place in a chain (no value of its own), the segments' end points (LSD's shift at its scales,
+// the sub-pixel refit), and on a generated garage's camera images.
 #include "core/localize/manhattan.h"
 
 #include <gtest/gtest.h>
@@ -175,7 +176,10 @@ TEST(Manhattan, UndoesLensDistortion) {
       EXPECT_LT(with.back(), 0.2) << "yaw " << yaw << " axis " << axis.transpose();
     }
   }
-  EXPECT_GT(eval::ComputeStatistics(without).mean, 2 * eval::ComputeStatistics(with).mean);
+  const double with_mean = eval::ComputeStatistics(with).mean, without_mean = eval::ComputeStatistics(without).mean;
+  std::printf("distorted lens, guesses turned by 1 deg: mean E_rot %.3f deg, %.3f deg with the distortion ignored\n",
+              with_mean, without_mean);
+  EXPECT_GT(without_mean, 2 * with_mean);
 }
 
 // The score weighs each segment by its length to a power: the pooled score of two segments
@@ -448,6 +452,9 @@ TEST(Manhattan, BadFramesAndOptionsAreErrors) {
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scales = {0.6, 0}; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scales = {1.5}; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.lsd_scales.clear(); }).ok());
+  EXPECT_FALSE(bad([](ManhattanOptions& o) { o.refine_sigma_px = -0.5; }).ok());
+  EXPECT_NE(bad([](ManhattanOptions& o) { o.refine_sigma_px = std::nan(""); }).message().find("refine_sigma_px"),
+            std::string::npos);
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.min_length_px = -1; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.max_width = -2; }).ok());
   EXPECT_FALSE(bad([](ManhattanOptions& o) { o.axes_yaw_rad = std::nan(""); }).ok());
@@ -507,9 +514,112 @@ TEST(Manhattan, ReducesRotationErrorOnAGeneratedGarage) {
   }
   const double b = eval::Median(before), a = eval::Median(after);
   std::printf("Manhattan stage, demo garage, %zu frames: median E_rot %.2f -> %.2f deg\n", before.size(), b, a);
-  // 0.96 -> 0.38 deg (LSD at 0.6 alone: 0.46 deg without each segment's own tolerance,
-  // 0.50 deg with it; README "Each segment's own tolerance", "Both LSD scales again").
+  // 0.96 -> 0.29 deg (LSD's segments at 0.6 and 0.8, before their half-pixel shift was put
+  // back: 0.38 deg; LSD at 0.6 alone: 0.46 deg without each segment's own tolerance, 0.50 deg
+  // with it; README "Each segment's own tolerance", "LSD's half-pixel shift and sub-pixel
+  // segments").
   EXPECT_LT(a, 0.5 * b);
+}
+
+// A straight step edge through (x0, y0) at `deg` from the image's x axis, dark above it, drawn
+// with 8x8 supersampling (so its position is sub-pixel), and noise of sigma `noise` grey levels.
+cv::Mat DrawEdge(double x0, double y0, double deg, double noise, uint64_t seed) {
+  cv::Mat img(120, 200, CV_8UC1);
+  const double c = std::cos(deg * M_PI / 180), s = std::sin(deg * M_PI / 180);
+  cv::RNG rng(seed);
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      int below = 0;
+      for (int j = 0; j < 8; ++j)
+        for (int i = 0; i < 8; ++i) {
+          const double px = x - 0.5 + (i + 0.5) / 8 - x0, py = y - 0.5 + (j + 0.5) / 8 - y0;
+          below += (-s * px + c * py) > 0 ? 1 : 0;  // the side the normal (-s, c) points to
+        }
+      const double v = 60 + 120 * below / 64.0 + rng.gaussian(noise);
+      img.at<uint8_t>(y, x) = cv::saturate_cast<uint8_t>(v);
+    }
+  return img;
+}
+
+// Angle (deg) between a segment and the line at `deg`, and the distance (px) of the
+// segment's midpoint from the line through (x0, y0).
+void SegmentError(const cv::Vec4f& l, double x0, double y0, double deg, double* angle_deg, double* offset_px) {
+  const double c = std::cos(deg * M_PI / 180), s = std::sin(deg * M_PI / 180);
+  const double a = std::atan2(l[3] - l[1], l[2] - l[0]) * 180 / M_PI - deg;
+  *angle_deg = std::abs(std::remainder(a, 180.0));
+  const double mx = 0.5 * (l[0] + l[2]) - x0, my = 0.5 * (l[1] + l[3]) - y0;
+  *offset_px = std::abs(-s * mx + c * my);
+}
+
+// The sub-pixel refit finds a noisy edge's line from a segment put 0.8 px beside it and turned
+// by 1 degree. (On such ideal straight edges LSD's own direction is finer still, 0.01 degrees;
+// on the garages' images the refit's are better: README "Sub-pixel segments".)
+TEST(Manhattan, RefitSegmentsFindTheEdgeToASubPixel) {
+  std::vector<double> refit_angle, refit_offset;
+  for (int k = 0; k < 8; ++k) {
+    const double x0 = 100.3 + 0.1 * k, y0 = 60.37 - 0.07 * k, deg = -6 + 1.7 * k;
+    const cv::Mat img = DrawEdge(x0, y0, deg, 8, 40 + k);
+    // A guess beside the edge: 0.8 px along the normal, turned by 1 degree about (x0, y0).
+    const double g = (deg + 1) * M_PI / 180, half = 70;
+    const double nx = -std::sin(deg * M_PI / 180) * 0.8, ny = std::cos(deg * M_PI / 180) * 0.8;
+    std::vector<cv::Vec4f> guess{cv::Vec4f(static_cast<float>(x0 + nx - half * std::cos(g)),
+                                           static_cast<float>(y0 + ny - half * std::sin(g)),
+                                           static_cast<float>(x0 + nx + half * std::cos(g)),
+                                           static_cast<float>(y0 + ny + half * std::sin(g)))};
+    ASSERT_EQ(RefineSegments(img, 0.7, &guess), 1);
+    double a = 0, o = 0;
+    SegmentError(guess[0], x0, y0, deg, &a, &o);
+    refit_angle.push_back(a);
+    refit_offset.push_back(o);
+  }
+  const double refit = eval::Median(refit_angle);
+  std::printf("refit edge direction error, median of 8 noisy edges: %.3f deg (offset %.3f px)\n", refit,
+              eval::Median(refit_offset));
+  EXPECT_LT(refit, 0.1);
+  EXPECT_LT(*std::max_element(refit_offset.begin(), refit_offset.end()), 0.15);
+}
+
+// LSD's end points at every scale lie on the edge (OpenCV's shrinking leaves them 0.5 (1/s - 1)
+// px up and to the left, which ExtractManhattanSegments puts back): near-horizontal and
+// near-vertical edges, pixel coordinates (a camera with f = 1 and the principal point at 0).
+TEST(Manhattan, SegmentsLieOnTheEdgeAtEveryLsdScale) {
+  EXPECT_DOUBLE_EQ(LsdScaleShiftPx(1.0), 0.0);
+  EXPECT_NEAR(LsdScaleShiftPx(0.5), 0.5, 1e-12);
+  const PinholeCamera pixels(1, 1, 0, 0, 200, 120);
+  for (const double deg : {2.3, 91.7}) {
+    const double x0 = 100.3, y0 = 60.4;
+    cv::Mat img = DrawEdge(x0, y0, deg, 2, 9);
+    for (const double scale : {1.0, 0.8, 0.6, 0.5}) {
+      ManhattanOptions o;
+      o.lsd_scales = {scale};
+      o.refine_sigma_px = 0;  // LSD's own end points
+      o.min_length_px = 40;
+      const std::vector<ManhattanSegment> found = ExtractManhattanSegments(img, pixels, o);
+      ASSERT_FALSE(found.empty()) << deg << " deg, scale " << scale;
+      for (const ManhattanSegment& g : found) {
+        const double c = std::cos(deg * M_PI / 180), s = std::sin(deg * M_PI / 180);
+        const double off = -s * (g.midpoint.x() - x0) + c * (g.midpoint.y() - y0);
+        EXPECT_LT(std::abs(off), 0.1) << deg << " deg, scale " << scale << ": midpoint " << g.midpoint.transpose();
+      }
+    }
+  }
+}
+
+// Without an edge under it (a flat image, an edge farther than the search), a segment is left
+// as it was.
+TEST(Manhattan, RefitLeavesSegmentsWithoutAnEdge) {
+  const cv::Mat flat(120, 200, CV_8UC1, cv::Scalar(100));
+  std::vector<cv::Vec4f> segments{cv::Vec4f(20, 30, 150, 40), cv::Vec4f(5, 5, 5.5f, 5.5f)};
+  const std::vector<cv::Vec4f> before = segments;
+  EXPECT_EQ(RefineSegments(flat, 0.7, &segments), 0);
+  EXPECT_EQ(segments, before);
+  // An edge 40 px away from the segment is not found (the search reaches 1.5 px).
+  const cv::Mat edge = DrawEdge(100, 80, 0, 0, 1);
+  std::vector<cv::Vec4f> far{cv::Vec4f(20, 40, 180, 40)};
+  EXPECT_EQ(RefineSegments(edge, 0.7, &far), 0);
+  EXPECT_EQ(far[0], cv::Vec4f(20, 40, 180, 40));
+  std::vector<cv::Vec4f> none;
+  EXPECT_EQ(RefineSegments(edge, 0.7, &none), 0);
 }
 
 // LSD's smoothing (lsd_scales) keeps the rendered images' noise out of the segments: started at
@@ -539,6 +649,39 @@ TEST(Manhattan, LsdSmoothingKeepsImageNoiseOutOfTheRotation) {
               "(the default LSD scales), %.3f deg (1.0)\n",
               smoothed.size(), s, r);
   EXPECT_LT(s, 0.5 * r);
+}
+
+// On the generated garage's images, from 1 degree of noise, the default segments (refitted,
+// LSD at 0.5 and 0.6) end nearer the true rotation than LSD's own segments at 0.6 and 0.8, the
+// default before (README "Sub-pixel segments").
+TEST(Manhattan, RefitSegmentsTurnNearerOnAGeneratedGarage) {
+  const camloc::testing::DemoGarage garage(12);
+  ASSERT_TRUE(garage.status().ok()) << garage.status().message();
+  auto seq = garage.OpenSequence();
+  ASSERT_TRUE(seq.ok()) << seq.message();
+  ManhattanOptions lsd_only;
+  lsd_only.refine_sigma_px = 0;
+  lsd_only.lsd_scales = {0.6, 0.8};
+  const ManhattanLocalizer default_stage(lsd_only), refit_stage;
+  std::vector<double> plain, refitted;
+  for (int i = 0; i < seq->size(); ++i) {
+    auto image = seq->LoadImage(i);
+    ASSERT_TRUE(image.ok()) << image.message();
+    const Pose truth = seq->world_from_camera().poses[i];
+    PoseSampler sampler(5000 + static_cast<uint64_t>(i));
+    const Pose initial = sampler.Perturb(truth, PerturbationRange::Symmetric(0, 1.0));
+    const Frame frame{*image, seq->calibration().camera, i, 0};
+    auto a = default_stage.Localize(frame, initial);
+    auto b = refit_stage.Localize(frame, initial);
+    ASSERT_TRUE(a.ok() && b.ok());
+    plain.push_back(RotationErrorDeg(truth, a->world_from_camera));
+    refitted.push_back(RotationErrorDeg(truth, b->world_from_camera));
+  }
+  const double p = eval::Median(plain), r = eval::Median(refitted);
+  std::printf("Manhattan stage from 1 deg, demo garage, %zu frames: median E_rot %.3f deg (LSD 0.6 and 0.8, "
+              "not refitted), %.3f deg (the default: refitted, LSD 0.5 and 0.6)\n",
+              plain.size(), p, r);
+  EXPECT_LT(r, p);
 }
 
 }  // namespace

@@ -285,6 +285,8 @@ TEST_F(LocalizeChainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
   // So does each segment's own tolerance (its check names it).
   EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-segment-tolerance -1 --out " + out), 0);
   EXPECT_THAT(err_, HasSubstr("segment_tolerance_px must be finite and >= 0"));
+  EXPECT_NE(Run("localize --data " + seq + " --method manhattan --manhattan-refine-sigma -1 --out " + out), 0);
+  EXPECT_THAT(err_, HasSubstr("refine_sigma_px must be finite and >= 0"));
   EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan-segment-tolerance 0 --out " + out), 0);
   EXPECT_THAT(err_, HasSubstr("need --manhattan"));
 }

@@ -1,5 +1,6 @@
 // Per-frame error plots (Qt Charts): translation, rotation, per-axis parts, the value
-// head's confidence and the start spread. Clicking a point asks for that frame.
+// head's confidence and the start spread; clicking a point asks for that frame. And the
+// current frame's errors per iteration of the localizer (from the guess on).
 #pragma once
 
 #include <QWidget>
@@ -23,17 +24,35 @@ class ErrorPlots : public QWidget {
  public:
   // One chart per quantity.
   // kSpread: the start spread of multi-start runs (how far the other starts ended, m).
-  enum Chart { kTranslation = 0, kRotation = 1, kAxesTrans = 2, kAxesRot = 3, kValue = 4, kSpread = 5, kNumCharts };
+  // kIterations: the current frame's E_trans (drawn in cm, left axis) and E_rot (deg, right axis)
+  // after each iteration, 0 being the guess (SetIterations).
+  enum Chart {
+    kTranslation = 0,
+    kRotation = 1,
+    kAxesTrans = 2,
+    kAxesRot = 3,
+    kValue = 4,
+    kSpread = 5,
+    kIterations = 6,
+    kNumCharts
+  };
   explicit ErrorPlots(QWidget* parent = nullptr);
 
   // Replaces the series `name` of chart `chart`; frames and values have equal sizes.
   void SetSeries(Chart chart, const QString& name, const std::vector<int>& frames,
                  const std::vector<double>& values);
+  // Replaces the kIterations chart's two series: element k is the error after iteration k
+  // (0 = the guess) of frame `frame`; empty vectors clear it. ClearAll leaves it alone.
+  void SetIterations(int frame, const std::vector<double>& trans_m, const std::vector<double>& rot_deg);
+  // The kIterations chart's points of E_trans (which 0, metres) or E_rot (which 1, degrees).
+  std::vector<double> iteration_values(int which) const;
   void ClearAll();
   void SetCursor(int frame);
   int series_count(Chart chart) const;
   // Brings chart `chart`'s tab to the front.
   void ShowChart(Chart chart);
+  // The chart whose tab is in front.
+  int current_chart() const;
   QtCharts::QChartView* chart_view(Chart chart) const { return charts_[chart].view; }
 
  Q_SIGNALS:
@@ -45,6 +64,7 @@ class ErrorPlots : public QWidget {
     QtCharts::QChart* chart = nullptr;
     QtCharts::QValueAxis* x = nullptr;
     QtCharts::QValueAxis* y = nullptr;
+    QtCharts::QValueAxis* y2 = nullptr;  // kIterations: E_rot's axis, on the right
   };
   ChartParts charts_[kNumCharts];
   int cursor_ = -1;

@@ -1,6 +1,9 @@
 #include "app/controllers/plots_controller.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <map>
+#include <optional>
 
 #include "app/session.h"
 #include "widgets/error_plots.h"
@@ -12,6 +15,40 @@ PlotsController::PlotsController(Session* session, widgets::ErrorPlots* plots, Q
   connect(session_, &Session::EstimatesChanged, this, &PlotsController::Update);
   connect(session_, &Session::SequenceChanged, this, &PlotsController::Update);
   connect(plots_, &widgets::ErrorPlots::FrameClicked, session_, &Session::SetFrame);
+  connect(session_, &Session::FramePosesChanged, this, &PlotsController::UpdateIterations);
+  connect(session_, &Session::FrameChanged, this, &PlotsController::UpdateIterations);
+  UpdateIterations();
+}
+
+void PlotsController::UpdateIterations() {
+  using P = widgets::ErrorPlots;
+  const int frame = session_->frame();
+  const std::optional<Pose> gt = session_->GroundTruth(frame);
+  // Iteration k's pose at [k], the guess at [0].
+  std::map<int, Pose> by_iteration;
+  for (const auto& [name, pose] : session_->frame_poses()) {
+    if (name == "initial guess") {
+      by_iteration[0] = pose;
+    } else if (name.rfind("iteration ", 0) == 0) {
+      const int k = std::atoi(name.c_str() + 10);
+      if (k > 0) by_iteration[k] = pose;
+    }
+  }
+  std::vector<double> trans, rot;
+  if (gt && !by_iteration.empty()) {
+    const int last = by_iteration.rbegin()->first;
+    trans.assign(static_cast<size_t>(last) + 1, std::nan(""));
+    rot.assign(static_cast<size_t>(last) + 1, std::nan(""));
+    for (const auto& [k, pose] : by_iteration) {
+      const PoseError e = ComputePoseError(pose, *gt);
+      trans[static_cast<size_t>(k)] = e.trans_m;
+      rot[static_cast<size_t>(k)] = e.rot_deg();
+    }
+  }
+  const bool had = !plots_->iteration_values(0).empty();
+  plots_->SetIterations(frame, trans, rot);
+  // With no sequence run to plot, the frame's iterations are what there is to see.
+  if (!had && !trans.empty() && plots_->series_count(P::kTranslation) == 0) plots_->ShowChart(P::kIterations);
 }
 
 void PlotsController::Update() {

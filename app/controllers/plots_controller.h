@@ -1,4 +1,6 @@
-// Per-frame error plots of every estimate against the ground truth, and its value head.
+// Per-frame error plots of every estimate against the ground truth, and its value head; and
+// the current frame's error after each of the localizer's iterations (its "initial guess"
+// and "iteration <k>" frame poses).
 #pragma once
 
 #include <QObject>
@@ -19,6 +21,7 @@ class PlotsController : public QObject {
 
  private:
   void Update();
+  void UpdateIterations();
   Session* session_;
   widgets::ErrorPlots* plots_;
 };

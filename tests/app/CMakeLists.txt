@@ -32,5 +32,7 @@ if(TARGET camloc-cli)
 endif()
 # The annotations dock and its controller, on Qt's offscreen platform (no OpenGL).
 camloc_add_gui_test(app_annotation_controller_test annotation_controller_test.cc 120)
+# The error plots' per-iteration chart and its controller, offscreen.
+camloc_add_gui_test(app_plots_controller_test plots_controller_test.cc 60)
 # The calibration debugger's window on a real KITTI frame.
 camloc_add_gui_test(app_calibration_gui_test calibration_gui_test.cc 600 XVFB)

@@ -40,8 +40,9 @@ struct ManhattanOptions {
   // Its Gaussian subsampling, sigma 0.6 / scale, smooths the image noise before the
   // gradients are taken, so that the noise of darker images stays out of the segments
   // (OpenCV's default is 0.8; README "LSD's smoothing in the Manhattan stage"). With the
-  // segments refitted (refine_sigma_px) the scales 0.5 and 0.6 did best (README "Sub-pixel
-  // segments"; before, 0.6 and 0.8: "Both LSD scales again"). Not used when max_width
+  // segments refitted (refine_sigma_px) the scales 0.5 and 0.6 did best (README "LSD's
+  // half-pixel shift and sub-pixel segments"; before, 0.6 and 0.8: "Both LSD scales again").
+  // Not used when max_width
   // shrinks the image (then LSD runs once at scale 1).
   std::vector<double> lsd_scales{0.5, 0.6};
   // Segments shorter than this (pixels of the camera image) are left out: their direction
@@ -62,8 +63,9 @@ struct ManhattanOptions {
   // the gradient across it (the image smoothed by a Gaussian of this sigma, pixels; peak
   // within 1.5 px of LSD's line, parabola through the three samples about it), and the line
   // is the gradient-weighted total least-squares fit of those positions (RefineSegment).
-  // 0.7 was chosen on the tuning frames (README "Sub-pixel segments"). Not done for a camera
-  // with lens distortion (its straight 3-D lines are curves in the image).
+  // 0.7 was chosen on the tuning frames (README "LSD's half-pixel shift and sub-pixel
+  // segments"). Not done for a camera with lens distortion (its straight 3-D lines are
+  // curves in the image).
   double refine_sigma_px = 0.7;
   int min_segments = 10;  // fewer: the guess is returned unchanged (nothing to measure)
   // Angular tolerance of the score, degrees, one entry per coarse-to-fine level (the first,

@@ -553,7 +553,8 @@ void SegmentError(const cv::Vec4f& l, double x0, double y0, double deg, double* 
 
 // The sub-pixel refit finds a noisy edge's line from a segment put 0.8 px beside it and turned
 // by 1 degree. (On such ideal straight edges LSD's own direction is finer still, 0.01 degrees;
-// on the garages' images the refit's are better: README "Sub-pixel segments".)
+// on the garages' images the refit's are better: README "LSD's half-pixel shift and sub-pixel
+// segments".)
 TEST(Manhattan, RefitSegmentsFindTheEdgeToASubPixel) {
   std::vector<double> refit_angle, refit_offset;
   for (int k = 0; k < 8; ++k) {
@@ -622,66 +623,69 @@ TEST(Manhattan, RefitLeavesSegmentsWithoutAnEdge) {
   EXPECT_EQ(RefineSegments(edge, 0.7, &none), 0);
 }
 
-// LSD's smoothing (lsd_scales) keeps the rendered images' noise out of the segments: started at
-// the ground truth, the stage stays nearer it with the default scale than with none (1).
-TEST(Manhattan, LsdSmoothingKeepsImageNoiseOutOfTheRotation) {
+// Median rotation errors (deg) of stages `a` and `b` on the demo garage's frames, both from
+// the same guesses: the ground truth turned by up to `noise_deg` (seeded per frame). Empty
+// (with a test failure) when a frame or a stage fails.
+std::vector<double> DemoGarageMedians(const ManhattanLocalizer& a, const ManhattanLocalizer& b, double noise_deg) {
   const camloc::testing::DemoGarage garage(12);
-  ASSERT_TRUE(garage.status().ok()) << garage.status().message();
+  if (!garage.status().ok()) {
+    ADD_FAILURE() << garage.status().message();
+    return {};
+  }
   auto seq = garage.OpenSequence();
-  ASSERT_TRUE(seq.ok()) << seq.message();
-  ManhattanOptions unsmoothed;
-  unsmoothed.lsd_scales = {1.0};
-  const ManhattanLocalizer smoothed_stage, unsmoothed_stage(unsmoothed);
-  std::vector<double> smoothed, raw;
+  if (!seq.ok()) {
+    ADD_FAILURE() << seq.message();
+    return {};
+  }
+  std::vector<double> ea, eb;
   for (int i = 0; i < seq->size(); ++i) {
     auto image = seq->LoadImage(i);
-    ASSERT_TRUE(image.ok()) << image.message();
     const Pose truth = seq->world_from_camera().poses[i];
+    PoseSampler sampler(5000 + static_cast<uint64_t>(i));
+    const Pose initial = sampler.Perturb(truth, PerturbationRange::Symmetric(0, noise_deg));
+    if (!image.ok()) {
+      ADD_FAILURE() << image.message();
+      return {};
+    }
     const Frame frame{*image, seq->calibration().camera, i, 0};
-    auto a = smoothed_stage.Localize(frame, truth);
-    auto b = unsmoothed_stage.Localize(frame, truth);
-    ASSERT_TRUE(a.ok() && b.ok());
-    smoothed.push_back(RotationErrorDeg(truth, a->world_from_camera));
-    raw.push_back(RotationErrorDeg(truth, b->world_from_camera));
+    auto ra = a.Localize(frame, initial);
+    auto rb = b.Localize(frame, initial);
+    if (!ra.ok() || !rb.ok()) {
+      ADD_FAILURE() << "frame " << i << ": " << (ra.ok() ? rb.message() : ra.message());
+      return {};
+    }
+    ea.push_back(RotationErrorDeg(truth, ra->world_from_camera));
+    eb.push_back(RotationErrorDeg(truth, rb->world_from_camera));
   }
-  const double s = eval::Median(smoothed), r = eval::Median(raw);
-  std::printf("Manhattan stage from the ground truth, demo garage, %zu frames: median E_rot %.3f deg "
+  return {eval::Median(ea), eval::Median(eb), static_cast<double>(ea.size())};
+}
+
+// LSD's smoothing (lsd_scales) keeps the rendered images' noise out of the segments: started at
+// the ground truth, the stage stays nearer it with the default scales than with none (1).
+TEST(Manhattan, LsdSmoothingKeepsImageNoiseOutOfTheRotation) {
+  ManhattanOptions unsmoothed;
+  unsmoothed.lsd_scales = {1.0};
+  const std::vector<double> m = DemoGarageMedians(ManhattanLocalizer(), ManhattanLocalizer(unsmoothed), 0);
+  ASSERT_EQ(m.size(), 3u);
+  std::printf("Manhattan stage from the ground truth, demo garage, %.0f frames: median E_rot %.3f deg "
               "(the default LSD scales), %.3f deg (1.0)\n",
-              smoothed.size(), s, r);
-  EXPECT_LT(s, 0.5 * r);
+              m[2], m[0], m[1]);
+  EXPECT_LT(m[0], 0.5 * m[1]);
 }
 
 // On the generated garage's images, from 1 degree of noise, the default segments (refitted,
 // LSD at 0.5 and 0.6) end nearer the true rotation than LSD's own segments at 0.6 and 0.8, the
-// default before (README "Sub-pixel segments").
+// default before (README "LSD's half-pixel shift and sub-pixel segments").
 TEST(Manhattan, RefitSegmentsTurnNearerOnAGeneratedGarage) {
-  const camloc::testing::DemoGarage garage(12);
-  ASSERT_TRUE(garage.status().ok()) << garage.status().message();
-  auto seq = garage.OpenSequence();
-  ASSERT_TRUE(seq.ok()) << seq.message();
   ManhattanOptions lsd_only;
   lsd_only.refine_sigma_px = 0;
   lsd_only.lsd_scales = {0.6, 0.8};
-  const ManhattanLocalizer default_stage(lsd_only), refit_stage;
-  std::vector<double> plain, refitted;
-  for (int i = 0; i < seq->size(); ++i) {
-    auto image = seq->LoadImage(i);
-    ASSERT_TRUE(image.ok()) << image.message();
-    const Pose truth = seq->world_from_camera().poses[i];
-    PoseSampler sampler(5000 + static_cast<uint64_t>(i));
-    const Pose initial = sampler.Perturb(truth, PerturbationRange::Symmetric(0, 1.0));
-    const Frame frame{*image, seq->calibration().camera, i, 0};
-    auto a = default_stage.Localize(frame, initial);
-    auto b = refit_stage.Localize(frame, initial);
-    ASSERT_TRUE(a.ok() && b.ok());
-    plain.push_back(RotationErrorDeg(truth, a->world_from_camera));
-    refitted.push_back(RotationErrorDeg(truth, b->world_from_camera));
-  }
-  const double p = eval::Median(plain), r = eval::Median(refitted);
-  std::printf("Manhattan stage from 1 deg, demo garage, %zu frames: median E_rot %.3f deg (LSD 0.6 and 0.8, "
+  const std::vector<double> m = DemoGarageMedians(ManhattanLocalizer(lsd_only), ManhattanLocalizer(), 1.0);
+  ASSERT_EQ(m.size(), 3u);
+  std::printf("Manhattan stage from 1 deg, demo garage, %.0f frames: median E_rot %.3f deg (LSD 0.6 and 0.8, "
               "not refitted), %.3f deg (the default: refitted, LSD 0.5 and 0.6)\n",
-              plain.size(), p, r);
-  EXPECT_LT(r, p);
+              m[2], m[0], m[1]);
+  EXPECT_LT(m[1], m[0]);
 }
 
 }  // namespace

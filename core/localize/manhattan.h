@@ -42,8 +42,7 @@ struct ManhattanOptions {
   // (OpenCV's default is 0.8; README "LSD's smoothing in the Manhattan stage"). With the
   // segments refitted (refine_sigma_px) the scales 0.5 and 0.6 did best (README "LSD's
   // half-pixel shift and sub-pixel segments"; before, 0.6 and 0.8: "Both LSD scales again").
-  // Not used when max_width
-  // shrinks the image (then LSD runs once at scale 1).
+  // Not used when max_width shrinks the image (then LSD runs once at scale 1).
   std::vector<double> lsd_scales{0.5, 0.6};
   // Segments shorter than this (pixels of the camera image) are left out: their direction
   // is too uncertain.

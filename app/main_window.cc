@@ -145,6 +145,8 @@ MainWindow::MainWindow(Session* session, JobRunner* jobs, QWidget* parent)
   timeline_ctl_ = new TimelineController(session_, timeline_, this);
   plots_ctl_ = new PlotsController(session_, plots_, this);
   localizer_ctl_ = new LocalizerController(session_, jobs_, loc_panel, view_options_, this);
+  connect(plots_, &widgets::ErrorPlots::IterationClicked, localizer_ctl_,
+          [this](int k) { localizer_ctl_->SelectIteration(k - 1); });
   annotation_ctl_ = new AnnotationController(session_, annotation_panel_, timeline_, this);
   pick_ctl_ = new PickController(session_, view_options_, map_view_, {rgb_, depth_, overlay_}, this);
   connect(frame_view_, &FrameViewController::DepthRendered, pick_ctl_, &PickController::SetDepth);

@@ -115,6 +115,8 @@ void ErrorPlots::SetIterations(int frame, const std::vector<double>& trans_m, co
     series->attachAxis(c.x);
     series->attachAxis(axis);
     axis->setRange(0, 1.05 * top);
+    connect(series, &QLineSeries::clicked, this,
+            [this](const QPointF& p) { Q_EMIT IterationClicked(static_cast<int>(std::lround(p.x()))); });
   };
   add(trans_m, 100, tr("E_trans"), c.y);
   add(rot_deg, 1, tr("E_rot"), c.y2);

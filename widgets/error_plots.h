@@ -57,6 +57,8 @@ class ErrorPlots : public QWidget {
 
  Q_SIGNALS:
   void FrameClicked(int frame);
+  // A point of the iterations tab clicked: iteration k (0 = the guess).
+  void IterationClicked(int k);
 
  private:
   struct ChartParts {

@@ -66,6 +66,10 @@ class LocalizerController : public QObject {
   // estimate left out); false, logged, when there is none of that name or the write fails.
   // Save trajectory asks which estimate (the one set last first) and where.
   bool SaveEstimate(const QString& name, const QString& path);
+  // Shows iteration k (0-based; -1 = the initial guess) of the current frame's trace: its
+  // row in the table, its pose in the views and its candidates (the panel's row selection,
+  // the error plots' iterations tab).
+  void SelectIteration(int k);
 
  Q_SIGNALS:
   void Updated();
@@ -112,7 +116,6 @@ class LocalizerController : public QObject {
   static Result<localize::Frame> LoadFrame(const SequenceData* seq, int frame);
   std::optional<Pose> MakeInitialGuess(int frame) const;
   void ShowIterations();
-  void SelectIteration(int k);
   void LoadModel();
   void LoadRefineModel();
   void Save();

@@ -5,6 +5,9 @@
 
 #include <Eigen/Geometry>
 #include <QApplication>
+#include <QTest>
+#include <QtCharts/QChart>
+#include <QtCharts/QChartView>
 #include <cmath>
 #include <memory>
 
@@ -70,6 +73,29 @@ TEST(PlotsController, IterationsOfTheCurrentFrameAgainstItsGroundTruth) {
   EXPECT_EQ(plots.series_count(ErrorPlots::kTranslation), 1);
   ASSERT_EQ(plots.iteration_values(0).size(), 1u);
   EXPECT_NEAR(plots.iteration_values(0)[0], 0.3, 1e-9);
+}
+
+// Clicking a point of the iterations tab names its iteration (the main window then selects it
+// in the localizer's table).
+TEST(PlotsController, ClickingAnIterationsPointNamesIt) {
+  Session session;
+  ErrorPlots plots;
+  PlotsController controller(&session, &plots);
+  session.SetSequence(Sequence(true));
+  session.SetFramePose("initial guess", Off(0, 0.5, 4));
+  session.SetFramePose("iteration 1", Off(0, 0.2, 1));
+  session.SetFramePose("iteration 2", Off(0, 0.05, 0.5));
+  plots.resize(400, 300);
+  plots.show();
+  plots.ShowChart(ErrorPlots::kIterations);
+  QApplication::processEvents();
+  int clicked = -1;
+  QObject::connect(&plots, &ErrorPlots::IterationClicked, [&clicked](int k) { clicked = k; });
+  auto* view = plots.chart_view(ErrorPlots::kIterations);
+  auto* series = view->chart()->series().at(0);  // E_trans, drawn in cm
+  const QPoint at = view->mapFromScene(view->chart()->mapToPosition(QPointF(1, 20), series));
+  QTest::mouseClick(view->viewport(), Qt::LeftButton, Qt::NoModifier, at);
+  EXPECT_EQ(clicked, 1);
 }
 
 TEST(PlotsController, NoGroundTruthNoIterationErrors) {

@@ -37,18 +37,30 @@ Pose Off(int frame, double metres, double deg) {
               Eigen::Vector3d(frame, metres, 0));
 }
 
-TEST(PlotsController, IterationsOfTheCurrentFrameAgainstItsGroundTruth) {
-  Session session;
-  ErrorPlots plots;
-  PlotsController controller(&session, &plots);
+// A Session, the plots and their controller; a guess and two iterations of frame `frame`
+// 0.5, 0.2 and 0.05 m and 4, 1 and 0.5 degrees off.
+class PlotsControllerTest : public ::testing::Test {
+ protected:
+  PlotsControllerTest() : controller_(&session_, &plots_) {}
+  void ThreePoses(int frame) {
+    session_.SetFramePose("initial guess", Off(frame, 0.5, 4));
+    session_.SetFramePose("iteration 1", Off(frame, 0.2, 1));
+    session_.SetFramePose("iteration 2", Off(frame, 0.05, 0.5));
+  }
+  Session session_;
+  ErrorPlots plots_;
+  PlotsController controller_;
+};
+
+TEST_F(PlotsControllerTest, IterationsOfTheCurrentFrameAgainstItsGroundTruth) {
+  Session& session = session_;
+  ErrorPlots& plots = plots_;
   session.SetSequence(Sequence(true));
   session.SetFrame(2);
   EXPECT_TRUE(plots.iteration_values(0).empty());
 
   session.SetFramePose("ground truth", *session.GroundTruth(2));  // not an iteration
-  session.SetFramePose("initial guess", Off(2, 0.5, 4));
-  session.SetFramePose("iteration 1", Off(2, 0.2, 1));
-  session.SetFramePose("iteration 2", Off(2, 0.05, 0.5));
+  ThreePoses(2);
   session.SetFramePose("candidate 0", Off(2, 3, 9));  // not an iteration either
   const std::vector<double> trans = plots.iteration_values(0), rot = plots.iteration_values(1);
   ASSERT_EQ(trans.size(), 3u);
@@ -77,14 +89,10 @@ TEST(PlotsController, IterationsOfTheCurrentFrameAgainstItsGroundTruth) {
 
 // Clicking a point of the iterations tab names its iteration (the main window then selects it
 // in the localizer's table).
-TEST(PlotsController, ClickingAnIterationsPointNamesIt) {
-  Session session;
-  ErrorPlots plots;
-  PlotsController controller(&session, &plots);
-  session.SetSequence(Sequence(true));
-  session.SetFramePose("initial guess", Off(0, 0.5, 4));
-  session.SetFramePose("iteration 1", Off(0, 0.2, 1));
-  session.SetFramePose("iteration 2", Off(0, 0.05, 0.5));
+TEST_F(PlotsControllerTest, ClickingAnIterationsPointNamesIt) {
+  ErrorPlots& plots = plots_;
+  session_.SetSequence(Sequence(true));
+  ThreePoses(0);
   plots.resize(400, 300);
   plots.show();
   plots.ShowChart(ErrorPlots::kIterations);
@@ -98,15 +106,11 @@ TEST(PlotsController, ClickingAnIterationsPointNamesIt) {
   EXPECT_EQ(clicked, 1);
 }
 
-TEST(PlotsController, NoGroundTruthNoIterationErrors) {
-  Session session;
-  ErrorPlots plots;
-  PlotsController controller(&session, &plots);
-  session.SetSequence(Sequence(false));
-  session.SetFramePose("initial guess", Off(0, 0.5, 4));
-  session.SetFramePose("iteration 1", Off(0, 0.2, 1));
-  EXPECT_TRUE(plots.iteration_values(0).empty());
-  EXPECT_EQ(plots.series_count(ErrorPlots::kIterations), 0);
+TEST_F(PlotsControllerTest, NoGroundTruthNoIterationErrors) {
+  session_.SetSequence(Sequence(false));
+  ThreePoses(0);
+  EXPECT_TRUE(plots_.iteration_values(0).empty());
+  EXPECT_EQ(plots_.series_count(ErrorPlots::kIterations), 0);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <map>
 #include <optional>
+#include <string>
 
 #include "app/session.h"
 #include "widgets/error_plots.h"
@@ -25,12 +26,14 @@ void PlotsController::UpdateIterations() {
   const int frame = session_->frame();
   const std::optional<Pose> gt = session_->GroundTruth(frame);
   // Iteration k's pose at [k], the guess at [0].
+  // The names LocalizerController::ShowIterations gives them.
+  static const std::string kIteration = "iteration ";
   std::map<int, Pose> by_iteration;
   for (const auto& [name, pose] : session_->frame_poses()) {
     if (name == "initial guess") {
       by_iteration[0] = pose;
-    } else if (name.rfind("iteration ", 0) == 0) {
-      const int k = std::atoi(name.c_str() + 10);
+    } else if (name.rfind(kIteration, 0) == 0) {
+      const int k = std::atoi(name.c_str() + kIteration.size());
       if (k > 0) by_iteration[k] = pose;
     }
   }

@@ -118,8 +118,9 @@ double LsdScaleShiftPx(double lsd_scale);
 
 // The edge along segment (x0, y0, x1, y1) (pixel centres at integers) refitted in
 // `gx`, `gy` (CV_32FC1 gradients of the smoothed image): ManhattanOptions::refine_sigma_px.
-// Returns false, leaving `segment` as it was, where fewer than half of its pixels find an
-// edge of its polarity.
+// Returns false, leaving `segment` as it was, where it is shorter than 2 px, where fewer than
+// half of its pixels find an edge of its polarity within 1.5 px, or where the fitted line
+// turns more than 5 degrees from it (another edge).
 bool RefineSegment(const cv::Mat& gx, const cv::Mat& gy, cv::Vec4f* segment);
 // Every segment refitted in `grey` (8-bit, one channel) smoothed by a Gaussian of sigma_px:
 // the gradients (Sobel, 3x3) and RefineSegment. Returns how many were refitted.

@@ -462,6 +462,12 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "The --translation-model and --forward-model stages average its prediction over the image and its mirror image "
                  "(core/localize/pose_predictor.h): on (default) or off")
       ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--translation-shift", a->translation_shift_px,
+                 "The --translation-model and --forward-model stages also average over the inputs moved by this "
+                 "many pixels of the network's input (--translation-shift-pattern; 0: none)");
+  app.add_option("--translation-shift-pattern", a->translation_shift_pattern,
+                 "--translation-shift's moves: h (left and right) or hv (also up and down; default)")
+      ->check(CLI::IsMember({"h", "hv"}));
   app.add_option("--starts", a->starts,
                  "Run the whole localizer from N starts, the guess and N-1 around it, and keep the end most of "
                  "them agree on (errors.csv: agreeing_starts, start_spread_m)")->capture_default_str();

@@ -205,6 +205,17 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
   }
   if (!a.translation_mirror.empty() && a.translation_models.empty())
     return Err("--translation-mirror needs --translation-model");
+  if ((a.translation_shift_px != 0 || !a.translation_shift_pattern.empty()) && a.translation_models.empty())
+    return Err("--translation-shift and --translation-shift-pattern need --translation-model");
+  if (!a.translation_shift_pattern.empty() && a.translation_shift_px == 0)
+    return Err("--translation-shift-pattern needs --translation-shift");
+  std::vector<cv::Point> translation_shifts;  // empty: the unshifted input alone
+  if (a.translation_shift_px != 0) {
+    auto s = localize::ShiftPattern(a.translation_shift_pattern.empty() ? "hv" : a.translation_shift_pattern,
+                                    a.translation_shift_px);
+    if (!s.ok()) return Err("--translation-shift: " + s.message());
+    translation_shifts = std::move(*s);
+  }
   const bool nmi_options = !a.nmi_steps.empty() || !a.nmi_max_offset.empty() || a.nmi_levels != -1;
   if (nmi_options && a.method != "nmi" && !a.nmi_polish)
     return Err("--nmi-steps, --nmi-max-offset and --nmi-levels need --method nmi or --nmi-polish");
@@ -229,7 +240,7 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
         auto net = model::PoseNet::Load(path);
         if (!net.ok()) return Err((forward ? "--forward-model: " : "--translation-model: ") + net.message());
         predictor = localize::MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net)),
-                                                       /*mirror=*/a.translation_mirror != "off");
+                                                       /*mirror=*/a.translation_mirror != "off", translation_shifts);
       }
       if (!forward) last_predictor = predictor;
       const int stage = static_cast<int>(a.refine_models.size() + i);

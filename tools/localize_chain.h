@@ -37,6 +37,8 @@ struct LocalizeArgs {
   bool quiet = false;
   bool manhattan = false, manhattan_early = false, translation_only = false;
   std::string translation_mirror;  // "" = not given: on
+  int translation_shift_px = 0;    // 0: the unshifted input alone
+  std::string translation_shift_pattern;  // "" = not given: hv
   // Manhattan stage options; NaN / -1 / empty = not given (ManhattanOptions' defaults).
   std::string manhattan_yaw = "auto";
   double manhattan_min_length_px = std::nan(""), manhattan_length_exponent = std::nan(""),

@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
 #include <utility>
 
 #include "core/base/status.h"
@@ -77,10 +80,88 @@ std::vector<Prediction> MirrorAveragingPredictor::Predict(const cv::Mat& rgb, co
   return out;
 }
 
-std::shared_ptr<const PosePredictor> MakeTranslationPredictor(std::shared_ptr<const model::PoseNet> net, bool mirror) {
-  auto plain = std::make_shared<const PoseNetPredictor>(std::move(net));
-  if (!mirror) return plain;
-  return std::make_shared<const MirrorAveragingPredictor>(plain);
+ShiftAveragingPredictor::ShiftAveragingPredictor(std::shared_ptr<const PosePredictor> inner,
+                                                 std::vector<cv::Point> shifts)
+    : inner_(std::move(inner)), shifts_(std::move(shifts)) {
+  CAMLOC_CHECK(inner_ != nullptr, "ShiftAveragingPredictor needs a predictor");
+  CAMLOC_CHECK(!shifts_.empty(), "ShiftAveragingPredictor needs at least one shift");
+}
+
+std::vector<Prediction> ShiftAveragingPredictor::Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
+                                                         const std::vector<cv::Mat>& intensities,
+                                                         const std::vector<Pose>& world_from_guess,
+                                                         const PinholeCamera& camera) const {
+  std::vector<Prediction> sum;
+  for (const cv::Point& s : shifts_) {
+    CAMLOC_CHECK(std::abs(s.x) < rgb.cols && std::abs(s.y) < rgb.rows, "shift (", s.x, ", ", s.y,
+                 ") px does not fit the ", rgb.cols, "x", rgb.rows, " input");
+    std::vector<Prediction> p;
+    if (s.x == 0 && s.y == 0) {
+      p = inner_->Predict(rgb, depths, intensities, world_from_guess, camera);
+    } else {
+      const cv::Mat t = (cv::Mat_<double>(2, 3) << 1, 0, s.x, 0, 1, s.y);
+      const auto moved = [&t](const cv::Mat& m, bool colour) {
+        cv::Mat out;
+        cv::warpAffine(m, out, t, m.size(), cv::INTER_NEAREST, colour ? cv::BORDER_REPLICATE : cv::BORDER_CONSTANT,
+                       cv::Scalar::all(0));
+        return out;
+      };
+      std::vector<cv::Mat> md, mi;
+      for (const cv::Mat& d : depths) md.push_back(moved(d, false));
+      for (const cv::Mat& i : intensities) mi.push_back(moved(i, false));
+      // R takes the optical axis to the ray of (cx + dx, cy + dy): X' = R X in both cameras.
+      const Eigen::Matrix3d r =
+          Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(),
+                                             Eigen::Vector3d(s.x / camera.fx, s.y / camera.fy, 1.0))
+              .toRotationMatrix();
+      std::vector<Pose> turned;  // world_from_camera' = world_from_camera * R^T
+      for (const Pose& g : world_from_guess)
+        turned.emplace_back(Eigen::Matrix3d(g.rotation().toRotationMatrix() * r.transpose()), g.translation());
+      p = inner_->Predict(moved(rgb, true), md, mi, turned, camera);
+      for (Prediction& q : p) {
+        q.delta_t_m = r.transpose() * q.delta_t_m;
+        q.delta_r_rad = r.transpose() * q.delta_r_rad;
+      }
+    }
+    if (sum.empty()) {
+      sum = std::move(p);
+      continue;
+    }
+    CAMLOC_CHECK(p.size() == sum.size(), "predictor returned ", p.size(), " predictions for ", sum.size());
+    for (size_t i = 0; i < sum.size(); ++i) {
+      sum[i].delta_t_m += p[i].delta_t_m;
+      sum[i].delta_r_rad += p[i].delta_r_rad;
+      sum[i].value += p[i].value;
+    }
+  }
+  const double n = static_cast<double>(shifts_.size());
+  for (Prediction& q : sum) {
+    q.delta_t_m /= n;
+    q.delta_r_rad /= n;
+    q.value /= n;
+  }
+  return sum;
+}
+
+Result<std::vector<cv::Point>> ShiftPattern(const std::string& pattern, int shift_px) {
+  if (shift_px <= 0) return Status::Error("the shift must be a positive number of pixels, not " + std::to_string(shift_px));
+  std::vector<cv::Point> s = {{0, 0}, {shift_px, 0}, {-shift_px, 0}};
+  if (pattern == "h") return s;
+  if (pattern == "hv") {
+    s.emplace_back(0, shift_px);
+    s.emplace_back(0, -shift_px);
+    return s;
+  }
+  return Status::Error("unknown shift pattern '" + pattern + "' (h or hv)");
+}
+
+std::shared_ptr<const PosePredictor> MakeTranslationPredictor(std::shared_ptr<const model::PoseNet> net, bool mirror,
+                                                              std::vector<cv::Point> shifts) {
+  std::shared_ptr<const PosePredictor> p = std::make_shared<const PoseNetPredictor>(std::move(net));
+  if (mirror) p = std::make_shared<const MirrorAveragingPredictor>(p);
+  if (shifts.size() > 1 || (shifts.size() == 1 && shifts[0] != cv::Point(0, 0)))
+    p = std::make_shared<const ShiftAveragingPredictor>(p, std::move(shifts));
+  return p;
 }
 
 }  // namespace camloc::localize

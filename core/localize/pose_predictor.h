@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/base/status.h"
 #include "core/geometry/camera.h"
 #include "core/geometry/pose.h"
 #include "core/model/pose_net.h"
@@ -91,9 +92,43 @@ class MirrorAveragingPredictor : public PosePredictor {
   std::shared_ptr<const PosePredictor> inner_;
 };
 
+// Test-time shifting: every prediction is the mean of the inner predictor's on the inputs
+// moved by each of `shifts` (whole pixels of the input; content at (u, v) goes to
+// (u + dx, v + dy), depth and intensity filled with 0 = no return, colour with its edge).
+// Moving both images so is what the same cameras turned by one rotation R (the optical axis
+// to the ray through (cx + dx, cy + dy)) would see, to first order; a network that reads the
+// pose difference off the pair predicts it in the turned frames, so each prediction is
+// turned back (translation and rotation vector by R^T) before the mean. A convolutional
+// network's error depends on where the structure falls on its strides, so that part of it
+// averages down. (0, 0) in `shifts` is the unshifted input. Values are averaged too.
+// shifts.size() times the network's work; the guesses passed on are turned with the cameras.
+class ShiftAveragingPredictor : public PosePredictor {
+ public:
+  ShiftAveragingPredictor(std::shared_ptr<const PosePredictor> inner, std::vector<cv::Point> shifts);
+  int input_width() const override { return inner_->input_width(); }
+  int input_height() const override { return inner_->input_height(); }
+  bool has_value() const override { return inner_->has_value(); }
+  std::string name() const override { return inner_->name(); }
+  bool wants_intensity() const override { return inner_->wants_intensity(); }
+  int depth_splat_px() const override { return inner_->depth_splat_px(); }
+  std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
+                                  const std::vector<cv::Mat>& intensities, const std::vector<Pose>& world_from_guess,
+                                  const PinholeCamera& camera) const override;
+  const std::vector<cv::Point>& shifts() const { return shifts_; }
+
+ private:
+  std::shared_ptr<const PosePredictor> inner_;
+  std::vector<cv::Point> shifts_;
+};
+
+// The shifts of a pattern: "h" (0, 0), (s, 0), (-s, 0); "hv" those and (0, s), (0, -s).
+Result<std::vector<cv::Point>> ShiftPattern(const std::string& pattern, int shift_px);
+
 // The translation stage's predictor (camloc-cli localize --translation-model, the GUI, the
-// benchmark): the network, averaged over the mirror image unless `mirror` is false.
+// benchmark): the network, averaged over the mirror image unless `mirror` is false, and
+// over `shifts` (each with its mirror) when there are more than the unshifted input.
 std::shared_ptr<const PosePredictor> MakeTranslationPredictor(std::shared_ptr<const model::PoseNet> net,
-                                                              bool mirror = true);
+                                                              bool mirror = true,
+                                                              std::vector<cv::Point> shifts = {});
 
 }  // namespace camloc::localize

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
 #include "core/geometry/perturb.h"
@@ -228,6 +229,129 @@ TEST(MirrorAveragingPredictor, RefusesAPrincipalPointOutsideTheInput) {
   EXPECT_THROW(mirrored.Predict(rgb, {depth}, {}, {Pose()}, ReaderCamera(80.0)), CheckError);
 }
 
+// Reads the cameras' turn off the image: a bright block drawn at `home` (its top-left
+// pixel) in the unmoved image, found again wherever the shift put it. From its offset it
+// knows the turn R of the cameras (as ShiftAveragingPredictor defines it) and predicts the
+// fixed pose difference as it reads in the turned frames: R t, R r. Records the guesses.
+class TurnReader : public PosePredictor {
+ public:
+  int input_width() const override { return 40; }
+  int input_height() const override { return 30; }
+  bool has_value() const override { return true; }
+  std::string name() const override { return "turn-reader"; }
+  std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths, const std::vector<cv::Mat>&,
+                                  const std::vector<Pose>& guesses, const PinholeCamera& camera) const override {
+    cv::Mat grey;
+    cv::extractChannel(rgb, grey, 0);
+    const cv::Rect found = cv::boundingRect(grey > 128);
+    const double dx = found.x - home.x, dy = found.y - home.y;
+    const Eigen::Matrix3d r =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d(dx / camera.fx, dy / camera.fy, 1))
+            .toRotationMatrix();
+    shifts_seen.emplace_back(static_cast<int>(dx), static_cast<int>(dy));
+    guesses_seen.push_back(guesses.front());
+    depths_seen.push_back(depths.front().clone());
+    std::vector<Prediction> out(depths.size());
+    for (auto& p : out) {
+      p.delta_t_m = r * t;
+      p.delta_r_rad = r * rv;
+      p.value = dx + 10 * dy;  // the mean over a symmetric pattern is 0
+      p.has_value = true;
+    }
+    return out;
+  }
+  cv::Point home{18, 12};
+  Eigen::Vector3d t{0.3, -0.1, 0.5}, rv{0.02, -0.03, 0.01};
+  mutable std::vector<cv::Point> shifts_seen;
+  mutable std::vector<Pose> guesses_seen;
+  mutable std::vector<cv::Mat> depths_seen;
+};
+
+TEST(ShiftAveragingPredictor, TurnsEachPredictionBackBeforeTheMean) {
+  auto reader = std::make_shared<TurnReader>();
+  cv::Mat rgb(30, 40, CV_8UC3, cv::Scalar(10, 10, 10));
+  rgb(cv::Rect(reader->home, cv::Size(4, 3))).setTo(cv::Scalar(250, 250, 250));
+  cv::Mat depth(30, 40, CV_32FC1, cv::Scalar(5.0f));
+  const Pose guess = Pose::FromRotationVector(Eigen::Vector3d(0.01, -0.02, 0.03), Eigen::Vector3d(1, 2, 3));
+  const PinholeCamera camera = ReaderCamera(19.5);  // f = 30 px: 6 px is a turn of 11 deg
+  auto shifts = ShiftPattern("hv", 6);
+  ASSERT_TRUE(shifts.ok()) << shifts.message();
+  const ShiftAveragingPredictor averaged(reader, *shifts);
+  EXPECT_EQ(averaged.input_width(), 40);
+  const auto p = averaged.Predict(rgb, {depth}, {}, {guess}, camera).front();
+  // Every call saw the block where its shift put it, the five of the pattern.
+  const std::vector<cv::Point> expected = {{0, 0}, {6, 0}, {-6, 0}, {0, 6}, {0, -6}};
+  EXPECT_EQ(reader->shifts_seen, expected);
+  // Turned back, each call's prediction is the pose difference itself: so is the mean.
+  EXPECT_LT((p.delta_t_m - reader->t).norm(), 1e-12);
+  EXPECT_LT((p.delta_r_rad - reader->rv).norm(), 1e-12);
+  EXPECT_NEAR(p.value, 0.0, 1e-12);
+  // Without turning back, the 11-degree turns would leave the mean off by millimetres (their
+  // first order cancels over the symmetric pattern, the second does not).
+  Eigen::Vector3d naive = Eigen::Vector3d::Zero();
+  for (const cv::Point& s : expected)
+    naive += Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d(s.x / 30.0, s.y / 30.0, 1))
+                 .toRotationMatrix() * reader->t;
+  EXPECT_GT((naive / 5 - reader->t).norm(), 0.005);
+  // The guess handed on for the shift right is the guess turned with its camera; the depth
+  // moved right, no return in the band it left.
+  const Eigen::Matrix3d r =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d(0.2, 0, 1)).toRotationMatrix();
+  EXPECT_LT((reader->guesses_seen[1].rotation().toRotationMatrix() -
+             guess.rotation().toRotationMatrix() * r.transpose()).norm(), 1e-12);
+  EXPECT_LT((reader->guesses_seen[1].translation() - guess.translation()).norm(), 1e-12);
+  EXPECT_EQ(cv::countNonZero(reader->depths_seen[1].colRange(0, 6)), 0);
+  EXPECT_EQ(cv::countNonZero(reader->depths_seen[1].colRange(6, 40)), 34 * 30);
+}
+
+TEST(ShiftAveragingPredictor, MovedImagesAreWhatTheTurnedCameraSees) {
+  // The claim the averaging rests on, checked with the renderer: the depth rendered at a
+  // pose and moved by (dx, dy) is, nearly, the depth rendered with the camera turned
+  // by R (world_from_camera R^T); turned the other way it is not.
+  auto renderer = std::make_shared<const render::DepthRenderer>(MakeSyntheticRoom());
+  const PinholeCamera camera = RoomCameraIntrinsics();
+  const Pose pose = RoomCamera({4, 3, 1.5}, 0.4);
+  const auto at = [&](const Pose& world_from_camera) {
+    auto r = renderer->Render(camera, world_from_camera.Inverse());
+    EXPECT_TRUE(r.ok()) << r.message();
+    return r->depth;
+  };
+  const cv::Mat base = at(pose);
+  for (const cv::Point s : {cv::Point(3, 0), cv::Point(0, -3)}) {
+    SCOPED_TRACE(testing::Message() << s.x << "," << s.y);
+    cv::Mat moved;
+    const cv::Mat t = (cv::Mat_<double>(2, 3) << 1, 0, s.x, 0, 1, s.y);
+    cv::warpAffine(base, moved, t, base.size(), cv::INTER_NEAREST,
+                   cv::BORDER_CONSTANT, cv::Scalar::all(0));
+    const auto mean_difference = [&](int sign) {
+      const Eigen::Matrix3d r = Eigen::Quaterniond::FromTwoVectors(
+                                    Eigen::Vector3d::UnitZ(),
+                                    Eigen::Vector3d(sign * s.x / camera.fx, sign * s.y / camera.fy, 1))
+                                    .toRotationMatrix();
+      const cv::Mat turned = at(Pose(Eigen::Matrix3d(pose.rotation().toRotationMatrix() * r.transpose()),
+                                     pose.translation()));
+      const cv::Mat both = (moved > 0) & (turned > 0);
+      cv::Mat diff;
+      cv::absdiff(moved, turned, diff);
+      return cv::mean(diff, both)[0];
+    };
+    // (The room's 5 cm point grid leaves about a centimetre of difference even so.)
+    const double right = mean_difference(1), wrong = mean_difference(-1), unturned = mean_difference(0);
+    EXPECT_LT(right, 0.02);
+    EXPECT_LT(right, 0.5 * unturned);
+    EXPECT_GT(wrong, unturned);
+  }
+}
+
+TEST(ShiftPattern, NamesItsShiftsAndRefusesOthers) {
+  auto h = ShiftPattern("h", 2);
+  ASSERT_TRUE(h.ok());
+  EXPECT_EQ(*h, (std::vector<cv::Point>{{0, 0}, {2, 0}, {-2, 0}}));
+  EXPECT_EQ(ShiftPattern("hv", 2)->size(), 5u);
+  EXPECT_FALSE(ShiftPattern("diagonal", 2).ok());
+  EXPECT_FALSE(ShiftPattern("h", 0).ok());
+}
+
 TEST(MakeTranslationPredictor, MirrorsByDefault) {
   auto net = model::PoseNet::Create(SmallConfig(model::Architecture::kEnforceNet));
   ASSERT_TRUE(net.ok()) << net.message();
@@ -238,6 +362,12 @@ TEST(MakeTranslationPredictor, MirrorsByDefault) {
   ASSERT_NE(dynamic_cast<const PoseNetPredictor*>(plain.get()), nullptr);
   EXPECT_EQ(&dynamic_cast<const PoseNetPredictor*>(plain.get())->net(), shared.get());
   EXPECT_EQ(mirrored->input_width(), 64);
+  // Shifts wrap the mirror; the unshifted input alone adds nothing.
+  const auto shifted = MakeTranslationPredictor(shared, true, {{0, 0}, {2, 0}, {-2, 0}});
+  ASSERT_NE(dynamic_cast<const ShiftAveragingPredictor*>(shifted.get()), nullptr);
+  EXPECT_EQ(dynamic_cast<const ShiftAveragingPredictor*>(shifted.get())->shifts().size(), 3u);
+  EXPECT_NE(dynamic_cast<const MirrorAveragingPredictor*>(MakeTranslationPredictor(shared, true, {{0, 0}}).get()),
+            nullptr);
 }
 
 }  // namespace

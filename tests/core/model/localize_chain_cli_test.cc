@@ -244,6 +244,29 @@ TEST_F(LocalizeChainCliTest, ManhattanStageAloneAndAfterTheLearnedStages) {
     EXPECT_GT((mirrored->poses[i].translation() - plain->poses[i].translation()).norm(), 1e-6) << i;
     EXPECT_LT(mirrored->poses[i].rotation().angularDistance(plain->poses[i].rotation()), 1e-9) << i;
   }
+  // Averaged over shifted inputs too: other estimates again, the same rotation.
+  ASSERT_EQ(Run("localize --data " + seq + " --model " + model + " --refine-model " + refine + " --manhattan "
+                "--translation-model " + refine + " --translation-shift 2 --translation-shift-pattern h --frames 0:2 "
+                "--threads 1 --quiet --out " + *root_ + "/chain4.tum"),
+            0)
+      << err_;
+  auto shifted = io::ReadTrajectory(*root_ + "/chain4.tum");
+  ASSERT_TRUE(shifted.ok());
+  ASSERT_EQ(shifted->size(), mirrored->size());
+  for (size_t i = 0; i < shifted->size(); ++i) {
+    EXPECT_GT((mirrored->poses[i].translation() - shifted->poses[i].translation()).norm(), 1e-6) << i;
+    EXPECT_LT(mirrored->poses[i].rotation().angularDistance(shifted->poses[i].rotation()), 1e-9) << i;
+  }
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --translation-shift 2 --out " + out), 0);
+  EXPECT_THAT(err_, HasSubstr("--translation-shift and --translation-shift-pattern need --translation-model"));
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan --translation-model " + refine +
+                " --translation-shift-pattern h --out " + out),
+            0);
+  EXPECT_THAT(err_, HasSubstr("--translation-shift-pattern needs --translation-shift"));
+  EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan --translation-model " + refine +
+                " --translation-shift -1 --out " + out),
+            0);
+  EXPECT_THAT(err_, HasSubstr("positive number of pixels"));
   EXPECT_NE(Run("localize --data " + seq + " --model " + model + " --manhattan --translation-model " + refine +
                 " --translation-mirror sideways --out " + out),
             0);

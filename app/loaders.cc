@@ -93,4 +93,6 @@ std::vector<std::string> BundledTranslationModels() {
           at480, at480, at480};
 }
 
+std::string BundledForwardModel() { return "models/enforcenet-forward640.pt"; }
+
 }  // namespace camloc::app

@@ -29,4 +29,8 @@ std::string MapPathForSequence(const std::string& sequence_dir);
 // (README, "The finer stage three times" and "A 480x360 stage").
 std::vector<std::string> BundledTranslationModels();
 
+// The bundled forward stage the GUI opens after them when started without --model, below
+// the resources folder: the 640x480 network (README, "A 640x480 forward stage").
+std::string BundledForwardModel();
+
 }  // namespace camloc::app

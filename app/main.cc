@@ -1,6 +1,6 @@
 // camloc: the inspection GUI.
 //   camloc [PATH] [--sequence NAME] [--model MODEL] [--refine-model MODEL]...
-//          [--translation-model MODEL] [--wide-model MODEL] [--frame N]
+//          [--translation-model MODEL]... [--forward-model MODEL]... [--wide-model MODEL] [--frame N]
 //          [--localize] [--screenshot out.png [--pane all|rgb|depth|overlay|map]]
 //   camloc --calibrate --calib-image IMG --calib-scan SCAN --calib CALIB [--calib-extrinsic JSON]
 //          [--kitti-camera N] [--calib-perturb "dx dy dz dr dp dy"] [--calib-sweep AXIS[,AXIS]]
@@ -119,6 +119,9 @@ int main(int argc, char** argv) {
                                 "model");
   QCommandLineOption translation_opt("translation-model",
                                      "Model of a translation-only stage after the Manhattan stage (repeat the option for more stages, in order).", "model");
+  QCommandLineOption forward_opt("forward-model",
+                                 "Model of a forward stage after the translation stages, its forward translation alone "
+                                 "applied (repeat the option for more stages, in order).", "model");
   QCommandLineOption wide_opt("wide-model",
                               "First stage for far guesses, in the model's place when Far guesses: wide stage first is checked.",
                               "model");
@@ -135,7 +138,7 @@ int main(int argc, char** argv) {
   QCommandLineOption calib_perturb_opt("calib-perturb", "Calibration debugger: start from the calibration corrected by "
                                        "\"dx dy dz droll dpitch dyaw\" (m, deg, camera frame); Blink shows the given one.", "six numbers");
   QCommandLineOption calib_sweep_opt("calib-sweep", "Calibration debugger: sweep this axis (or two, \"yaw,pitch\") once open.", "axes");
-  for (auto* o : {&seq_opt, &model_opt, &refine_opt, &translation_opt, &wide_opt, &frame_opt, &localize_opt, &shot_opt, &pane_opt, &calibrate_opt, &calib_image_opt,
+  for (auto* o : {&seq_opt, &model_opt, &refine_opt, &translation_opt, &forward_opt, &wide_opt, &frame_opt, &localize_opt, &shot_opt, &pane_opt, &calibrate_opt, &calib_image_opt,
                   &calib_scan_opt, &calib_opt, &calib_ext_opt, &kitti_cam_opt, &calib_perturb_opt, &calib_sweep_opt})
     cli.addOption(*o);
   cli.process(qapp);
@@ -187,6 +190,13 @@ int main(int argc, char** argv) {
       bundled << path;
     }
     window.localizer_controller()->OpenTranslationModels(bundled);
+  }
+  if (cli.isSet(forward_opt)) {
+    window.localizer_controller()->OpenForwardModels(cli.values(forward_opt));
+  } else if (!cli.isSet(model_opt)) {
+    // The bundled forward stage (README, "A 640x480 forward stage").
+    const QString path = QString::fromStdString(camloc::ResourcePath(camloc::app::BundledForwardModel()));
+    if (QFileInfo::exists(path)) window.localizer_controller()->OpenForwardModels({path});
   }
   if (cli.isSet(wide_opt)) {
     window.localizer_controller()->OpenWideModel(cli.value(wide_opt));

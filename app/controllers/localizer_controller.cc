@@ -181,6 +181,20 @@ void LocalizerController::OpenTranslationModels(const QStringList& paths) {
   });
 }
 
+void LocalizerController::OpenForwardModels(const QStringList& paths) {
+  LoadStageModels(tr("forward model"), paths, &forward_load_generation_, forward_paths_, forward_nets_,
+                  [this](const Nets& nets, const QStringList& paths) {
+    forward_nets_ = nets;
+    forward_paths_ = paths;
+  });
+}
+
+void LocalizerController::CloseForwardModels() {
+  ++forward_load_generation_;
+  forward_nets_.clear();
+  forward_paths_.clear();
+}
+
 void LocalizerController::OpenWideModel(const QString& path) {
   LoadStageModels(tr("wide model"), {path}, &wide_load_generation_, {}, {},
                   [this](const Nets& nets, const QStringList& paths) {
@@ -277,11 +291,20 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   // The k-th translation stage: the k-th translation model open, the last one for those
   // beyond (as camloc-cli localize given --translation-model for each stage).
   const int num_translation = translation ? std::max(1, values.translation_iterations) : 0;
-  auto make_translation = [this, &renderer, &o, num_learned, num_translation](int k) {
+  // Then the forward stages (the forward part of the prediction alone), one for each
+  // forward model open, after the translation stages (as camloc-cli localize
+  // --forward-model).
+  const int num_forward = translation ? static_cast<int>(forward_nets_.size()) : 0;
+  auto make_translation = [this, &renderer, &o, num_learned, num_translation, num_forward](int k) {
+    const bool last = k + 1 == num_translation + num_forward;
+    if (k >= num_translation) {
+      return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
+          renderer, localize::MakeTranslationPredictor(forward_nets_[static_cast<size_t>(k - num_translation)]),
+          o.ForwardStage(num_learned - 1 + k, last)));
+    }
     const auto& net = translation_nets_[std::min(static_cast<size_t>(k), translation_nets_.size() - 1)];
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
-        renderer, localize::MakeTranslationPredictor(net),
-        o.TranslationStage(num_learned - 1 + k, /*last=*/k + 1 == num_translation)));
+        renderer, localize::MakeTranslationPredictor(net), o.TranslationStage(num_learned - 1 + k, last)));
   };
   // The stages in order, numbered as IterationTrace::stage numbers them.
   std::vector<QString> names;
@@ -291,6 +314,7 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   const int translation_stage = static_cast<int>(names.size());
   for (int k = 0; k < num_translation; ++k)
     names.push_back(k == 0 ? tr("translation") : tr("translation %1").arg(k + 1));
+  for (int k = 0; k < num_forward; ++k) names.push_back(k == 0 ? tr("forward") : tr("forward %1").arg(k + 1));
   if (stage_names) *stage_names = names;
 
   const int manhattan_levels = static_cast<int>(manhattan_options.sigma_deg.size());
@@ -335,7 +359,7 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   std::vector<std::shared_ptr<const localize::Localizer>> stages;
   for (int i = 0; i < num_learned; ++i) stages.push_back(make_learned(i, -1, i + 1 == num_learned && !translation));
   if (manhattan) stages.push_back(std::make_shared<localize::ManhattanLocalizer>(manhattan_options));
-  for (int k = 0; k < num_translation; ++k) stages.push_back(make_translation(k));
+  for (int k = 0; k < num_translation + num_forward; ++k) stages.push_back(make_translation(k));
   if (stages.size() == 1) return stages.front();
   return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ChainedLocalizer>(std::move(stages)));
 }

@@ -57,6 +57,13 @@ class LocalizerController : public QObject {
   int translation_model_count() const { return static_cast<int>(translation_nets_.size()); }
   // How many different networks the translation stages use (a file given twice is read once).
   int translation_network_count() const;
+  // The forward stages: after the translation stages (only when they run), one for each
+  // model, of which only the forward part (camera z) of the prediction is applied (as
+  // camloc-cli localize --forward-model); read off the GUI thread like the translation
+  // models, a bad file logged and the stages already open kept.
+  void OpenForwardModels(const QStringList& paths);
+  void CloseForwardModels();  // no forward stages (a load on its way is dropped)
+  int forward_model_count() const { return static_cast<int>(forward_nets_.size()); }
   // The first stage for far guesses (a network trained on guesses up to +-2 m / +-10 deg),
   // run in the model's place when the panel's "wide stage first" is checked; read off the
   // GUI thread, a bad file logged and the stage already open kept.
@@ -85,7 +92,8 @@ class LocalizerController : public QObject {
   // camloc-cli localize does, the model (or in its place the wide model, when checked and
   // open), the refine stages (each the refine iterations), the Manhattan stage's two
   // levels (when checked), the translation stage's iterations (when a translation model is
-  // open: that many stages, the open translation models in order, the last repeated).
+  // open: that many stages, the open translation models in order, the last repeated), then
+  // the forward stages (one for each forward model open, "forward", "forward 2", ...).
   // `step` non-null: the next iteration a Run would make after
   // iterations_ (the iteration of the stage it falls in, or a level of the Manhattan
   // stage; the last stage again beyond them all; for NMI one level from the last
@@ -131,6 +139,9 @@ class LocalizerController : public QObject {
   std::vector<std::shared_ptr<const model::PoseNet>> translation_nets_;  // the translation stages, in order
   QStringList translation_paths_;      // the files translation_nets_ were loaded from
   int translation_load_generation_ = 0;  // the latest OpenTranslationModels'; older loads are dropped
+  std::vector<std::shared_ptr<const model::PoseNet>> forward_nets_;  // the forward stages, in order
+  QStringList forward_paths_;
+  int forward_load_generation_ = 0;
   int wide_load_generation_ = 0;
   std::shared_ptr<const model::PoseNet> wide_net_;
   // The stage name of each of iterations_, fixed when it ran (the panel may change since).

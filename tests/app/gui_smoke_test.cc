@@ -437,9 +437,14 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     bundled_cli += " --translation-model " + bundled.back().toStdString();
   }
   window.localizer_controller()->OpenTranslationModels(bundled);
+  // And the bundled forward stage after them.
+  const QString forward = QString(CAMLOC_SOURCE_DIR) + "/resources/" + QString::fromStdString(BundledForwardModel());
+  bundled_cli += " --forward-model " + forward.toStdString();
+  window.localizer_controller()->OpenForwardModels({forward});
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_TRUE(window.localizer_controller()->wide_model_loaded());
   ASSERT_EQ(window.localizer_controller()->translation_model_count(), 8);
+  ASSERT_EQ(window.localizer_controller()->forward_model_count(), 1);
   EXPECT_EQ(window.localizer_controller()->translation_network_count(), 4);
   // The log names each stage's file and the input size it runs at.
   const auto logged = [&](const QString& text) {
@@ -447,6 +452,7 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   };
   EXPECT_TRUE(logged("enforcenet-translate480.pt: enforcenet, 687079 parameters, input 480x360"));
   EXPECT_TRUE(logged("enforcenet-translate320-finer.pt: enforcenet, 687079 parameters, input 320x240"));
+  EXPECT_TRUE(logged("forward model " + forward + ": enforcenet, 687079 parameters, input 640x480"));
   window.localizer_panel()->SetMaxIterations(2);
   window.localizer_panel()->SetWide(true);
   EXPECT_EQ(window.localizer_panel()->values().candidates, 1);
@@ -461,9 +467,14 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_EQ(its.front().stage, 0);
     EXPECT_EQ(its.front().candidates.size(), 1u);
     EXPECT_EQ(row_stage(1), "wide");
-    EXPECT_EQ(its.back().stage, 11);  // wide, refine, refine 2, manhattan, translation, translation 2 to 8
-    EXPECT_EQ(row_stage(static_cast<int>(its.size())), "translation 8");
-    EXPECT_EQ(row_stage(static_cast<int>(its.size()) - 1), "translation 7");
+    EXPECT_EQ(its.back().stage, 12);  // wide, refine, refine 2, manhattan, translation to 8, forward
+    EXPECT_EQ(row_stage(static_cast<int>(its.size())), "forward");
+    EXPECT_EQ(row_stage(static_cast<int>(its.size()) - 1), "translation 8");
+    // The forward stage moves the camera along its optical axis alone.
+    const Eigen::Vector3d moved = its.back().pose_before.rotation().conjugate() *
+                                  (its.back().pose_after.translation() - its.back().pose_before.translation());
+    EXPECT_GT(std::abs(moved.z()), 0.0);
+    EXPECT_LT(moved.head<2>().norm(), 1e-9);
     for (size_t k = 1; k < its.size(); ++k) {
       EXPECT_GE(its[k].stage, its[k - 1].stage);
       EXPECT_EQ(its[k].pose_before.translation(), its[k - 1].pose_after.translation());
@@ -479,6 +490,8 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
                      "cli-wide");
 #endif
   window.localizer_panel()->SetWide(false);
+  window.localizer_controller()->CloseForwardModels();
+  EXPECT_EQ(window.localizer_controller()->forward_model_count(), 0);
   EXPECT_EQ(window.localizer_panel()->values().candidates, 8);
   EXPECT_EQ(window.localizer_panel()->values().refine_iterations, 1);
   EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 8);

@@ -2,7 +2,8 @@
 // two bundled refine stages (resources/models/enforcenet-refine.pt, then enforcenet-refine2.pt,
 // one plain-regression iteration each), the Manhattan stage and the bundled translation stages
 // (enforcenet-translate320.pt, then enforcenet-translate320-fine.pt, -finer.pt three times
-// and enforcenet-translate480.pt three times, their translation alone),
+// and enforcenet-translate480.pt three times, their translation alone) and the forward stage
+// (enforcenet-forward640.pt, the forward part of its translation alone),
 // as the GUI runs them, on a garage the
 // models never saw: a demo-size one
 // generated here with another seed, imaged by the paper preset's forward camera at half
@@ -84,6 +85,8 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   ASSERT_TRUE(finer_net.ok()) << finer_net.message();
   auto net480 = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-translate480.pt");
   ASSERT_TRUE(net480.ok()) << net480.message();
+  auto net640 = model::PoseNet::Load(std::string(CAMLOC_SOURCE_DIR) + "/resources/models/enforcenet-forward640.pt");
+  ASSERT_TRUE(net640.ok()) << net640.message();
   const auto& renderer = *renderer_;
   const dataset::Sequence* seq = seq_;
 
@@ -111,13 +114,17 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   const auto predictor480 = MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net480)));
   const LearnedLocalizer at480(renderer, predictor480, LearnedLocalizerOptions().TranslationStage(7, false));
   const LearnedLocalizer at480_2(renderer, predictor480, LearnedLocalizerOptions().TranslationStage(8, false));
-  const LearnedLocalizer at480_3(renderer, predictor480, LearnedLocalizerOptions().TranslationStage(9));
+  const LearnedLocalizer at480_3(renderer, predictor480, LearnedLocalizerOptions().TranslationStage(9, false));
+  // Then the forward stage (the 480x360 one fine-tuned at 640x480), once.
+  const LearnedLocalizer forward(renderer,
+                                 MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net640))),
+                                 LearnedLocalizerOptions().ForwardStage(10));
 
   const Trajectory& gt = seq->world_from_camera();
   // Each stage from the estimate of the one before; errors [0] of the guess, [k] after stage k.
   const Localizer* stages[] = {&localizer, &refine, &refine2, &manhattan, &translate, &fine,
-                               &finer,     &finer2, &finer3,  &at480,     &at480_2,   &at480_3};
-  constexpr int kStages = 12;
+                               &finer,     &finer2, &finer3,  &at480,     &at480_2,   &at480_3, &forward};
+  constexpr int kStages = 13;
   std::vector<double> trans[kStages + 1], rot[kStages + 1];
   for (int i = 0; i < seq->size(); ++i) {
     auto image = seq->LoadImage(i);
@@ -146,12 +153,13 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   const double mt6 = Median(trans[6]), mr6 = Median(rot[6]), mt7 = Median(trans[7]), mr7 = Median(rot[7]);
   const double mt9 = Median(trans[9]), mr9 = Median(rot[9]);  // after the finer stage's third pass
   const double mt12 = Median(trans[12]), mr12 = Median(rot[12]);  // after the 480x360 stage's third
+  const double mt13 = Median(trans[13]), mr13 = Median(rot[13]);  // after the forward stage
   std::printf("bundled model, unseen demo-size garage, %zu frames: median E_trans %.3f m -> %.3f m, E_rot %.2f -> %.2f deg; "
               "refined %.3f m, %.2f deg; second refine stage %.3f m, %.2f deg; Manhattan stage %.3f m, %.2f deg; "
               "translation stage %.3f m, %.2f deg; fine translation stage %.3f m, %.2f deg; finer %.3f m, %.2f deg; "
-              "finer three times %.3f m, %.2f deg; 480x360 three times %.3f m, %.2f deg\n",
+              "finer three times %.3f m, %.2f deg; 480x360 three times %.3f m, %.2f deg; forward %.3f m, %.2f deg\n",
               trans[0].size(), mt0, mt1, mr0, mr1, mt2, mr2, mt3, mr3, mt4, mr4, mt5, mr5, mt6, mr6, mt7, mr7, mt9, mr9,
-              mt12, mr12);
+              mt12, mr12, mt13, mr13);
   RecordProperty("median_trans_before_m", std::to_string(mt0));
   RecordProperty("median_trans_after_m", std::to_string(mt1));
   RecordProperty("median_rot_before_deg", std::to_string(mr0));
@@ -219,6 +227,13 @@ TEST_F(BundledModel, LearnedLocalizerImprovesPosesOnAnUnseenGarage) {
   // against it breaking: translation below 1.12x, rotation exactly the same.
   EXPECT_LT(mt12, 1.12 * mt9);
   EXPECT_DOUBLE_EQ(mr12, mr9);
+  // The forward stage after it (the default chain's last; on the paper garages the
+  // three-seed medians 0.042 -> 0.038 m and 0.057 -> 0.053 m: README): over seeds 1-5
+  // translation 0.94-1.05x of the 480x360 stage's (1.05x with seed 5; the estimates here
+  // are about 0.1 m off). So this guards against it breaking: translation below 1.10x,
+  // rotation exactly the same (it moves the camera along its optical axis alone).
+  EXPECT_LT(mt13, 1.10 * mt12);
+  EXPECT_DOUBLE_EQ(mr13, mr12);
 }
 
 // The bundled wide first stage (resources/models/enforcenet-wide.pt, trained on guesses

@@ -31,10 +31,12 @@ std::vector<Prediction> PoseNetPredictor::Predict(const cv::Mat& rgb, const std:
   return net_->Predict(rgb, depths, intensities);
 }
 
-MirrorAveragingPredictor::MirrorAveragingPredictor(std::shared_ptr<const PosePredictor> inner)
-    : inner_(std::move(inner)) {
-  CAMLOC_CHECK(inner_ != nullptr, "MirrorAveragingPredictor needs a predictor");
+WrappingPredictor::WrappingPredictor(std::shared_ptr<const PosePredictor> inner) : inner_(std::move(inner)) {
+  CAMLOC_CHECK(inner_ != nullptr, "an averaging predictor needs a predictor to average");
 }
+
+MirrorAveragingPredictor::MirrorAveragingPredictor(std::shared_ptr<const PosePredictor> inner)
+    : WrappingPredictor(std::move(inner)) {}
 
 std::vector<Prediction> MirrorAveragingPredictor::Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
                                                           const std::vector<cv::Mat>& intensities,
@@ -82,8 +84,7 @@ std::vector<Prediction> MirrorAveragingPredictor::Predict(const cv::Mat& rgb, co
 
 ShiftAveragingPredictor::ShiftAveragingPredictor(std::shared_ptr<const PosePredictor> inner,
                                                  std::vector<cv::Point> shifts)
-    : inner_(std::move(inner)), shifts_(std::move(shifts)) {
-  CAMLOC_CHECK(inner_ != nullptr, "ShiftAveragingPredictor needs a predictor");
+    : WrappingPredictor(std::move(inner)), shifts_(std::move(shifts)) {
   CAMLOC_CHECK(!shifts_.empty(), "ShiftAveragingPredictor needs at least one shift");
 }
 

@@ -63,6 +63,22 @@ class PoseNetPredictor : public PosePredictor {
   std::shared_ptr<const model::PoseNet> net_;
 };
 
+// A predictor that averages another's predictions over transformed inputs: it has the
+// inner predictor's input size, value head, name and depth needs (`inner` must not be null).
+class WrappingPredictor : public PosePredictor {
+ public:
+  int input_width() const override { return inner_->input_width(); }
+  int input_height() const override { return inner_->input_height(); }
+  bool has_value() const override { return inner_->has_value(); }
+  std::string name() const override { return inner_->name(); }
+  bool wants_intensity() const override { return inner_->wants_intensity(); }
+  int depth_splat_px() const override { return inner_->depth_splat_px(); }
+
+ protected:
+  explicit WrappingPredictor(std::shared_ptr<const PosePredictor> inner);
+  std::shared_ptr<const PosePredictor> inner_;
+};
+
 // Test-time mirroring: every prediction is the mean of the inner predictor's on the inputs
 // and on the inputs flipped left to right, mirrored back (a view of the mirrored world,
 // x -> -x in the camera frame: translation (-x, y, z), rotation vector (x, -y, -z)). A
@@ -75,21 +91,12 @@ class PoseNetPredictor : public PosePredictor {
 // network's work. The second call gets the guesses mirrored too (x -> -x in the world and
 // in every camera frame) and the same camera; a predictor that also knows the true pose
 // (an oracle) must mirror it likewise.
-class MirrorAveragingPredictor : public PosePredictor {
+class MirrorAveragingPredictor : public WrappingPredictor {
  public:
   explicit MirrorAveragingPredictor(std::shared_ptr<const PosePredictor> inner);
-  int input_width() const override { return inner_->input_width(); }
-  int input_height() const override { return inner_->input_height(); }
-  bool has_value() const override { return inner_->has_value(); }
-  std::string name() const override { return inner_->name(); }
-  bool wants_intensity() const override { return inner_->wants_intensity(); }
-  int depth_splat_px() const override { return inner_->depth_splat_px(); }
   std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
                                   const std::vector<cv::Mat>& intensities, const std::vector<Pose>& world_from_guess,
                                   const PinholeCamera& camera) const override;
-
- private:
-  std::shared_ptr<const PosePredictor> inner_;
 };
 
 // Test-time shifting: every prediction is the mean of the inner predictor's on the inputs
@@ -102,22 +109,15 @@ class MirrorAveragingPredictor : public PosePredictor {
 // network's error depends on where the structure falls on its strides, so that part of it
 // averages down. (0, 0) in `shifts` is the unshifted input. Values are averaged too.
 // shifts.size() times the network's work; the guesses passed on are turned with the cameras.
-class ShiftAveragingPredictor : public PosePredictor {
+class ShiftAveragingPredictor : public WrappingPredictor {
  public:
   ShiftAveragingPredictor(std::shared_ptr<const PosePredictor> inner, std::vector<cv::Point> shifts);
-  int input_width() const override { return inner_->input_width(); }
-  int input_height() const override { return inner_->input_height(); }
-  bool has_value() const override { return inner_->has_value(); }
-  std::string name() const override { return inner_->name(); }
-  bool wants_intensity() const override { return inner_->wants_intensity(); }
-  int depth_splat_px() const override { return inner_->depth_splat_px(); }
   std::vector<Prediction> Predict(const cv::Mat& rgb, const std::vector<cv::Mat>& depths,
                                   const std::vector<cv::Mat>& intensities, const std::vector<Pose>& world_from_guess,
                                   const PinholeCamera& camera) const override;
   const std::vector<cv::Point>& shifts() const { return shifts_; }
 
  private:
-  std::shared_ptr<const PosePredictor> inner_;
   std::vector<cv::Point> shifts_;
 };
 

@@ -237,6 +237,14 @@ void MainWindow::BuildMenus() {
     const QString f = QFileDialog::getOpenFileName(this, tr("Add translation stage"), {}, tr("Models (*.pt)"));
     if (!f.isEmpty()) localizer_controller()->AddTranslationModel(f);
   });
+  file->addAction(tr("Open &forward model..."), this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, tr("Open forward model"), {}, tr("Models (*.pt)"));
+    if (!f.isEmpty()) localizer_controller()->OpenForwardModels({f});
+  });
+  file->addAction(tr("No forward stage"), this, [this] {
+    localizer_controller()->CloseForwardModels();
+    Q_EMIT session_->Log(0, tr("no forward stage: the translation stages end the chain"));
+  });
   file->addAction(tr("Open &wide model (far guesses)..."), this, [this] {
     const QString f = QFileDialog::getOpenFileName(this, tr("Open wide model"), {}, tr("Models (*.pt)"));
     if (!f.isEmpty()) localizer_controller()->OpenWideModel(f);

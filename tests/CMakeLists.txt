@@ -25,4 +25,7 @@ find_program(CAMLOC_PYTHON3 python3)
 if(CAMLOC_PYTHON3)
   add_test(NAME scripts_pool_errors
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/pool_errors_test.sh ${CAMLOC_SOURCE_DIR}/scripts/pool-errors)
+  # scripts/stage-errors (the README's per-stage height errors) on a trace with known answers.
+  add_test(NAME scripts_stage_errors
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/stage_errors_test.sh ${CAMLOC_SOURCE_DIR}/scripts/stage-errors)
 endif()

@@ -288,14 +288,15 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
         renderer, std::make_shared<const localize::PoseNetPredictor>(learned[static_cast<size_t>(i)].net),
         options_of(i, iterations, last)));
   };
-  // The k-th translation stage: the k-th translation model open, the last one for those
-  // beyond (as camloc-cli localize given --translation-model for each stage).
+  // The k-th stage after the Manhattan stage: for k below num_translation the k-th
+  // translation model open, the last one for those beyond (as camloc-cli localize given
+  // --translation-model for each stage); above, the forward stages.
   const int num_translation = translation ? std::max(1, values.translation_iterations) : 0;
   // Then the forward stages (the forward part of the prediction alone), one for each
   // forward model open, after the translation stages (as camloc-cli localize
   // --forward-model).
   const int num_forward = translation ? static_cast<int>(forward_nets_.size()) : 0;
-  auto make_translation = [this, &renderer, &o, num_learned, num_translation, num_forward](int k) {
+  auto make_after_manhattan = [this, &renderer, &o, num_learned, num_translation, num_forward](int k) {
     const bool last = k + 1 == num_translation + num_forward;
     if (k >= num_translation) {
       return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
@@ -351,7 +352,7 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     step->iterations = made + 1;
     if (stage) *stage = s;
     if (s < num_learned) return make_learned(s, made + 1, s + 1 == num_learned && !translation);
-    if (s >= translation_stage) return make_translation(s - translation_stage);
+    if (s >= translation_stage) return make_after_manhattan(s - translation_stage);
     localize::ManhattanOptions levels = manhattan_options;
     levels.sigma_deg.resize(static_cast<size_t>(std::min(made + 1, manhattan_levels)));
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ManhattanLocalizer>(levels));
@@ -359,7 +360,7 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   std::vector<std::shared_ptr<const localize::Localizer>> stages;
   for (int i = 0; i < num_learned; ++i) stages.push_back(make_learned(i, -1, i + 1 == num_learned && !translation));
   if (manhattan) stages.push_back(std::make_shared<localize::ManhattanLocalizer>(manhattan_options));
-  for (int k = 0; k < num_translation + num_forward; ++k) stages.push_back(make_translation(k));
+  for (int k = 0; k < num_translation + num_forward; ++k) stages.push_back(make_after_manhattan(k));
   if (stages.size() == 1) return stages.front();
   return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ChainedLocalizer>(std::move(stages)));
 }

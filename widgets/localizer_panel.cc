@@ -92,12 +92,19 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   translation_iterations_->setValue(1);
   translation_iterations_->setPrefix(QString::fromUtf8("× "));
   translation_iterations_->setToolTip(tr("Translation stages: the translation models in order, the last repeated"));
+  forward_model_ = new QLabel(this);
+  shrinkable(forward_model_);
+  SetTranslationModel({});
+  SetForwardModel({});
   auto* manhattan_row = new QHBoxLayout();
   manhattan_row->addWidget(manhattan_);
-  manhattan_row->addWidget(manhattan_wider_);
-  manhattan_row->addWidget(translation_model_, 1);
-  manhattan_row->addWidget(translation_iterations_);
+  manhattan_row->addWidget(manhattan_wider_, 1);
   form->addRow(tr("Manhattan"), manhattan_row);
+  auto* translation_row = new QHBoxLayout();
+  translation_row->addWidget(translation_iterations_);
+  translation_row->addWidget(translation_model_, 1);
+  form->addRow(tr("Translation"), translation_row);
+  form->addRow(tr("Forward"), forward_model_);
   nmi_channel_ = new QComboBox(this);
   nmi_channel_->addItems({"auto", "intensity", "depth-edges", "both"});
   nmi_channel_->setToolTip(tr("nmi: what the grey image is compared with: the map's intensity, its "
@@ -263,14 +270,21 @@ void LocalizerPanel::SetRefineIterations(int n) { refine_iterations_->setValue(n
 void LocalizerPanel::SetManhattan(bool on) { manhattan_->setChecked(on); }
 void LocalizerPanel::SetManhattanWider(bool on) { manhattan_wider_->setChecked(on); }
 
+namespace {
+
+// Of a chain of file names ("a.pt → b.pt → …") the first and how many follow (several
+// names would widen the dock; the tooltips hold all of them); `none` when it is empty.
+QString FirstAndCount(const QString& names_text, const QString& none) {
+  const QStringList names = names_text.split(QString::fromUtf8(" \u2192 "), Qt::SkipEmptyParts);
+  if (names.empty()) return none;
+  if (names.size() == 1) return names.front();
+  return LocalizerPanel::tr("%1 + %2 more").arg(names.front()).arg(names.size() - 1);
+}
+
+}  // namespace
+
 void LocalizerPanel::SetTranslationModel(const QString& name) {
-  // The first model's name and how many follow (several names would widen the dock); all
-  // of them in the tooltip.
-  const QStringList names = name.split(QString::fromUtf8(" \u2192 "), Qt::SkipEmptyParts);
-  QString text;
-  if (names.size() == 1) text = tr("then %1").arg(names.front());
-  if (names.size() > 1) text = tr("then %1 + %2 more").arg(names.front()).arg(names.size() - 1);
-  translation_model_->setText(text);
+  translation_model_->setText(FirstAndCount(name, tr("no translation model")));
   translation_model_->setToolTip(tr("After the Manhattan stage: one iteration of each of these networks in order, "
                                     "their translation alone: %1").arg(name.isEmpty() ? tr("none open") : name));
 }
@@ -280,6 +294,15 @@ void LocalizerPanel::SetTranslationIterations(int n) {
   if (n > translation_iterations_->maximum()) translation_iterations_->setMaximum(n);
   translation_iterations_->setValue(n);
 }
+
+void LocalizerPanel::SetForwardModel(const QString& name) {
+  forward_model_->setText(FirstAndCount(name, tr("no forward model")));
+  forward_model_->setToolTip(tr("After the translation stages: one iteration of each of these networks, of "
+                                "its prediction the move along the camera's optical axis alone: %1")
+                                 .arg(name.isEmpty() ? tr("none open (File > Open forward model)") : name));
+}
+
+QString LocalizerPanel::forward_model_text() const { return forward_model_->text(); }
 
 void LocalizerPanel::SetStarts(int n, double spread_m, double spread_deg) {
   starts_->setValue(n);

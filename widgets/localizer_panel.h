@@ -69,6 +69,10 @@ class LocalizerPanel : public QWidget {
   void SetTranslationModel(const QString& name);
   // How many translation stages run (the models open in order, the last repeated).
   void SetTranslationIterations(int n);
+  // The forward stages' file names (run after the translation stages, their move along the
+  // optical axis alone), empty when none.
+  void SetForwardModel(const QString& name);
+  QString forward_model_text() const;  // what the dock shows of them
   void SetStarts(int n, double spread_m, double spread_deg);
   // The refine model's file name, or empty when none is open (its options are disabled then).
   void SetRefineModel(const QString& name);
@@ -111,6 +115,7 @@ class LocalizerPanel : public QWidget {
   QLabel* translation_model_;
   QCheckBox* wide_;
   QSpinBox* translation_iterations_;
+  QLabel* forward_model_;
   QSpinBox* starts_;
   QDoubleSpinBox *start_spread_m_, *start_spread_deg_;
   // What "wide stage first" replaced: candidates and refine iterations.

@@ -186,6 +186,7 @@ void LocalizerController::OpenForwardModels(const QStringList& paths) {
                   [this](const Nets& nets, const QStringList& paths) {
     forward_nets_ = nets;
     forward_paths_ = paths;
+    panel_->SetForwardModel(FileNames(paths));
   });
 }
 
@@ -193,6 +194,7 @@ void LocalizerController::CloseForwardModels() {
   ++forward_load_generation_;
   forward_nets_.clear();
   forward_paths_.clear();
+  panel_->SetForwardModel({});
 }
 
 void LocalizerController::OpenWideModel(const QString& path) {

@@ -445,6 +445,8 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   ASSERT_TRUE(window.localizer_controller()->wide_model_loaded());
   ASSERT_EQ(window.localizer_controller()->translation_model_count(), 8);
   ASSERT_EQ(window.localizer_controller()->forward_model_count(), 1);
+  // The dock names it.
+  EXPECT_EQ(window.localizer_panel()->forward_model_text(), "enforcenet-forward640.pt");
   EXPECT_EQ(window.localizer_controller()->translation_network_count(), 4);
   // The log names each stage's file and the input size it runs at.
   const auto logged = [&](const QString& text) {
@@ -492,6 +494,7 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   window.localizer_panel()->SetWide(false);
   window.localizer_controller()->CloseForwardModels();
   EXPECT_EQ(window.localizer_controller()->forward_model_count(), 0);
+  EXPECT_EQ(window.localizer_panel()->forward_model_text(), "no forward model");
   EXPECT_EQ(window.localizer_panel()->values().candidates, 8);
   EXPECT_EQ(window.localizer_panel()->values().refine_iterations, 1);
   EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 8);

@@ -476,9 +476,14 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                            ->capture_default_str();
   auto* start_radius =
       app.add_option("--start-radius", a->start_radius_m, "--starts: ends closer than this (m) agree")->capture_default_str();
+  auto* start_fusion = app.add_option("--start-fusion", a->start_fusion,
+                                      "--starts: keep the chosen end, or the mean of the ends that agree with it "
+                                      "(within --start-radius; README: \"Averaging the starts' ends\")")
+                           ->check(CLI::IsMember({"chosen", "mean"}))
+                           ->capture_default_str();
   app.add_flag("--quiet", a->quiet, "No progress line");
-  return [a, start_spread, start_radius]() {
-    a->start_options_given = start_spread->count() + start_radius->count() > 0;
+  return [a, start_spread, start_radius, start_fusion]() {
+    a->start_options_given = start_spread->count() + start_radius->count() + start_fusion->count() > 0;
     return Run(*a);
   };
 });

@@ -267,12 +267,15 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
     }
   }
   if (a.starts != 1 || a.start_options_given) {
-    if (a.starts == 1) return Err("--start-spread and --start-radius need --starts N (N > 1)");
+    if (a.starts == 1) return Err("--start-spread, --start-radius and --start-fusion need --starts N (N > 1)");
     if (!localizer) return Err("--starts: no localizer was built to run");
     localize::MultiStartOptions mo;
     mo.starts = a.starts;
     mo.radius_m = a.start_radius_m;
     mo.seed = a.seed;
+    auto fusion = localize::ParseStartFusion(a.start_fusion);
+    if (!fusion.ok()) return Err("--start-fusion: " + fusion.message());
+    mo.fusion = *fusion;
     if (!ParsePair(a.start_spread, &mo.spread_trans_m, &mo.spread_rot_deg))
       return Err("--start-spread: expected T,R (+- metres per axis, +- degrees per angle), got '" + a.start_spread + "'");
     if (const Status st = mo.Check(); !st.ok()) return Err("--starts/--start-spread/--start-radius: " + st.message());

@@ -53,6 +53,7 @@ struct LocalizeArgs {
   int starts = 1;                   // runs from the guess and around it (MultiStartLocalizer)
   std::string start_spread = "0.5,5";
   double start_radius_m = 0.1;
+  std::string start_fusion = "chosen";  // --starts: the chosen end, or the mean of those agreeing
   bool start_options_given = false;  // --start-spread or --start-radius on the command line
 };
 

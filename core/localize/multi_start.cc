@@ -11,6 +11,35 @@
 
 namespace camloc::localize {
 
+std::string ToString(StartFusion fusion) { return fusion == StartFusion::kMean ? "mean" : "chosen"; }
+
+Result<StartFusion> ParseStartFusion(const std::string& name) {
+  if (name == "chosen") return StartFusion::kChosen;
+  if (name == "mean") return StartFusion::kMean;
+  return Result<StartFusion>::Error("unknown start fusion '" + name + "' (expected chosen or mean)");
+}
+
+namespace {
+
+// The mean of poses close together: translations averaged, rotations by the normalised
+// mean of their quaternions, each sign-aligned with the first's.
+Pose MeanPose(const std::vector<Pose>& poses) {
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();
+  const Eigen::Vector4d q0 = poses.front().rotation().coeffs();
+  for (const Pose& p : poses) {
+    t += p.translation();
+    Eigen::Vector4d c = p.rotation().coeffs();
+    if (c.dot(q0) < 0) c = -c;
+    q += c;
+  }
+  Eigen::Quaterniond mean(q(3), q(0), q(1), q(2));
+  mean.normalize();
+  return Pose(mean, t / static_cast<double>(poses.size()));
+}
+
+}  // namespace
+
 Status MultiStartOptions::Check() const {
   auto err = [](const std::string& m) { return Status::Error("multi-start options: " + m); };
   if (starts < 1 || starts > 64) return err("starts must be in 1..64, got " + std::to_string(starts));
@@ -74,7 +103,31 @@ Result<LocalizationResult> MultiStartLocalizer::Localize(const Frame& frame, con
     others.push_back(distance(best, j));
     if (others.back() < options_.radius_m) ++agreeing;
   }
+  // The ends to average (kMean): the chosen one first, then those that agree with it.
+  std::vector<Pose> agreeing_ends{runs[best].world_from_camera};
+  std::vector<CandidateTrace> agreeing_traces(1);
+  for (size_t j = 0; j < n; ++j) {
+    if (j == best || distance(best, j) >= options_.radius_m) continue;
+    agreeing_ends.push_back(runs[j].world_from_camera);
+    agreeing_traces.emplace_back();
+    agreeing_traces.back().world_from_camera = agreeing_traces.back().corrected = runs[j].world_from_camera;
+    agreeing_traces.back().value = runs[j].value;
+  }
+  agreeing_traces.front().world_from_camera = agreeing_traces.front().corrected = runs[best].world_from_camera;
+  agreeing_traces.front().value = runs[best].value;
   LocalizationResult out = std::move(runs[best]);
+  if (options_.fusion == StartFusion::kMean) {
+    IterationTrace it;
+    it.pose_before = out.world_from_camera;
+    it.candidates = std::move(agreeing_traces);
+    it.chosen = 0;
+    it.pose_after = MeanPose(agreeing_ends);
+    it.value = out.value;
+    PoseStep(it.pose_before, it.pose_after, &it.step_trans_m, &it.step_rot_deg);
+    it.stage = -1;
+    out.world_from_camera = it.pose_after;
+    out.iterations.push_back(std::move(it));
+  }
   out.evaluations = evaluations;
   out.total_ms = total_ms;
   out.initial = initial;

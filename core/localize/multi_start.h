@@ -24,12 +24,20 @@
 
 namespace camloc::localize {
 
+enum class StartFusion {
+  kChosen,  // the end with the most support
+  kMean,    // the mean of the ends that agree with it
+};
+std::string ToString(StartFusion fusion);  // "chosen", "mean"
+Result<StartFusion> ParseStartFusion(const std::string& name);
+
 struct MultiStartOptions {
   int starts = 3;                 // runs in all, the initial guess included (>= 1)
   double spread_trans_m = 0.5;    // +- metres per axis around the guess
   double spread_rot_deg = 5.0;    // +- degrees per angle
   double radius_m = 0.1;          // ends closer than this agree
   uint64_t seed = 1;
+  StartFusion fusion = StartFusion::kChosen;
   Status Check() const;
 };
 

@@ -18,12 +18,22 @@ const Pose kTruth(Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::Uni
 
 // Reaches the truth from starts within `capture_m` of it; from farther it ends stuck at a
 // place of its own (the start moved 3 m up), as a localizer caught by a wrong view does.
-// Records its starts; fails when told to.
+// Records its starts; fails when told to. With `leak` > 0 a caught run ends short of the
+// truth by that fraction of its start's offset (translation and rotation vector), as a
+// network's reading depends on where it looks from.
 class Basin : public Localizer {
  public:
   explicit Basin(double capture_m) : capture_m_(capture_m) {}
   mutable std::vector<Pose> starts;
   int fail_at = -1;  // the run (0-based) that fails
+  double leak = 0;
+
+  Pose End(const Pose& start) const {
+    if (!Caught(start)) return start * Pose(Eigen::Quaterniond::Identity(), {0, -3, 0});
+    const Pose d = kTruth.Inverse() * start;
+    const Eigen::AngleAxisd aa(d.rotation());
+    return kTruth * Pose(Eigen::Quaterniond(Eigen::AngleAxisd(leak * aa.angle(), aa.axis())), leak * d.translation());
+  }
 
   Result<LocalizationResult> Localize(const Frame&, const Pose& initial, Progress*) const override {
     starts.push_back(initial);
@@ -31,8 +41,8 @@ class Basin : public Localizer {
     LocalizationResult r;
     r.method = "basin";
     r.initial = initial;
-    const bool caught = (initial.translation() - kTruth.translation()).norm() < capture_m_;
-    r.world_from_camera = caught ? kTruth : initial * Pose(Eigen::Quaterniond::Identity(), {0, -3, 0});
+    const bool caught = Caught(initial);
+    r.world_from_camera = End(initial);
     IterationTrace it;
     it.pose_before = initial;
     it.pose_after = r.world_from_camera;
@@ -121,6 +131,65 @@ TEST(MultiStartLocalizer, TheStartsThatAgreeWinOverTheGuessAndTheValue) {
   ASSERT_EQ(others.size(), 8u);
   std::sort(others.begin(), others.end());
   EXPECT_NEAR(r->start_spread_m, 0.5 * (others[3] + others[4]), 1e-9);
+}
+
+TEST(MultiStartLocalizer, TheMeanFusionAveragesTheAgreeingEndsAndLeavesTheOthersOut) {
+  auto basin = std::make_shared<Basin>(2.0);
+  basin->leak = 0.02;  // caught ends within about 3 cm of the truth, apart by their starts
+  MultiStartOptions o;
+  o.starts = 16;
+  o.spread_trans_m = 0.8;
+  o.spread_rot_deg = 5;
+  o.seed = 4;
+  o.fusion = StartFusion::kMean;
+  auto r = MultiStartLocalizer(basin, o).Localize(FrameAt(7), FarGuess());
+  ASSERT_TRUE(r.ok()) << r.message();
+  ASSERT_EQ(basin->starts.size(), 16u);
+  // The oracle: the mean of the caught runs' ends (the stuck ones lie metres away).
+  std::vector<Pose> caught_ends;
+  for (const Pose& s : basin->starts)
+    if (basin->Caught(s)) caught_ends.push_back(basin->End(s));
+  ASSERT_GE(caught_ends.size(), 3u) << "this seed must put three starts in the basin";
+  ASSERT_LT(caught_ends.size(), 16u) << "and one outside it";
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rv = Eigen::Vector3d::Zero();  // small turns: their rotation vectors average
+  for (const Pose& e : caught_ends) {
+    t += e.translation();
+    const Eigen::AngleAxisd aa((kTruth.Inverse() * e).rotation());
+    rv += aa.angle() * aa.axis();
+  }
+  t /= static_cast<double>(caught_ends.size());
+  rv /= static_cast<double>(caught_ends.size());
+  const Pose want(kTruth.rotation() * Eigen::Quaterniond(Eigen::AngleAxisd(rv.norm(), rv.normalized())), t);
+  EXPECT_THAT(r->world_from_camera, PoseNear(want, 1e-6, 1e-9));  // deg, m
+  EXPECT_EQ(r->agreeing_starts, static_cast<int>(caught_ends.size()));
+  // Nearer the truth than any single end is on average, and than the chosen one.
+  double mean_single = 0;
+  for (const Pose& e : caught_ends) mean_single += (e.translation() - kTruth.translation()).norm();
+  mean_single /= static_cast<double>(caught_ends.size());
+  EXPECT_LT((r->world_from_camera.translation() - kTruth.translation()).norm(), mean_single);
+  // One more iteration: from the chosen end to the mean, the agreeing ends its candidates.
+  ASSERT_EQ(r->iterations.size(), 2u);
+  const IterationTrace& fused = r->iterations.back();
+  EXPECT_EQ(fused.stage, -1);
+  EXPECT_THAT(fused.pose_before, PoseNear(r->iterations[0].pose_after, 0, 0));
+  EXPECT_THAT(fused.pose_after, PoseNear(r->world_from_camera, 0, 0));
+  ASSERT_EQ(fused.candidates.size(), caught_ends.size());
+  EXPECT_THAT(fused.candidates[0].world_from_camera, PoseNear(fused.pose_before, 0, 0));
+  for (const auto& c : fused.candidates) EXPECT_TRUE(basin->Caught(c.world_from_camera));
+  double step_t = 0, step_r = 0;
+  PoseStep(fused.pose_before, fused.pose_after, &step_t, &step_r);
+  EXPECT_DOUBLE_EQ(fused.step_trans_m, step_t);
+  EXPECT_GT(step_t, 0.0);
+  // The chosen fusion on the same runs keeps the chosen end.
+  o.fusion = StartFusion::kChosen;
+  auto chosen = MultiStartLocalizer(std::make_shared<Basin>(*basin), o).Localize(FrameAt(7), FarGuess());
+  ASSERT_TRUE(chosen.ok());
+  EXPECT_EQ(chosen->iterations.size(), 1u);
+  EXPECT_THAT(chosen->world_from_camera, PoseNear(fused.pose_before, 1e-12, 1e-12));
+  EXPECT_EQ(ParseStartFusion("mean").value(), StartFusion::kMean);
+  EXPECT_EQ(ToString(*ParseStartFusion("chosen")), "chosen");
+  EXPECT_THAT(ParseStartFusion("median").message(), HasSubstr("expected chosen or mean"));
 }
 
 TEST(MultiStartLocalizer, StartsAreSeededByTheSeedAndTheFrame) {

@@ -350,7 +350,33 @@ TEST_F(TrainCliTest, StartsRunTheChainFromSeveralGuessesAndWriteTheirSpread) {
     EXPECT_NEAR(std::stod(multi[i].at("start_spread_m")), spread, 1e-5 * (1 + spread)) << i;
     EXPECT_GE(spread, 0.0);
   }
+  // --start-fusion mean: where other ends agree with the chosen one, the estimate moves to
+  // their mean, within the radius of the chosen end; where none does, it is the chosen end.
+  const std::string wide = chain + "--starts 3 --start-spread 0.3,3 --start-radius 0.3 ";
+  ASSERT_EQ(Run(wide + "--out " + *root_ + "/st-c.tum"), 0) << err_;
+  ASSERT_EQ(Run(wide + "--start-fusion mean --out " + *root_ + "/st-m.tum"), 0) << err_;
+  const auto chosen_poses = io::ReadTrajectory(*root_ + "/st-c.tum"), mean_poses = io::ReadTrajectory(*root_ + "/st-m.tum");
+  ASSERT_TRUE(chosen_poses.ok() && mean_poses.ok());
+  const auto mean_csv = ReadCsv(*root_ + "/st-m.errors.csv");
+  ASSERT_EQ(mean_poses->size(), 3u);
+  ASSERT_EQ(mean_csv.size(), 3u);
+  int fused = 0;
+  for (size_t i = 0; i < 3; ++i) {
+    const double moved = (mean_poses->poses[i].translation() - chosen_poses->poses[i].translation()).norm();
+    if (mean_csv[i].at("agreeing_starts") == "1") {
+      EXPECT_EQ(moved, 0.0) << i;
+    } else {
+      ++fused;
+      EXPECT_GT(moved, 0.0) << i;
+      EXPECT_LT(moved, 0.3) << i;
+    }
+  }
+  EXPECT_GE(fused, 1) << "no frame's starts agreed: the test would check nothing of the mean";
   // Bad values are named.
+  EXPECT_NE(Run(chain + "--start-fusion mean --out " + *root_ + "/x.tum"), 0);
+  EXPECT_THAT(err_, HasSubstr("need --starts N"));
+  EXPECT_NE(Run(chain + "--starts 3 --start-fusion median --out " + *root_ + "/x.tum"), 0);
+  EXPECT_THAT(err_, HasSubstr("median"));
   EXPECT_NE(Run(chain + "--start-spread 0.3,3 --out " + *root_ + "/x.tum"), 0);
   EXPECT_THAT(err_, HasSubstr("need --starts N"));
   EXPECT_NE(Run(chain + "--start-radius 0.1 --out " + *root_ + "/x.tum"), 0);  // given, even at its default

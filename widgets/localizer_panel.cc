@@ -166,7 +166,13 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   start_spread_deg_->setSuffix(QString::fromUtf8(" °"));
   starts->addWidget(starts_);
   starts->addWidget(start_spread_m_);
+  start_mean_ = new QCheckBox(tr("mean"), this);
+  start_mean_->setChecked(false);
+  start_mean_->setToolTip(tr("With several starts: the estimate is the mean of the ends that agree with the "
+                             "chosen one (within 10 cm), one more row \"starts mean\" after its run; "
+                             "ends that do not agree are left out (camloc-cli localize --start-fusion mean)"));
   starts->addWidget(start_spread_deg_);
+  starts->addWidget(start_mean_);
   form->addRow(tr("Starts"), starts);
   v->addLayout(form);
 
@@ -241,6 +247,7 @@ LocalizerPanelValues LocalizerPanel::values() const {
   v.wide = wide_->isChecked();
   v.translation_iterations = translation_iterations_->value();
   v.starts = starts_->value();
+  v.start_mean = start_mean_->isChecked();
   v.start_spread_m = start_spread_m_->value();
   v.start_spread_deg = start_spread_deg_->value();
   v.nmi_channel = nmi_channel_->currentText();
@@ -303,6 +310,8 @@ void LocalizerPanel::SetForwardModel(const QString& name) {
 }
 
 QString LocalizerPanel::forward_model_text() const { return forward_model_->text(); }
+
+void LocalizerPanel::SetStartMean(bool on) { start_mean_->setChecked(on); }
 
 void LocalizerPanel::SetStarts(int n, double spread_m, double spread_deg) {
   starts_->setValue(n);

@@ -37,6 +37,7 @@ struct LocalizerPanelValues {
   // the others drawn within +-start_spread_m per axis, +-start_spread_deg per angle).
   int starts = 1;
   double start_spread_m = 0.25, start_spread_deg = 2.5;
+  bool start_mean = false;  // the mean of the ends that agree, not the chosen end (--start-fusion mean)
   QString nmi_channel = "auto";  // nmi: "auto", "intensity", "depth-edges" or "both"
   int init_mode = 0;        // 0 ground truth + noise, 1 previous estimate, 2 by hand
   double trans_noise_m = 0.5;
@@ -74,6 +75,7 @@ class LocalizerPanel : public QWidget {
   void SetForwardModel(const QString& name);
   QString forward_model_text() const;  // what the dock shows of them
   void SetStarts(int n, double spread_m, double spread_deg);
+  void SetStartMean(bool on);
   // The refine model's file name, or empty when none is open (its options are disabled then).
   void SetRefineModel(const QString& name);
   // The wide model's file name (the first stage for far guesses), empty when none is open
@@ -118,6 +120,7 @@ class LocalizerPanel : public QWidget {
   QLabel* forward_model_;
   QSpinBox* starts_;
   QDoubleSpinBox *start_spread_m_, *start_spread_deg_;
+  QCheckBox* start_mean_;
   // What "wide stage first" replaced: candidates and refine iterations.
   std::array<int, 2> before_wide_{4, 1};
   QLabel* wide_model_;

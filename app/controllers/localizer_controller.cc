@@ -461,6 +461,7 @@ void LocalizerController::LocalizeCurrentFrame(bool single_step) {
       }
       if (session_->frame() != at_frame) return;  // the user moved on
       const auto name_of = [&stage_names](int s) {
+        if (s == -1) return tr("starts mean");  // MultiStartLocalizer's mean of the agreeing ends
         return s >= 0 && s < static_cast<int>(stage_names.size()) ? stage_names[static_cast<size_t>(s)] : QString();
       };
       if (single_step) {
@@ -509,6 +510,7 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::WithStar
   mo.spread_trans_m = values.start_spread_m;
   mo.spread_rot_deg = values.start_spread_deg;
   mo.seed = static_cast<uint64_t>(values.seed);
+  mo.fusion = values.start_mean ? localize::StartFusion::kMean : localize::StartFusion::kChosen;
   if (Status st = mo.Check(); !st.ok()) return R::Error(st.message());
   return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::MultiStartLocalizer>(localizer, mo));
 }

@@ -253,6 +253,22 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
     EXPECT_LT(multi_run.rot_deg(), 1e-5);
     EXPECT_NE(window.localizer_panel()->status().indexOf("of 3 starts agree"), -1)
         << window.localizer_panel()->status().toStdString();
+    // "mean": one more row after the chosen run's, from its end to the mean of the ends
+    // that agree with it (within 10 cm of it), as camloc-cli localize --start-fusion mean.
+    const auto chosen_run = window.localizer_controller()->iterations();
+    window.localizer_panel()->SetStartMean(true);
+    window.localizer_controller()->Run();
+    ASSERT_TRUE(jobs.WaitForIdle(60000));
+    const auto mean_run = window.localizer_controller()->iterations();
+    ASSERT_EQ(mean_run.size(), chosen_run.size() + 1);
+    EXPECT_EQ(mean_run.back().stage, -1);
+    EXPECT_EQ(window.localizer_panel()->iteration_step_text(static_cast<int>(mean_run.size())).section(':', 0, 0),
+              "starts mean");
+    EXPECT_LT((mean_run.back().pose_before.translation() - chosen_run.back().pose_after.translation()).norm(), 1e-9);
+    EXPECT_LT((mean_run.back().pose_after.translation() - chosen_run.back().pose_after.translation()).norm(), 0.1);
+    EXPECT_EQ(mean_run.back().candidates.size() > 1,
+              (mean_run.back().pose_after.translation() - mean_run.back().pose_before.translation()).norm() > 0);
+    window.localizer_panel()->SetStartMean(false);
     window.localizer_panel()->SetStarts(1, 0.25, 2.5);
   }
 #endif

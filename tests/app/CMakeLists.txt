@@ -30,6 +30,8 @@ if(TARGET camloc-cli)
   target_compile_definitions(app_gui_smoke_test PRIVATE CAMLOC_CLI_PATH="$<TARGET_FILE:camloc-cli>")
   add_dependencies(app_gui_smoke_test camloc-cli)
 endif()
+# Picking, the annotations dock, the error plots and a bad file, in the main window.
+camloc_add_gui_test(app_gui_views_test gui_views_test.cc 120 XVFB)
 # The annotations dock and its controller, on Qt's offscreen platform (no OpenGL).
 camloc_add_gui_test(app_annotation_controller_test annotation_controller_test.cc 120)
 # The error plots' per-iteration chart and its controller, offscreen.

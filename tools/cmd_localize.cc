@@ -458,6 +458,9 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "After the --translation-model stages: one plain-regression iteration of this model whose "
                  "forward (camera z) translation alone is applied, the sideways and vertical parts dropped; "
                  "repeatable (README: \"A 640x480 forward stage\")");
+  app.add_flag("--forward-vertical", a->forward_vertical,
+               "The --forward-model stages apply the vertical (camera y) part of the translation too, only the "
+               "sideways part dropped");
   app.add_option("--translation-mirror", a->translation_mirror,
                  "The --translation-model and --forward-model stages average its prediction over the image and its mirror image "
                  "(core/localize/pose_predictor.h): on (default) or off")

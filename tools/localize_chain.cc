@@ -222,6 +222,7 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
   if (a.nmi_levels != -1 && a.method == "nmi") return Err("--nmi-levels is --nmi-polish's; --method nmi takes --iterations");
   if (a.nmi_polish && a.translation_models.empty())
     return Err("--nmi-polish needs --translation-model (it runs after the translation stages and repeats the last)");
+  if (a.forward_vertical && a.forward_models.empty()) return Err("--forward-vertical needs --forward-model");
   if (!a.forward_models.empty() && a.translation_models.empty())
     return Err("--forward-model needs --translation-model (it runs after the translation stages)");
   if (!a.translation_models.empty()) {
@@ -247,7 +248,8 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
       const bool last = i + 1 == n && !a.nmi_polish;
       append_stage(std::make_shared<const localize::LearnedLocalizer>(
           renderer, predictor,
-          forward ? learned_options.ForwardStage(stage, last) : learned_options.TranslationStage(stage, last)));
+          forward ? learned_options.ForwardStage(stage, last, a.forward_vertical)
+                  : learned_options.TranslationStage(stage, last)));
     }
     if (a.nmi_polish) {
       // NMI over the six degrees of freedom from the chain's estimate, in a small region;

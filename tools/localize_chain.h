@@ -49,6 +49,7 @@ struct LocalizeArgs {
   std::vector<double> manhattan_sigma_deg;
   std::vector<std::string> translation_models;
   std::vector<std::string> forward_models;  // after the translation stages: the forward translation alone
+  bool forward_vertical = false;  // the forward stages apply the vertical part too
   int manhattan_width = -1;
   int starts = 1;                   // runs from the guess and around it (MultiStartLocalizer)
   std::string start_spread = "0.5,5";

@@ -62,6 +62,7 @@ Status LearnedLocalizerOptions::Check() const {
   CAMLOC_RETURN_IF_ERROR(Field(threads >= 0, "threads must be >= 0"));
   CAMLOC_RETURN_IF_ERROR(Field(!(forward_only && correct_rotation),
                                "forward_only applies the forward translation alone: it needs correct_rotation false"));
+  CAMLOC_RETURN_IF_ERROR(Field(!forward_vertical || forward_only, "forward_vertical needs forward_only"));
   const Status r = render.Check();
   if (!r.ok()) return Status::Error("learned localizer options: render: " + r.message());
   return Status::Ok();
@@ -89,9 +90,10 @@ LearnedLocalizerOptions LearnedLocalizerOptions::TranslationStage(int stage, boo
   return r;
 }
 
-LearnedLocalizerOptions LearnedLocalizerOptions::ForwardStage(int stage, bool last) const {
+LearnedLocalizerOptions LearnedLocalizerOptions::ForwardStage(int stage, bool last, bool vertical) const {
   LearnedLocalizerOptions r = TranslationStage(stage, last);
   r.forward_only = true;
+  r.forward_vertical = vertical;
   return r;
 }
 
@@ -253,8 +255,9 @@ Result<LocalizationResult> LearnedLocalizer::Localize(const Frame& frame, const 
       if (options_.correct_rotation) {
         c.corrected = poses[j] * c.delta;
       } else {
-        const Eigen::Vector3d t = options_.forward_only ? Eigen::Vector3d(0, 0, c.delta.translation().z())
-                                                        : c.delta.translation();
+        const Eigen::Vector3d& d = c.delta.translation();
+        const Eigen::Vector3d t =
+            options_.forward_only ? Eigen::Vector3d(0, options_.forward_vertical ? d.y() : 0.0, d.z()) : d;
         c.corrected = poses[j] * Pose(Eigen::Quaterniond::Identity(), t);
       }
       c.value = pred[j].has_value ? pred[j].value : kNoValue;

@@ -61,6 +61,9 @@ struct LearnedLocalizerOptions {
   // forward error best but whose sideways estimate is worse than the stages before it:
   // README "A 640x480 forward stage"). Check() refuses it with correct_rotation.
   bool forward_only = false;
+  // With forward_only: the vertical (camera y) part is applied too, only the sideways part
+  // dropped (camloc-cli localize --forward-vertical; README "A 640x480 forward stage").
+  bool forward_vertical = false;
   uint64_t seed = 1;
   // Rendering of the depth images the network sees (size: the network's input size).
   // Keep it as the training pairs were rendered (core/dataset/pair_sampler.h). The splat
@@ -90,7 +93,8 @@ struct LearnedLocalizerOptions {
   // A forward stage (camloc-cli localize --forward-model, the GUI's stage after the
   // translation stages): TranslationStage(stage, last) that applies only the forward part
   // of the predicted translation (forward_only = true).
-  LearnedLocalizerOptions ForwardStage(int stage, bool last = true) const;
+  // With `vertical` its vertical part too (forward_vertical).
+  LearnedLocalizerOptions ForwardStage(int stage, bool last = true, bool vertical = false) const;
 };
 
 class LearnedLocalizer : public Localizer {

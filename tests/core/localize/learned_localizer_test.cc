@@ -293,6 +293,34 @@ TEST_F(LearnedLocalizerTest, ForwardOnlyCorrectionAppliesTheForwardPartAlone) {
   EXPECT_GT(after.head<2>().norm(), 0.5 * before.head<2>().norm());
 }
 
+TEST_F(LearnedLocalizerTest, ForwardVerticalAppliesTheVerticalPartTooAndNotTheSideways) {
+  const Pose truth = Truth(2);
+  const Pose initial = PoseSampler(6).Perturb(truth, PerturbationRange::Symmetric(0.3, 0.1));
+  const LearnedLocalizerOptions o = LearnedLocalizerOptions().ForwardStage(0, true, /*vertical=*/true);
+  ASSERT_TRUE(o.forward_only && o.forward_vertical);
+  const LearnedLocalizer localizer(renderer_, std::make_shared<OraclePredictor>(truth, false, 0.0), o);
+  auto r = localizer.Localize(MakeFrame(truth), initial);
+  ASSERT_TRUE(r.ok()) << r.message();
+  ASSERT_EQ(r->iterations.size(), 1u);
+  const Eigen::Vector3d t = r->iterations[0].candidates[0].delta.translation();
+  ASSERT_GT(std::abs(t.x()), 0.01);
+  ASSERT_GT(std::abs(t.y()), 0.01);
+  const Pose moved = initial.Inverse() * r->world_from_camera;  // y and z applied, x not
+  EXPECT_LT(moved.rotation().angularDistance(Eigen::Quaterniond::Identity()), 1e-12);
+  EXPECT_NEAR(moved.translation().x(), 0, 1e-12);
+  EXPECT_NEAR(moved.translation().y(), t.y(), 1e-12);
+  EXPECT_NEAR(moved.translation().z(), t.z(), 1e-12);
+  // The vertical and forward errors fall to the oracle's noise, the sideways one stays.
+  const Eigen::Vector3d before = (truth.Inverse() * initial).translation(),
+                        after = (truth.Inverse() * r->world_from_camera).translation();
+  EXPECT_LT(after.tail<2>().norm(), std::min(0.015, 0.2 * before.tail<2>().norm()));
+  EXPECT_NEAR(after.x(), before.x(), 0.01);
+  // Without forward_only it is refused.
+  LearnedLocalizerOptions bad = LearnedLocalizerOptions().TranslationStage(0);
+  bad.forward_vertical = true;
+  EXPECT_THAT(bad.Check().message(), ::testing::HasSubstr("forward_vertical needs forward_only"));
+}
+
 // One iteration with fusion `f`: the estimate and the candidates it came from.
 IterationTrace OneFusedIteration(const std::shared_ptr<const render::DepthRenderer>& renderer, const Frame& frame,
                                  const Pose& truth, const Pose& initial, bool with_value, CandidateFusion f,

@@ -352,6 +352,26 @@ TEST_F(LocalizeChainCliTest, ForwardStagesAfterTheTranslationStages) {
   EXPECT_THAT(err_, HasSubstr("--forward-model needs --translation-model"));
   EXPECT_NE(Run(chain + translate + "--forward-model " + *root_ + "/missing.pt" + out), 0);
   EXPECT_THAT(err_, HasSubstr("--forward-model: "));
+  // --forward-vertical: the vertical part too, still no sideways move and no turn.
+  ASSERT_EQ(Run(chain + translate + "--forward-model " + models + "enforcenet-translate480.pt --forward-vertical --out " +
+                *root_ + "/vertical.tum --trace " + trace),
+            0)
+      << err_;
+  frames = localize::ReadTraceJson(trace);
+  ASSERT_TRUE(frames.ok()) << frames.message();
+  for (const auto& f : *frames) {
+    const auto& it = f.result.iterations.back();
+    ASSERT_EQ(it.stage, 3);
+    EXPECT_LT(it.pose_before.rotation().angularDistance(it.pose_after.rotation()), 1e-12);
+    const Eigen::Vector3d moved = (it.pose_before.Inverse() * it.pose_after).translation();
+    const Eigen::Vector3d predicted = it.candidates[0].delta.translation();
+    EXPECT_LT(std::abs(moved.x()), 1e-9);
+    EXPECT_NEAR(moved.y(), predicted.y(), 1e-9);
+    EXPECT_NEAR(moved.z(), predicted.z(), 1e-9);
+    EXPECT_GT(std::abs(moved.y()), 0.0);
+  }
+  EXPECT_NE(Run(chain + translate + "--forward-vertical" + out), 0);
+  EXPECT_THAT(err_, HasSubstr("--forward-vertical needs --forward-model"));
 }
 
 // The Manhattan stage's axes come from the map unless --manhattan-yaw gives them; a map

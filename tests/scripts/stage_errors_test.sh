@@ -24,6 +24,20 @@ echo "$out"
 # E_y from iteration 1: hypot(0.03, 0.02); less 0.04: 0.03.
 [[ "$out" == *"with E_y from iteration 1: E_trans mean 0.0361 median 0.0361 m"* ]] || { echo "height-from"; exit 1; }
 [[ "$out" == *"with E_y less 0.04: E_trans mean 0.0300 median 0.0300 m"* ]] || { echo "height-offset"; exit 1; }
+# --tail: frame 2 ends farther off (0.05 m sideways more at iteration 2), the guesses 0.1 m
+# ahead (camera z = world z here).
+{ echo "1.0 -0.04 0.03 0 $q"; echo "2.0 -0.04 0.08 0 $q"; } > "$stem.iter2.tum"
+{ echo "1.0 0 0 0.1 $q"; echo "2.0 0 0 0.1 $q"; } > "$stem.init.txt"
+out=$("$script" "$tmp/data" "$tmp/res" --tail 0.06)
+echo "$out"
+[[ "$out" == *"tail: 1 of 2 frames end more than 0.06 m off"* ]] || { echo "tail count"; exit 1; }
+[[ "$out" == *"the guess: all mean |E_x| 0.000 |E_y| 0.000 |E_z| 0.100 m; the tail mean |E_x| 0.000 |E_y| 0.000 |E_z| 0.100 m"* ]] ||
+  { echo "tail guess"; exit 1; }
+[[ "$out" == *"iteration 2: all mean |E_x| 0.055 |E_y| 0.040 |E_z| 0.000 m; the tail mean |E_x| 0.080 |E_y| 0.040"* ]] ||
+  { echo "tail iteration 2"; exit 1; }
+out=$("$script" "$tmp/data" "$tmp/res" --tail 1)
+[[ "$out" == *"iteration 1: all mean |E_x| 0.000 |E_y| 0.020 |E_z| 0.000 m; the tail no frames"* ]] || { echo "empty tail"; exit 1; }
+rm "$stem.init.txt"
 # Errors name what is missing.
 rm "$stem.iter1.tum" "$stem.iter2.tum"
 if msg=$("$script" "$tmp/data" "$tmp/res" 2>&1); then echo "accepted a run without trace files"; exit 1; fi

@@ -8,7 +8,7 @@ camloc_add_test(NAME app_calib_session_test SRCS calib_session_test.cc
 find_package(VTK REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2)
 find_package(Qt5 5.15 REQUIRED COMPONENTS Test)
 find_program(XVFB_RUN xvfb-run)
-function(camloc_add_gui_test name source timeout)
+function(camloc_add_gui_test name source timeout)  # source: one file or a ;-list
   cmake_parse_arguments(ARG "XVFB" "" "" ${ARGN})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE camloc::app camloc::testing GTest::gtest Qt5::Test ${VTK_LIBRARIES})
@@ -24,14 +24,14 @@ function(camloc_add_gui_test name source timeout)
 endfunction()
 
 # The main window on a small generated data set.
-camloc_add_gui_test(app_gui_smoke_test gui_smoke_test.cc 300 XVFB)
+camloc_add_gui_test(app_gui_smoke_test "gui_smoke_test.cc;gui_test_main.cc" 300 XVFB)
 if(TARGET camloc-cli)
   # It compares the GUI's Run sequence with camloc-cli localize's.
   target_compile_definitions(app_gui_smoke_test PRIVATE CAMLOC_CLI_PATH="$<TARGET_FILE:camloc-cli>")
   add_dependencies(app_gui_smoke_test camloc-cli)
 endif()
 # Picking, the annotations dock, the error plots and a bad file, in the main window.
-camloc_add_gui_test(app_gui_views_test gui_views_test.cc 120 XVFB)
+camloc_add_gui_test(app_gui_views_test "gui_views_test.cc;gui_test_main.cc" 120 XVFB)
 # The annotations dock and its controller, on Qt's offscreen platform (no OpenGL).
 camloc_add_gui_test(app_annotation_controller_test annotation_controller_test.cc 120)
 # The error plots' per-iteration chart and its controller, offscreen.

@@ -10,8 +10,6 @@
 
 #include <QApplication>
 #include "widgets/error_plots.h"
-#include <QSurfaceFormat>
-#include <QVTKOpenGLNativeWidget.h>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
 
@@ -590,11 +588,3 @@ TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
 
 }  // namespace
 }  // namespace camloc::app
-
-int main(int argc, char** argv) {
-  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("camloc-test");
-  ::testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
-}

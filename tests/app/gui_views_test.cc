@@ -7,10 +7,8 @@
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QMimeData>
-#include <QSurfaceFormat>
 #include <QTest>
 #include <QUrl>
-#include <QVTKOpenGLNativeWidget.h>
 #include <QtCharts/QChart>
 #include <QtCharts/QChartView>
 #include <cstdio>
@@ -188,11 +186,3 @@ TEST(GuiSmokeTest, BadFileIsReportedAndTheWindowStaysUsable) {
 
 }  // namespace
 }  // namespace camloc::app
-
-int main(int argc, char** argv) {
-  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("camloc-test");
-  ::testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
-}

@@ -27,6 +27,7 @@
 #include "core/io/point_cloud_io.h"
 #include "core/io/trajectory_io.h"
 #include "tests/app/gui_smoke_data.h"
+#include "tests/app/main_window_harness.h"
 #include "tests/testing/testing.h"
 #include "widgets/image_pane.h"
 #include "widgets/map_view.h"
@@ -45,17 +46,13 @@ using smoke::MakeDataset;
 
 TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   const std::string root = MakeDataset();
-  Session session;
-  JobRunner jobs;
-  MainWindow window(&session, &jobs);
-  window.resize(1200, 900);
-  window.show();
-  std::vector<QString> errors, warnings, infos;
-  QObject::connect(&session, &Session::Log, [&](int level, const QString& m) {
-    if (level >= 2) errors.push_back(m);
-    if (level == 1) warnings.push_back(m);
-    if (level == 0) infos.push_back(m);
-  });
+  smoke::MainWindowHarness harness;
+  Session& session = harness.session;
+  JobRunner& jobs = harness.jobs;
+  MainWindow& window = harness.window;
+  std::vector<QString>& errors = harness.errors;
+  std::vector<QString>& warnings = harness.warnings;
+  const std::vector<QString>& infos = harness.infos;
   // Steps make a Run's iterations one at a time: the same stages and poses, then, past the
   // end, the last stage again.
   const auto expect_steps_give_the_run = [&] {

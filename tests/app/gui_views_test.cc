@@ -24,6 +24,7 @@
 #include "app/picking.h"
 #include "app/session.h"
 #include "tests/app/gui_smoke_data.h"
+#include "tests/app/main_window_harness.h"
 #include "tests/testing/testing.h"
 #include "widgets/annotation_panel.h"
 #include "widgets/error_plots.h"
@@ -40,15 +41,11 @@ using smoke::MakeDataset;
 
 TEST(GuiViewsTest, PickingHoverAnnotationsAndErrorPlots) {
   const std::string root = MakeDataset();
-  Session session;
-  JobRunner jobs;
-  MainWindow window(&session, &jobs);
-  window.resize(1200, 900);
-  window.show();
-  std::vector<QString> errors;
-  QObject::connect(&session, &Session::Log, [&](int level, const QString& m) {
-    if (level >= 2) errors.push_back(m);
-  });
+  smoke::MainWindowHarness harness;
+  Session& session = harness.session;
+  JobRunner& jobs = harness.jobs;
+  MainWindow& window = harness.window;
+  const std::vector<QString>& errors = harness.errors;
   window.open_controller()->Open(QString::fromStdString(root));
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_TRUE(errors.empty()) << errors.front().toStdString();

@@ -155,6 +155,26 @@ Pose Interpolate(const Pose& a, const Pose& b, double s) {
               (1.0 - s) * a.translation() + s * b.translation());
 }
 
+Pose MeanPose(const std::vector<Pose>& poses, const std::vector<double>& weights) {
+  if (poses.empty()) return Pose();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();
+  double sum = 0;
+  const Eigen::Vector4d q0 = poses[0].rotation().coeffs();
+  for (size_t i = 0; i < poses.size(); ++i) {
+    const double w = weights.empty() ? 1.0 : weights[i];
+    t += w * poses[i].translation();
+    Eigen::Vector4d qi = poses[i].rotation().coeffs();
+    if (qi.dot(q0) < 0) qi = -qi;
+    q += w * qi;
+    sum += w;
+  }
+  Pose out;
+  out.set_translation(t / sum);
+  out.set_rotation(Eigen::Quaterniond(q(3), q(0), q(1), q(2)));
+  return out;
+}
+
 double RotationAngle(const Eigen::Quaterniond& q) {
   return RotationVectorFromQuaternion(q).norm();
 }

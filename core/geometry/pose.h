@@ -14,6 +14,8 @@
 //    of the Lie algebra, phi (3, radians) the rotation vector.
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -75,6 +77,12 @@ Eigen::Vector3d RollPitchYawFromRotationVector(const Eigen::Vector3d& rotvec);
 
 // Geodesic interpolation: slerp on rotation, lerp on translation; s = 0 gives a, 1 gives b.
 Pose Interpolate(const Pose& a, const Pose& b, double s);
+
+// Weighted mean of poses close together: translations averaged, rotations by the
+// normalised mean of their quaternions (signs aligned with the first's), the chordal L2
+// mean for rotations this close. Empty `weights`: all equal. Preconditions: poses not
+// empty; weights empty or one per pose, with a positive sum.
+Pose MeanPose(const std::vector<Pose>& poses, const std::vector<double>& weights = {});
 
 // Angle of a rotation in radians, in [0, pi].
 double RotationAngle(const Eigen::Quaterniond& q);

@@ -106,29 +106,6 @@ Result<CandidateFusion> ParseCandidateFusion(const std::string& name) {
   return ParseName(kFusionNames, name, "candidate fusion");
 }
 
-namespace {
-// Weighted mean of poses: translations averaged, rotations by the normalised mean of
-// their quaternions (signs aligned with the first), which is the chordal L2 mean for
-// rotations this close together.
-Pose MeanPose(const std::vector<Pose>& poses, const std::vector<double>& weights) {
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  Eigen::Vector4d q = Eigen::Vector4d::Zero();
-  double sum = 0;
-  const Eigen::Vector4d q0 = poses[0].rotation().coeffs();
-  for (size_t i = 0; i < poses.size(); ++i) {
-    const double w = weights[i];
-    t += w * poses[i].translation();
-    Eigen::Vector4d qi = poses[i].rotation().coeffs();
-    if (qi.dot(q0) < 0) qi = -qi;
-    q += w * qi;
-    sum += w;
-  }
-  Pose out;
-  out.set_translation(t / sum);
-  out.set_rotation(Eigen::Quaterniond(q(3), q(0), q(1), q(2)));
-  return out;
-}
-}  // namespace
 
 LearnedLocalizer::LearnedLocalizer(std::shared_ptr<const render::DepthRenderer> renderer,
                                    std::shared_ptr<const PosePredictor> predictor,

@@ -19,27 +19,6 @@ Result<StartFusion> ParseStartFusion(const std::string& name) {
   return Result<StartFusion>::Error("unknown start fusion '" + name + "' (expected chosen or mean)");
 }
 
-namespace {
-
-// The mean of poses close together: translations averaged, rotations by the normalised
-// mean of their quaternions, each sign-aligned with the first's.
-Pose MeanPose(const std::vector<Pose>& poses) {
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  Eigen::Vector4d q = Eigen::Vector4d::Zero();
-  const Eigen::Vector4d q0 = poses.front().rotation().coeffs();
-  for (const Pose& p : poses) {
-    t += p.translation();
-    Eigen::Vector4d c = p.rotation().coeffs();
-    if (c.dot(q0) < 0) c = -c;
-    q += c;
-  }
-  Eigen::Quaterniond mean(q(3), q(0), q(1), q(2));
-  mean.normalize();
-  return Pose(mean, t / static_cast<double>(poses.size()));
-}
-
-}  // namespace
-
 Status MultiStartOptions::Check() const {
   auto err = [](const std::string& m) { return Status::Error("multi-start options: " + m); };
   if (starts < 1 || starts > 64) return err("starts must be in 1..64, got " + std::to_string(starts));
@@ -94,44 +73,42 @@ Result<LocalizationResult> MultiStartLocalizer::Localize(const Frame& frame, con
     if (cost < best_cost) best_cost = cost, best = i;
   }
   std::vector<double> others;
-  int agreeing = 1, evaluations = 0;
+  std::vector<size_t> agree;  // the chosen end and the ends within the radius of it, in run order
+  int evaluations = 0;
   double total_ms = 0;
   for (size_t j = 0; j < n; ++j) {
     evaluations += runs[j].evaluations;
     total_ms += runs[j].total_ms;
-    if (j == best) continue;
-    others.push_back(distance(best, j));
-    if (others.back() < options_.radius_m) ++agreeing;
+    if (j != best) others.push_back(distance(best, j));
+    if (j == best || others.back() < options_.radius_m) agree.push_back(j);
   }
-  // The ends to average (kMean): the chosen one first, then those that agree with it.
-  std::vector<Pose> agreeing_ends{runs[best].world_from_camera};
-  std::vector<CandidateTrace> agreeing_traces(1);
-  for (size_t j = 0; j < n; ++j) {
-    if (j == best || distance(best, j) >= options_.radius_m) continue;
-    agreeing_ends.push_back(runs[j].world_from_camera);
-    agreeing_traces.emplace_back();
-    agreeing_traces.back().world_from_camera = agreeing_traces.back().corrected = runs[j].world_from_camera;
-    agreeing_traces.back().value = runs[j].value;
+  // kMean: one more iteration, from the chosen end to the mean of the agreeing ends.
+  IterationTrace fused;
+  if (options_.fusion == StartFusion::kMean) {
+    fused.pose_before = runs[best].world_from_camera;
+    std::vector<Pose> ends;
+    for (size_t j : agree) {
+      CandidateTrace c;
+      c.world_from_camera = c.corrected = runs[j].world_from_camera;
+      c.value = runs[j].value;
+      if (j == best) fused.chosen = static_cast<int>(fused.candidates.size());
+      fused.candidates.push_back(c);
+      ends.push_back(c.world_from_camera);
+    }
+    fused.pose_after = MeanPose(ends);
+    fused.value = runs[best].value;
+    PoseStep(fused.pose_before, fused.pose_after, &fused.step_trans_m, &fused.step_rot_deg);
+    fused.stage = -1;
   }
-  agreeing_traces.front().world_from_camera = agreeing_traces.front().corrected = runs[best].world_from_camera;
-  agreeing_traces.front().value = runs[best].value;
   LocalizationResult out = std::move(runs[best]);
   if (options_.fusion == StartFusion::kMean) {
-    IterationTrace it;
-    it.pose_before = out.world_from_camera;
-    it.candidates = std::move(agreeing_traces);
-    it.chosen = 0;
-    it.pose_after = MeanPose(agreeing_ends);
-    it.value = out.value;
-    PoseStep(it.pose_before, it.pose_after, &it.step_trans_m, &it.step_rot_deg);
-    it.stage = -1;
-    out.world_from_camera = it.pose_after;
-    out.iterations.push_back(std::move(it));
+    out.world_from_camera = fused.pose_after;
+    out.iterations.push_back(std::move(fused));
   }
   out.evaluations = evaluations;
   out.total_ms = total_ms;
   out.initial = initial;
-  out.agreeing_starts = agreeing;
+  out.agreeing_starts = static_cast<int>(agree.size());
   if (!others.empty()) {
     std::sort(others.begin(), others.end());
     const size_t m = others.size();

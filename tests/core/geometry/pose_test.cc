@@ -159,6 +159,26 @@ TEST(PoseTest, PoseErrorSplitsIntoAxes) {
   EXPECT_GT(e.rot_deg(), 2.0);
 }
 
+TEST(PoseTest, MeanPoseAveragesTranslationsAndSmallTurnsWhateverTheQuaternionSigns) {
+  const Pose centre(QuaternionFromRollPitchYaw(0.1, -0.2, 1.0), Eigen::Vector3d(1, 2, 3));
+  // Two turns of +-0.02 rad about one axis and shifts of +-0.1 m: the mean is the centre.
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, -1).normalized();
+  const Pose a = centre * Pose(QuaternionFromRotationVector(0.02 * axis), Eigen::Vector3d(0.1, 0, 0));
+  Pose b = centre * Pose(QuaternionFromRotationVector(-0.02 * axis), Eigen::Vector3d(-0.1, 0, 0));
+  // The same rotation written with the other sign must not cancel it out.
+  b.set_rotation(Eigen::Quaterniond(-b.rotation().coeffs()));
+  const Pose mean = MeanPose({a, b});
+  EXPECT_NEAR((mean.translation() - 0.5 * (a.translation() + b.translation())).norm(), 0, 1e-12);
+  EXPECT_LT(mean.rotation().angularDistance(centre.rotation()), 1e-9);
+  // Weights: three times a's weight moves the turn three quarters of the way to a's
+  // (to first order) and the translation exactly so.
+  const Pose weighted = MeanPose({a, b}, {3, 1});
+  EXPECT_NEAR((weighted.translation() - (0.75 * a.translation() + 0.25 * b.translation())).norm(), 0, 1e-12);
+  const Eigen::Vector3d turn = RotationVectorFromQuaternion(centre.rotation().inverse() * weighted.rotation());
+  EXPECT_NEAR((turn - 0.01 * axis).norm(), 0, 1e-6);
+  EXPECT_TRUE(MeanPose({}).translation().isZero());
+}
+
 TEST(PoseTest, NonFiniteIsDetected) {
   Pose p;
   EXPECT_TRUE(p.IsFinite());

@@ -175,7 +175,9 @@ TEST(MultiStartLocalizer, TheMeanFusionAveragesTheAgreeingEndsAndLeavesTheOthers
   EXPECT_THAT(fused.pose_before, PoseNear(r->iterations[0].pose_after, 0, 0));
   EXPECT_THAT(fused.pose_after, PoseNear(r->world_from_camera, 0, 0));
   ASSERT_EQ(fused.candidates.size(), caught_ends.size());
-  EXPECT_THAT(fused.candidates[0].world_from_camera, PoseNear(fused.pose_before, 0, 0));
+  ASSERT_GE(fused.chosen, 0);
+  ASSERT_LT(fused.chosen, static_cast<int>(fused.candidates.size()));
+  EXPECT_THAT(fused.candidates[static_cast<size_t>(fused.chosen)].world_from_camera, PoseNear(fused.pose_before, 0, 0));
   for (const auto& c : fused.candidates) EXPECT_TRUE(basin->Caught(c.world_from_camera));
   double step_t = 0, step_r = 0;
   PoseStep(fused.pose_before, fused.pose_after, &step_t, &step_r);

@@ -62,7 +62,7 @@ rm -r "$tmp/res-1/SPDT/mix/enforcenet/G1"
 # Runs with --starts: the start spread against E_trans. Spreads 0.01 0.3 0.05 0.6 with
 # E_trans 0.05 0.4 0.1 0.08: Spearman of ranks (1 3 2 4) and (1 4 3 2) is 0.40; one failure
 # (0.4) whose spread beats all three good frames' but 0.6: ROC area 2/3; spread > 0.1 flags
-# 0.3 and 0.6: the failure and one false alarm.
+# 0.3 and 0.6: the failure and one false alarm; their median 0.175.
 hs=$header,agreeing_starts,start_spread_m
 d=$tmp/res-s/SPDT/mix/enforcenet/G0
 mkdir -p "$d"
@@ -74,7 +74,7 @@ mkdir -p "$d"
   echo "4,4.0,0.08,1,0,0,0,0,0,0,-1,0.5,5,3,12,max_iterations,30,2,0.6"
 } > "$d/T1_J0_K0.errors.csv"
 out=$("$script" "$tmp/res-s")
-expect="enforcenet: start agreement of 4 frames: Spearman(spread, E_trans) 0.40, ROC area 0.667; spread > 0.10 m flags 2: 1 of 1 failures (> 0.20 m), 1 false alarms; by agreeing starts: 3: 2 frames, median E_trans 0.075 m; 2: 1 frames, median E_trans 0.080 m; 1: 1 frames, median E_trans 0.400 m"
+expect="enforcenet: start agreement of 4 frames (median spread 0.1750 m): Spearman(spread, E_trans) 0.40, ROC area 0.667; spread > 0.10 m flags 2: 1 of 1 failures (> 0.20 m), 1 false alarms; by agreeing starts: 3: 2 frames, median E_trans 0.075 m; 2: 1 frames, median E_trans 0.080 m; 1: 1 frames, median E_trans 0.400 m"
 [[ "$out" == *"$expect"* ]] || { echo "expected: $expect in: $out"; exit 1; }
 [[ "$("$script" "$tmp/res-1")" != *"start agreement"* ]] || { echo "start agreement without --starts runs"; exit 1; }
 # A bad row names its file and line.

@@ -30,7 +30,13 @@ echo "$out"
 { echo "1.0 0 0 0.1 $q"; echo "2.0 0 0 0.1 $q"; } > "$stem.init.txt"
 out=$("$script" "$tmp/data" "$tmp/res" --tail 0.06)
 echo "$out"
-[[ "$out" == *"tail: 1 of 2 frames end more than 0.06 m off"* ]] || { echo "tail count"; exit 1; }
+[[ "$out" == *"tail: 1 of 2 frames end more than 0.06 m off: G0/T1_J0_K0:2.0"* ]] || { echo "tail count"; exit 1; }
+# Final errors 0.05 and hypot(0.08, 0.04) = 0.0894: the worst tenth (one frame) 64 %.
+[[ "$out" == *"the worst tenth (1 frames) carries 64 % of the summed E_trans"* ]] || { echo "tail share"; exit 1; }
+# With frame numbers in errors.csv the tail names them.
+{ echo "frame,stamp,E_trans_m"; echo "0,1.0,0.05"; echo "7,2.0,0.09"; } > "$stem.errors.csv"
+out=$("$script" "$tmp/data" "$tmp/res" --tail 0.06)
+[[ "$out" == *"off: G0/T1_J0_K0:7"* ]] || { echo "tail frame names"; exit 1; }
 [[ "$out" == *"the guess: all mean |E_x| 0.000 |E_y| 0.000 |E_z| 0.100 m; the tail mean |E_x| 0.000 |E_y| 0.000 |E_z| 0.100 m"* ]] ||
   { echo "tail guess"; exit 1; }
 [[ "$out" == *"iteration 2: all mean |E_x| 0.055 |E_y| 0.040 |E_z| 0.000 m; the tail mean |E_x| 0.080 |E_y| 0.040"* ]] ||

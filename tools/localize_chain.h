@@ -55,7 +55,7 @@ struct LocalizeArgs {
   std::string start_spread = "0.5,5";
   double start_radius_m = 0.1;
   std::string start_fusion = "chosen";  // --starts: the chosen end, or the mean of those agreeing
-  bool start_options_given = false;  // --start-spread or --start-radius on the command line
+  bool start_options_given = false;  // --start-spread, --start-radius or --start-fusion on the command line
 };
 
 // The localizer `a` asks for (--method, the refine, Manhattan, translation and NMI-polish

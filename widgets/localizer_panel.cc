@@ -164,13 +164,13 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   start_spread_deg_->setValue(2.5);
   start_spread_deg_->setPrefix(QString::fromUtf8("± "));
   start_spread_deg_->setSuffix(QString::fromUtf8(" °"));
-  starts->addWidget(starts_);
-  starts->addWidget(start_spread_m_);
   start_mean_ = new QCheckBox(tr("mean"), this);
   start_mean_->setChecked(false);
   start_mean_->setToolTip(tr("With several starts: the estimate is the mean of the ends that agree with the "
                              "chosen one (within 10 cm), one more row \"starts mean\" after its run; "
                              "ends that do not agree are left out (camloc-cli localize --start-fusion mean)"));
+  starts->addWidget(starts_);
+  starts->addWidget(start_spread_m_);
   starts->addWidget(start_spread_deg_);
   starts->addWidget(start_mean_);
   form->addRow(tr("Starts"), starts);

@@ -44,15 +44,10 @@ using smoke::ExpectCliGives;
 using smoke::ImageStdDev;
 using smoke::MakeDataset;
 
-TEST(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
+class GuiSmokeTest : public smoke::MainWindowTest {};
+
+TEST_F(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   const std::string root = MakeDataset();
-  smoke::MainWindowHarness harness;
-  Session& session = harness.session;
-  JobRunner& jobs = harness.jobs;
-  MainWindow& window = harness.window;
-  std::vector<QString>& errors = harness.errors;
-  std::vector<QString>& warnings = harness.warnings;
-  const std::vector<QString>& infos = harness.infos;
   // Steps make a Run's iterations one at a time: the same stages and poses, then, past the
   // end, the last stage again.
   const auto expect_steps_give_the_run = [&] {

@@ -39,13 +39,10 @@ namespace {
 
 using smoke::MakeDataset;
 
-TEST(GuiViewsTest, PickingHoverAnnotationsAndErrorPlots) {
+class GuiViewsTest : public smoke::MainWindowTest {};
+
+TEST_F(GuiViewsTest, PickingHoverAnnotationsAndErrorPlots) {
   const std::string root = MakeDataset();
-  smoke::MainWindowHarness harness;
-  Session& session = harness.session;
-  JobRunner& jobs = harness.jobs;
-  MainWindow& window = harness.window;
-  const std::vector<QString>& errors = harness.errors;
   window.open_controller()->Open(QString::fromStdString(root));
   ASSERT_TRUE(jobs.WaitForIdle(60000));
   ASSERT_TRUE(errors.empty()) << errors.front().toStdString();
@@ -143,24 +140,22 @@ TEST(GuiViewsTest, PickingHoverAnnotationsAndErrorPlots) {
   fs::remove_all(root);
 }
 
-TEST(GuiSmokeTest, BadFileIsReportedAndTheWindowStaysUsable) {
+TEST_F(GuiViewsTest, BadFileIsReportedAndTheWindowStaysUsable) {
   const fs::path dir = testing::MakeTempDir("camloc-gui-bad");
   const std::string bad = (dir / "broken.pcd").string();
   FILE* f = std::fopen(bad.c_str(), "w");
   std::fputs("this is not a pcd file\n", f);
   std::fclose(f);
-  Session session;
-  JobRunner jobs;
-  MainWindow window(&session, &jobs);
-  window.show();
   int failures = 0;
-  QObject::connect(&jobs, &JobRunner::JobFinished, [&](int, const QString&, bool ok, const QString&) {
-    if (!ok) ++failures;
+  QString failure;
+  QObject::connect(&jobs, &JobRunner::JobFinished, [&](int, const QString&, bool ok, const QString& msg) {
+    if (!ok) ++failures, failure = msg;
   });
   window.open_controller()->Open(QString::fromStdString(bad));
   ASSERT_TRUE(jobs.WaitForIdle(30000));
   EXPECT_EQ(failures, 1);
   EXPECT_FALSE(session.map());
+  EXPECT_NE(failure.indexOf("broken.pcd"), -1) << failure.toStdString();  // the message names the file
   // Still usable: a good dataset opens afterwards, dropped on the window as from a file
   // manager.
   const std::string root = MakeDataset();
@@ -177,6 +172,7 @@ TEST(GuiSmokeTest, BadFileIsReportedAndTheWindowStaysUsable) {
   EXPECT_TRUE(session.map());
   ASSERT_TRUE(session.sequence());
   EXPECT_EQ(session.sequence()->size(), 5u);
+  EXPECT_TRUE(errors.empty()) << errors.front().toStdString();
   fs::remove_all(root);
   fs::remove_all(dir);
 }

@@ -279,21 +279,22 @@ void LocalizerPanel::SetManhattanWider(bool on) { manhattan_wider_->setChecked(o
 
 namespace {
 
-// Of a chain of file names ("a.pt → b.pt → …") the first and how many follow (several
-// names would widen the dock; the tooltips hold all of them); `none` when it is empty.
-QString FirstAndCount(const QString& names_text, const QString& none) {
-  const QStringList names = names_text.split(QString::fromUtf8(" \u2192 "), Qt::SkipEmptyParts);
+// The first of the names and how many follow (several names would widen the dock; the
+// tooltips hold all of them); `none` when there are none.
+QString FirstAndCount(const QStringList& names, const QString& none) {
   if (names.empty()) return none;
   if (names.size() == 1) return names.front();
   return LocalizerPanel::tr("%1 + %2 more").arg(names.front()).arg(names.size() - 1);
 }
 
+QString Chain(const QStringList& names) { return names.join(QString::fromUtf8(" \u2192 ")); }
+
 }  // namespace
 
-void LocalizerPanel::SetTranslationModel(const QString& name) {
-  translation_model_->setText(FirstAndCount(name, tr("no translation model")));
+void LocalizerPanel::SetTranslationModel(const QStringList& names) {
+  translation_model_->setText(FirstAndCount(names, tr("no translation model")));
   translation_model_->setToolTip(tr("After the Manhattan stage: one iteration of each of these networks in order, "
-                                    "their translation alone: %1").arg(name.isEmpty() ? tr("none open") : name));
+                                    "their translation alone: %1").arg(names.empty() ? tr("none open") : Chain(names)));
 }
 
 void LocalizerPanel::SetTranslationIterations(int n) {
@@ -302,11 +303,11 @@ void LocalizerPanel::SetTranslationIterations(int n) {
   translation_iterations_->setValue(n);
 }
 
-void LocalizerPanel::SetForwardModel(const QString& name) {
-  forward_model_->setText(FirstAndCount(name, tr("no forward model")));
+void LocalizerPanel::SetForwardModel(const QStringList& names) {
+  forward_model_->setText(FirstAndCount(names, tr("no forward model")));
   forward_model_->setToolTip(tr("After the translation stages: one iteration of each of these networks, of "
                                 "its prediction the move along the camera's optical axis alone: %1")
-                                 .arg(name.isEmpty() ? tr("none open (File > Open forward model)") : name));
+                                 .arg(names.empty() ? tr("none open (File > Open forward model)") : Chain(names)));
 }
 
 QString LocalizerPanel::forward_model_text() const { return forward_model_->text(); }

@@ -67,12 +67,12 @@ class LocalizerPanel : public QWidget {
   void SetManhattan(bool on);
   void SetManhattanWider(bool on);
   // The translation stages' file names (run after the Manhattan stage), empty when none.
-  void SetTranslationModel(const QString& name);
+  void SetTranslationModel(const QStringList& names);
   // How many translation stages run (the models open in order, the last repeated).
   void SetTranslationIterations(int n);
   // The forward stages' file names (run after the translation stages, their move along the
   // optical axis alone), empty when none.
-  void SetForwardModel(const QString& name);
+  void SetForwardModel(const QStringList& names);
   QString forward_model_text() const;  // what the dock shows of them
   void SetStarts(int n, double spread_m, double spread_deg);
   void SetStartMean(bool on);

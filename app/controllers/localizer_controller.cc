@@ -37,12 +37,15 @@ QString PoseText(const Pose& p) {
       .arg(rpy[0], 0, 'f', 2).arg(rpy[1], 0, 'f', 2).arg(rpy[2], 0, 'f', 2);
 }
 
-// The files' names, "a.pt → b.pt", as the dock shows a cascade.
-QString FileNames(const QStringList& paths) {
+// The files' names, without their folders.
+QStringList FileNameList(const QStringList& paths) {
   QStringList names;
   for (const QString& p : paths) names << QFileInfo(p).fileName();
-  return names.join(QStringLiteral(" \u2192 "));
+  return names;
 }
+
+// The files' names, "a.pt → b.pt", as the dock shows a cascade.
+QString FileNames(const QStringList& paths) { return FileNameList(paths).join(QStringLiteral(" \u2192 ")); }
 
 // LibTorch's thread count is the process's: one while a localization built for one thread
 // runs, all again after (the localizer runs one job at a time: busy_).
@@ -176,7 +179,7 @@ void LocalizerController::OpenTranslationModels(const QStringList& paths) {
                   translation_nets_, [this](const Nets& nets, const QStringList& paths) {
     translation_nets_ = nets;
     translation_paths_ = paths;
-    panel_->SetTranslationModel(FileNames(paths));
+    panel_->SetTranslationModel(FileNameList(paths));
     panel_->SetTranslationIterations(static_cast<int>(nets.size()));
   });
 }
@@ -186,7 +189,7 @@ void LocalizerController::OpenForwardModels(const QStringList& paths) {
                   [this](const Nets& nets, const QStringList& paths) {
     forward_nets_ = nets;
     forward_paths_ = paths;
-    panel_->SetForwardModel(FileNames(paths));
+    panel_->SetForwardModel(FileNameList(paths));
   });
 }
 

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/io/trajectory_io.h"
+#include "core/localize/bundled_chain.h"
 
 namespace fs = std::filesystem;
 
@@ -87,12 +88,10 @@ std::string MapPathForSequence(const std::string& sequence_dir) {
   return (fs::path(sequence_dir).parent_path() / "map.pcd").string();
 }
 
-std::vector<std::string> BundledTranslationModels() {
-  const std::string finer = "models/enforcenet-translate320-finer.pt", at480 = "models/enforcenet-translate480.pt";
-  return {"models/enforcenet-translate320.pt", "models/enforcenet-translate320-fine.pt", finer, finer, finer,
-          at480, at480, at480};
-}
+std::vector<std::string> BundledRefineModels() { return localize::BundledChainNamed("default")->refine; }
 
-std::string BundledForwardModel() { return "models/enforcenet-forward640.pt"; }
+std::vector<std::string> BundledTranslationModels() { return localize::BundledChainNamed("default")->translation; }
+
+std::string BundledForwardModel() { return localize::BundledChainNamed("default")->forward.front(); }
 
 }  // namespace camloc::app

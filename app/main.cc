@@ -172,7 +172,7 @@ int main(int argc, char** argv) {
   } else if (!cli.isSet(model_opt)) {
     // The bundled refine stages go with the bundled model (those present, in order).
     QStringList bundled;
-    for (const char* name : {"models/enforcenet-refine.pt", "models/enforcenet-refine2.pt"}) {
+    for (const std::string& name : camloc::app::BundledRefineModels()) {
       const QString path = QString::fromStdString(camloc::ResourcePath(name));
       if (!QFileInfo::exists(path)) break;
       bundled << path;
@@ -194,7 +194,7 @@ int main(int argc, char** argv) {
   if (cli.isSet(forward_opt)) {
     window.localizer_controller()->OpenForwardModels(cli.values(forward_opt));
   } else if (!cli.isSet(model_opt)) {
-    // The bundled forward stage (README, "A 640x480 forward stage").
+    // The bundled forward stage.
     const QString path = QString::fromStdString(camloc::ResourcePath(camloc::app::BundledForwardModel()));
     if (QFileInfo::exists(path)) window.localizer_controller()->OpenForwardModels({path});
   }

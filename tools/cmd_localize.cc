@@ -54,6 +54,7 @@
 #include "core/io/image_io.h"
 #include "core/io/point_cloud_io.h"
 #include "core/io/trajectory_io.h"
+#include "core/localize/bundled_chain.h"
 #include "core/localize/sequence.h"
 #include "core/localize/trace_io.h"
 #include "tools/command.h"
@@ -354,6 +355,13 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
   app.add_option("--data", a->data, "Sequence folder: images/, calib.yaml, poses.tum (ground truth, optional)")->required();
   app.add_option("--map", a->map, "Map point cloud (.pcd, .ply, .bin), world frame; default SEQDIR/../map.pcd");
   app.add_option("--model", a->model, "Model file (learned methods)");
+  std::string chains;
+  for (const std::string& n : localize::BundledChainNames())
+    chains += (chains.empty() ? "" : "; ") + n + ": " + localize::BundledChainNamed(n)->description;
+  app.add_option("--chain", a->chain,
+                 "A bundled chain in place of --model, --refine-model, --manhattan, --translation-model and "
+                 "--forward-model (the README's measured set-ups; models from the resource folder): " + chains)
+      ->check(CLI::IsMember(localize::BundledChainNames()));
   app.add_option("--method", a->method, "enforcenet, poseregression, nmi or manhattan (rotation alone, from --init)")->capture_default_str();
   app.add_option("--init", a->init,
                  "Initial poses: gt-noise (ground truth perturbed, seeded), previous (the previous "
@@ -396,7 +404,7 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                  "repeat it for more stages, each from the estimate of the one before")
       ->take_all()
       ->expected(1);
-  app.add_option("--refine-iterations", a->refine_iterations,
+  auto* refine_iterations = app.add_option("--refine-iterations", a->refine_iterations,
                  "Iterations of each --refine-model stage: one value for all, or one per stage (default 2)")
       ->take_all()
       ->expected(1);
@@ -485,8 +493,10 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
                            ->check(CLI::IsMember({"chosen", "mean"}))
                            ->capture_default_str();
   app.add_flag("--quiet", a->quiet, "No progress line");
-  return [a, start_spread, start_radius, start_fusion]() {
+  return [a, start_spread, start_radius, start_fusion, refine_iterations]() {
     a->start_options_given = start_spread->count() + start_radius->count() + start_fusion->count() > 0;
+    a->refine_iterations_given = refine_iterations->count() > 0;
+    if (const Status st = ApplyBundledChain(a.get()); !st.ok()) return Fail(st.message());
     return Run(*a);
   };
 });

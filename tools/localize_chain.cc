@@ -4,11 +4,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <utility>
 
+#include "core/base/resources.h"
 #include "core/io/io_util.h"
+#include "core/localize/bundled_chain.h"
 #include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/manhattan.h"
@@ -20,6 +23,11 @@
 
 namespace camloc::cli {
 namespace {
+
+bool IsFile(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
 
 // "T,R": two finite numbers separated by a comma, nothing else.
 bool ParsePair(const std::string& text, double* first, double* second) {
@@ -47,6 +55,40 @@ Status SetNmiOptions(const LocalizeArgs& a, bool frame_parallel, localize::NmiLo
 }
 
 }  // namespace
+
+Status ApplyBundledChain(LocalizeArgs* a) {
+  if (a->chain.empty()) return Status::Ok();
+  auto chain = localize::BundledChainNamed(a->chain);
+  if (!chain.ok()) return Status::Error("--chain: " + chain.message());
+  const std::string prefix = "--chain " + a->chain + ": ";
+  if (!a->model.empty() || !a->refine_models.empty() || !a->translation_models.empty() || !a->forward_models.empty())
+    return Status::Error(prefix + "the chain sets the models; leave out --model, --refine-model, --translation-model "
+                         "and --forward-model (or give those and no --chain)");
+  if (a->method != "enforcenet") return Status::Error(prefix + "the bundled chains run --method enforcenet, not " + a->method);
+  const std::string dir = ResourceDir();
+  if (dir.empty())
+    return Status::Error(prefix + "no resource folder with the bundled models (set CAMLOC_RESOURCE_DIR)");
+  const auto path = [&](const std::string& relative, std::string* out) {
+    *out = ResourcePath(relative);
+    if (IsFile(*out)) return Status::Ok();
+    return Status::Error(prefix + *out + ": no such model file (the bundled models are in " + dir +
+                         "/models; CAMLOC_RESOURCE_DIR chooses the folder)");
+  };
+  if (Status st = path(chain->first, &a->model); !st.ok()) return st;
+  for (const auto* list : {&chain->refine, &chain->translation, &chain->forward}) {
+    auto& to = list == &chain->refine ? a->refine_models
+               : list == &chain->translation ? a->translation_models : a->forward_models;
+    for (const std::string& relative : *list) {
+      std::string p;
+      if (Status st = path(relative, &p); !st.ok()) return st;
+      to.push_back(p);
+    }
+  }
+  if (!a->refine_iterations_given) a->refine_iterations = chain->refine_iterations;
+  if (a->candidates == -1) a->candidates = chain->candidates;
+  a->manhattan = a->manhattan || chain->manhattan;
+  return Status::Ok();
+}
 
 Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& a,
                                                            std::shared_ptr<const render::DepthRenderer> renderer,

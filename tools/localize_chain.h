@@ -56,7 +56,17 @@ struct LocalizeArgs {
   double start_radius_m = 0.1;
   std::string start_fusion = "chosen";  // --starts: the chosen end, or the mean of those agreeing
   bool start_options_given = false;  // --start-spread, --start-radius or --start-fusion on the command line
+  std::string chain;  // --chain NAME: a bundled chain (ApplyBundledChain); empty: none
+  bool refine_iterations_given = false;  // --refine-iterations on the command line
 };
+
+// --chain: fills `a`'s models and stage options with the bundled chain `a->chain`
+// (core/localize/bundled_chain.h), the model files found in the resource folder
+// (camloc::ResourceDir). Options the chain does not set (--candidates, --refine-iterations
+// given on the command line, --threads, the Manhattan options...) are kept. An error, naming
+// the option or the missing file, when --model, --refine-model, --translation-model or
+// --forward-model are given too, the method is not enforcenet, or a file is missing.
+Status ApplyBundledChain(LocalizeArgs* a);
 
 // The localizer `a` asks for (--method, the refine, Manhattan, translation and NMI-polish
 // stages, --starts), rendering `renderer`'s map; `map` (read from `map_path`) gives the

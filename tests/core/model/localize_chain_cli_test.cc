@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -401,6 +403,77 @@ TEST_F(LocalizeChainCliTest, ManhattanAxesComeFromTheMap) {
   EXPECT_THAT(err_, HasSubstr("floor.pcd: the Manhattan stage found no axes in the map: only 0 planar wall patches"));
   EXPECT_THAT(err_, HasSubstr("--manhattan-yaw DEG"));
   EXPECT_EQ(Run(common + out + " --map " + floor_map + " --manhattan-yaw 0 --quiet"), 0) << err_;
+}
+
+// --chain default and --chain far run the very stages their options spell out (the same
+// estimates to the last digit), options the chain does not set are kept, and the chain
+// refuses model options beside it, another method and a resource folder without the files.
+TEST_F(LocalizeChainCliTest, BundledChainsRunTheStagesTheirOptionsSpellOut) {
+  const std::string seq = *root_ + "/data/G0/T1_J0_K0";
+  const std::string resources = std::string(CAMLOC_SOURCE_DIR) + "/resources";
+  const std::string m = resources + "/models/";
+  ASSERT_EQ(setenv("CAMLOC_RESOURCE_DIR", resources.c_str(), 1), 0);
+  const std::string base = "localize --data " + seq + " --frames 0:1 --threads 1 --quiet ";
+  const auto out = [&](const std::string& name) { return " --out " + *root_ + "/" + name + ".tum"; };
+  std::string later = " --manhattan";
+  for (const char* t : {"enforcenet-translate320.pt", "enforcenet-translate320-fine.pt",
+                        "enforcenet-translate320-finer.pt", "enforcenet-translate320-finer.pt",
+                        "enforcenet-translate320-finer.pt", "enforcenet-translate480.pt", "enforcenet-translate480.pt",
+                        "enforcenet-translate480.pt"})
+    later += " --translation-model " + m + t;
+  later += " --forward-model " + m + "enforcenet-forward640.pt";
+  const std::string refine = " --refine-model " + m + "enforcenet-refine.pt --refine-model " + m + "enforcenet-refine2.pt";
+
+  ASSERT_EQ(Run(base + "--chain default --trace " + *root_ + "/chain.json" + out("chain_default")), 0) << err_;
+  ASSERT_EQ(Run(base + "--model " + m + "enforcenet.pt" + refine + " --refine-iterations 1" + later +
+                out("spelled_default")),
+            0)
+      << err_;
+  const std::string chain_default = testing::ReadTextFile(*root_ + "/chain_default.tum");
+  ASSERT_FALSE(chain_default.empty());
+  EXPECT_EQ(chain_default, testing::ReadTextFile(*root_ + "/spelled_default.tum"));
+  auto frames = localize::ReadTraceJson(*root_ + "/chain.json");
+  ASSERT_TRUE(frames.ok()) << frames.message();
+  ASSERT_EQ(frames->size(), 1u);
+  // The first stage, two refine stages, the Manhattan stage, eight translation stages, the forward stage.
+  EXPECT_EQ(frames->front().result.method,
+            "enforcenet+enforcenet+enforcenet+manhattan+enforcenet+enforcenet+enforcenet+enforcenet+enforcenet+"
+            "enforcenet+enforcenet+enforcenet+enforcenet");
+
+  ASSERT_EQ(Run(base + "--chain far" + out("chain_far")), 0) << err_;
+  ASSERT_EQ(Run(base + "--model " + m + "enforcenet-wide.pt --candidates 1" + refine + " --refine-iterations 3 3" +
+                later + out("spelled_far")),
+            0)
+      << err_;
+  const std::string chain_far = testing::ReadTextFile(*root_ + "/chain_far.tum");
+  ASSERT_FALSE(chain_far.empty());
+  EXPECT_EQ(chain_far, testing::ReadTextFile(*root_ + "/spelled_far.tum"));
+  EXPECT_NE(chain_far, chain_default);
+
+  // An option the chain sets, given too, wins.
+  ASSERT_EQ(Run(base + "--chain default --refine-iterations 2 --candidates 2" + out("chain_override")), 0) << err_;
+  ASSERT_EQ(Run(base + "--model " + m + "enforcenet.pt --candidates 2" + refine + " --refine-iterations 2" + later +
+                out("spelled_override")),
+            0)
+      << err_;
+  EXPECT_EQ(testing::ReadTextFile(*root_ + "/chain_override.tum"), testing::ReadTextFile(*root_ + "/spelled_override.tum"));
+  EXPECT_NE(testing::ReadTextFile(*root_ + "/chain_override.tum"), chain_default);
+
+  EXPECT_NE(Run(base + "--chain default --model " + m + "enforcenet.pt" + out("x")), 0);
+  EXPECT_THAT(err_, HasSubstr("--chain default: the chain sets the models"));
+  EXPECT_NE(Run(base + "--chain far --forward-model " + m + "enforcenet-forward640.pt" + out("x")), 0);
+  EXPECT_THAT(err_, HasSubstr("leave out --model, --refine-model, --translation-model and --forward-model"));
+  EXPECT_NE(Run(base + "--chain default --method nmi" + out("x")), 0);
+  EXPECT_THAT(err_, HasSubstr("the bundled chains run --method enforcenet, not nmi"));
+  EXPECT_NE(Run(base + "--chain fastest" + out("x")), 0);
+  EXPECT_THAT(err_, HasSubstr("--chain"));
+  // A resource folder without the models: the missing file is named.
+  const std::string empty = *root_ + "/no-models";
+  std::filesystem::create_directories(empty);
+  ASSERT_EQ(setenv("CAMLOC_RESOURCE_DIR", empty.c_str(), 1), 0);
+  EXPECT_NE(Run(base + "--chain default" + out("x")), 0);
+  EXPECT_THAT(err_, HasSubstr(empty + "/models/enforcenet.pt: no such model file"));
+  ASSERT_EQ(setenv("CAMLOC_RESOURCE_DIR", resources.c_str(), 1), 0);
 }
 
 }  // namespace

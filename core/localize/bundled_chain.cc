@@ -1,0 +1,44 @@
+#include "core/localize/bundled_chain.h"
+
+namespace camloc::localize {
+namespace {
+
+// The translation stages both chains end with: the 320x240 stage, its fine and finer
+// versions (the finer three times), the 480x360 stage three times; then the 640x480
+// forward stage (README, "Localization accuracy").
+void AddTranslationStages(BundledChain* c) {
+  const std::string finer = "models/enforcenet-translate320-finer.pt", at480 = "models/enforcenet-translate480.pt";
+  c->translation = {"models/enforcenet-translate320.pt", "models/enforcenet-translate320-fine.pt", finer, finer, finer,
+                    at480, at480, at480};
+  c->forward = {"models/enforcenet-forward640.pt"};
+}
+
+}  // namespace
+
+std::vector<std::string> BundledChainNames() { return {"default", "far"}; }
+
+Result<BundledChain> BundledChainNamed(const std::string& name) {
+  BundledChain c;
+  c.name = name;
+  c.refine = {"models/enforcenet-refine.pt", "models/enforcenet-refine2.pt"};
+  if (name == "default") {
+    c.first = "models/enforcenet.pt";
+    c.refine_iterations = {1, 1};
+    c.description = "guesses within about 0.5 m / 5 deg: the bundled model (4 candidates), both refine stages once, "
+                    "the Manhattan stage, the translation and forward stages";
+  } else if (name == "far") {
+    c.first = "models/enforcenet-wide.pt";
+    c.candidates = 1;
+    c.refine_iterations = {3, 3};
+    c.description = "guesses within about 2 m / 10 deg: the wide first stage (1 candidate), both refine stages three "
+                    "times, the Manhattan stage, the translation and forward stages";
+  } else {
+    std::string names;
+    for (const std::string& n : BundledChainNames()) names += (names.empty() ? "" : ", ") + n;
+    return Result<BundledChain>::Error("unknown chain '" + name + "' (the bundled chains: " + names + ")");
+  }
+  AddTranslationStages(&c);
+  return c;
+}
+
+}  // namespace camloc::localize

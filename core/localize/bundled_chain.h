@@ -1,0 +1,33 @@
+// The bundled localizer chains: which of the bundled model files (resources/models) run in
+// which stage, and the stage options that go with them. `camloc-cli localize --chain NAME`
+// and the GUI (started without --model) build their localizers from these, so that both
+// run what the README measures.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/base/status.h"
+
+namespace camloc::localize {
+
+struct BundledChain {
+  std::string name;
+  // Model files relative to the resource folder (camloc::ResourcePath), in stage order.
+  std::string first;                      // the first stage (candidates scored by the value)
+  std::vector<std::string> refine;        // the refine stages, plain regression
+  std::vector<int> refine_iterations;     // one per refine stage
+  int candidates = -1;                    // the first stage's candidates (-1: the localizer's default, 4)
+  bool manhattan = true;                  // the Manhattan rotation stage after the refine stages
+  std::vector<std::string> translation;   // the translation stages (a file may repeat)
+  std::vector<std::string> forward;       // the forward stages after them
+  std::string description;                // one line, for --help and the logs
+};
+
+// "default" (guesses within about 0.5 m / 5 deg) and "far" (about 2 m / 10 deg: the wide
+// first stage, one candidate, the refine stages three iterations each).
+std::vector<std::string> BundledChainNames();
+// The chain of that name; an error that lists the names otherwise.
+Result<BundledChain> BundledChainNamed(const std::string& name);
+
+}  // namespace camloc::localize

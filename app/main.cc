@@ -28,6 +28,7 @@
 #include "widgets/calibration_panel.h"
 #include "core/base/openmp_wait.h"
 #include "core/base/resources.h"
+#include "core/localize/bundled_chain.h"
 #include "tools/version.h"
 
 using namespace camloc::app;
@@ -164,7 +165,7 @@ int main(int argc, char** argv) {
     window.open_controller()->OpenModel(cli.value(model_opt));
   } else {
     // The bundled model, from the build tree or the installed share/camloc.
-    const QString bundled = QString::fromStdString(camloc::ResourcePath("models/enforcenet.pt"));
+    const QString bundled = QString::fromStdString(camloc::ResourcePath(camloc::localize::BundledChainNamed("default")->first));
     if (QFileInfo::exists(bundled)) window.open_controller()->OpenModel(bundled);
   }
   if (cli.isSet(refine_opt)) {
@@ -202,7 +203,7 @@ int main(int argc, char** argv) {
     window.localizer_controller()->OpenWideModel(cli.value(wide_opt));
   } else if (!cli.isSet(model_opt)) {
     // Open but not checked: it harms guesses within 0.5 m / 5 deg.
-    const QString path = QString::fromStdString(camloc::ResourcePath("models/enforcenet-wide.pt"));
+    const QString path = QString::fromStdString(camloc::ResourcePath(camloc::localize::BundledChainNamed("far")->first));
     if (QFileInfo::exists(path)) window.localizer_controller()->OpenWideModel(path);
   }
   if (!args.isEmpty()) window.open_controller()->Open(args.front(), cli.value(seq_opt));

@@ -396,7 +396,7 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
   app.add_flag("--nmi-polish", a->nmi_polish,
                "After the translation stages: NMI over the six degrees of freedom in a small region (--nmi-steps, "
                "--nmi-max-offset, --nmi-levels), then the Manhattan stage again (with --manhattan) and the last "
-               "--translation-model again (README: \"Polishing with mutual information\")");
+               "--translation-model again (docs/accuracy.md: \"Polishing with mutual information\")");
   app.add_option("--nmi-levels", a->nmi_levels, "--nmi-polish: coarse-to-fine levels (default 2)");
   app.add_option("--refine-model", a->refine_models,
                  "Learned: a second model run from the first one's estimate (e.g. one trained on small "
@@ -465,7 +465,7 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
   app.add_option("--forward-model", a->forward_models,
                  "After the --translation-model stages: one plain-regression iteration of this model whose "
                  "forward (camera z) translation alone is applied, the sideways and vertical parts dropped; "
-                 "repeatable (README: \"A 640x480 forward stage\")");
+                 "repeatable (docs/accuracy.md: \"A 640x480 forward stage\")");
   app.add_flag("--forward-vertical", a->forward_vertical,
                "The --forward-model stages apply the vertical (camera y) part of the translation too, only the "
                "sideways part dropped");
@@ -489,7 +489,7 @@ CommandRegistrar registrar("localize", 40, [](CLI::App& app) {
       app.add_option("--start-radius", a->start_radius_m, "--starts: ends closer than this (m) agree")->capture_default_str();
   auto* start_fusion = app.add_option("--start-fusion", a->start_fusion,
                                       "--starts: keep the chosen end, or the mean of the ends that agree with it "
-                                      "(within --start-radius; README: \"Averaging the starts' ends\")")
+                                      "(within --start-radius; docs/accuracy.md: \"Averaging the starts' ends\")")
                            ->check(CLI::IsMember({"chosen", "mean"}))
                            ->capture_default_str();
   app.add_flag("--quiet", a->quiet, "No progress line");

@@ -25,7 +25,7 @@ struct LocalizerPanelValues {
   bool manhattan = true;    // learned: the Manhattan rotation stage last (core/localize/manhattan.h)
   // The Manhattan stage turns up to 6 deg (coarse level sigma 4 deg, the 1.5 deg search beside
   // it, turns beyond 1.5 deg penalised) instead of 1.5 deg: camloc-cli localize
-  // --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5, the default (README "A wider
+  // --manhattan-max-correction 6 --manhattan-sigma 4 2 0.5, the default (docs/accuracy.md "A wider
   // Manhattan search", "The wider search again"); false: 1.5 deg, levels 2 and 0.5 deg.
   bool manhattan_wider = true;
   // Learned, with a wide model open: it takes the model's place as the first stage (far

@@ -59,10 +59,10 @@ struct LearnedLocalizerOptions {
   // With correct_rotation false: only the forward (camera z) part of the predicted
   // translation is applied, the sideways and vertical parts dropped (a stage that sees the
   // forward error best but whose sideways estimate is worse than the stages before it:
-  // README "A 640x480 forward stage"). Check() refuses it with correct_rotation.
+  // docs/accuracy.md "A 640x480 forward stage"). Check() refuses it with correct_rotation.
   bool forward_only = false;
   // With forward_only: the vertical (camera y) part is applied too, only the sideways part
-  // dropped (camloc-cli localize --forward-vertical; README "A 640x480 forward stage").
+  // dropped (camloc-cli localize --forward-vertical; docs/accuracy.md "A 640x480 forward stage").
   bool forward_vertical = false;
   uint64_t seed = 1;
   // Rendering of the depth images the network sees (size: the network's input size).

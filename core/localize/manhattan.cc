@@ -187,7 +187,7 @@ std::vector<ManhattanSegment> ExtractManhattanSegments(const cv::Mat& image, con
     // LSD shrinks the image with cv::resize, whose pixel x' lies at (x' + 0.5) / s - 0.5 of
     // the image, and returns x' / s: every end point lies 0.5 (1 / s - 1) pixels up and to the
     // left of the edge (0.33 px at s = 0.6), which turns the rotation by about that over the
-    // focal length (0.04 degrees at f = 500). Put back (README "LSD's half-pixel shift and
+    // focal length (0.04 degrees at f = 500). Put back (docs/accuracy.md "LSD's half-pixel shift and
     // sub-pixel segments").
     const float shift = static_cast<float>(LsdScaleShiftPx(lsd_scale));
     for (cv::Vec4f& l : at_scale)

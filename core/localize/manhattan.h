@@ -39,8 +39,8 @@ struct ManhattanOptions {
   // LSD runs at each of these scales at the camera's size, and every segment found counts.
   // Its Gaussian subsampling, sigma 0.6 / scale, smooths the image noise before the
   // gradients are taken, so that the noise of darker images stays out of the segments
-  // (OpenCV's default is 0.8; README "LSD's smoothing in the Manhattan stage"). With the
-  // segments refitted (refine_sigma_px) the scales 0.5 and 0.6 did best (README "LSD's
+  // (OpenCV's default is 0.8; docs/accuracy.md "LSD's smoothing in the Manhattan stage"). With the
+  // segments refitted (refine_sigma_px) the scales 0.5 and 0.6 did best (docs/accuracy.md "LSD's
   // half-pixel shift and sub-pixel segments"; before, 0.6 and 0.8: "Both LSD scales again").
   // Not used when max_width shrinks the image (then LSD runs once at scale 1).
   std::vector<double> lsd_scales{0.5, 0.6};
@@ -48,21 +48,21 @@ struct ManhattanOptions {
   // is too uncertain.
   double min_length_px = 15;
   // A segment weighs its length to this power in the score (a longer segment's direction is
-  // surer; 1.5 was chosen on frames 20-49 of the seed-3 garages and the demo garage: README
+  // surer; 1.5 was chosen on frames 20-49 of the seed-3 garages and the demo garage: docs/accuracy.md
   // "The Manhattan stage").
   double length_weight_exponent = 1.5;
   // A segment's direction is trusted to within this many pixels over its length: at a level
   // of tolerance sigma its own tolerance is sqrt(sigma^2 + (segment_tolerance_px / length)^2)
   // radians, so at the fine levels a short segment, whose direction the image's noise turns
   // most, pulls the rotation less than a long one (0: sigma for every segment). 0.5 was
-  // chosen on frames 20-49 of the seed-3 garages: README "Each segment's own tolerance".
+  // chosen on frames 20-49 of the seed-3 garages: docs/accuracy.md "Each segment's own tolerance".
   double segment_tolerance_px = 0.5;
   // Each segment's line refitted to the image's edge at sub-pixel precision (0 = LSD's line
   // as it is): along the segment, every pixel, the edge's position across it is the peak of
   // the gradient across it (the image smoothed by a Gaussian of this sigma, pixels; peak
   // within 1.5 px of LSD's line, parabola through the three samples about it), and the line
   // is the gradient-weighted total least-squares fit of those positions (RefineSegment).
-  // 0.7 was chosen on the tuning frames (README "LSD's half-pixel shift and sub-pixel
+  // 0.7 was chosen on the tuning frames (docs/accuracy.md "LSD's half-pixel shift and sub-pixel
   // segments"). Not done for a camera with lens distortion (its straight 3-D lines are
   // curves in the image).
   double refine_sigma_px = 0.7;
@@ -76,7 +76,7 @@ struct ManhattanOptions {
   // 90 degrees, and an image with few lines can be fitted by a wrong turn. The learned
   // stages leave a few frames 2-6 degrees off, which the wide search brings back; it used to
   // turn some frames of dark, noisy images the wrong way, and since each segment has its own
-  // tolerance and LSD runs at two scales it gains on the garages never seen too (README "A
+  // tolerance and LSD runs at two scales it gains on the garages never seen too (docs/accuracy.md "A
   // wider Manhattan search", "The wider search again"). WithNarrowSearch(): 1.5 degrees.
   double max_correction_deg = 6;
   // When max_correction_deg is larger than this, a second search runs within this smaller
@@ -86,14 +86,14 @@ struct ManhattanOptions {
   double narrow_correction_deg = 1.5;
   // With both searches, an end turned beyond narrow_correction_deg must score higher by
   // this fraction per degree beyond it to be kept (0: the higher score wins). 0.02 was
-  // chosen on the tuning frames: README "A wider Manhattan search".
+  // chosen on the tuning frames: docs/accuracy.md "A wider Manhattan search".
   double wide_turn_penalty = 0.02;
 
   Status Check() const;
   // The options of level `level` alone (0-based, < sigma_deg.size()): its σ and its simplex
   // step (step_deg / 3^level), so that a viewer can run the levels one at a time.
   ManhattanOptions Level(int level) const;
-  // These options with the wider search of README "A wider Manhattan search" (the default):
+  // These options with the wider search of docs/accuracy.md "A wider Manhattan search" (the default):
   // turns up to 6 degrees, a sigma = 4 degree level first ({4, 2, 0.5}); the narrow search
   // and the penalty as set. camloc-cli localize --manhattan-max-correction 6
   // --manhattan-sigma 4 2 0.5; the GUI's "up to 6°".

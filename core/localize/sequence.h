@@ -7,7 +7,7 @@
 // thread in all, so the results do not depend on how many frames run at once, nor on the
 // machine's core count. Within-frame threading (LibTorch's and the renderer's) sums in an
 // order that depends on the thread count, and the stages amplify those float differences
-// to centimetres (README, "How far the figures move between runs").
+// to centimetres (docs/accuracy.md, "How far the figures move between runs").
 //
 // Frames whose initial guess is the previous frame's estimate depend on each other and
 // run one at a time.

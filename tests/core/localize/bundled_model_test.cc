@@ -247,7 +247,7 @@ TEST_F(BundledModel, WideStageBringsFarGuessesIn) {
   ASSERT_TRUE(wide_net && first && refine && refine2);
   const auto& renderer = *renderer_;
   const dataset::Sequence* seq = seq_;
-  // The far-guess chain's learned stages (README, "A first stage for far guesses"):
+  // The far-guess chain's learned stages (docs/accuracy.md, "A first stage for far guesses"):
   // camloc-cli localize --model enforcenet-wide.pt --candidates 1 --refine-model
   // enforcenet-refine.pt --refine-model enforcenet-refine2.pt --refine-iterations 3 3.
   LearnedLocalizerOptions wide_options;

@@ -516,7 +516,7 @@ TEST(Manhattan, ReducesRotationErrorOnAGeneratedGarage) {
   std::printf("Manhattan stage, demo garage, %zu frames: median E_rot %.2f -> %.2f deg\n", before.size(), b, a);
   // 0.96 -> 0.29 deg (LSD's segments at 0.6 and 0.8, before their half-pixel shift was put
   // back: 0.38 deg; LSD at 0.6 alone: 0.46 deg without each segment's own tolerance, 0.50 deg
-  // with it; README "Each segment's own tolerance", "LSD's half-pixel shift and sub-pixel
+  // with it; docs/accuracy.md "Each segment's own tolerance", "LSD's half-pixel shift and sub-pixel
   // segments").
   EXPECT_LT(a, 0.5 * b);
 }
@@ -553,7 +553,7 @@ void SegmentError(const cv::Vec4f& l, double x0, double y0, double deg, double* 
 
 // The sub-pixel refit finds a noisy edge's line from a segment put 0.8 px beside it and turned
 // by 1 degree. (On such ideal straight edges LSD's own direction is finer still, 0.01 degrees;
-// on the garages' images the refit's are better: README "LSD's half-pixel shift and sub-pixel
+// on the garages' images the refit's are better: docs/accuracy.md "LSD's half-pixel shift and sub-pixel
 // segments".)
 TEST(Manhattan, RefitSegmentsFindTheEdgeToASubPixel) {
   std::vector<double> refit_angle, refit_offset;
@@ -675,7 +675,7 @@ TEST(Manhattan, LsdSmoothingKeepsImageNoiseOutOfTheRotation) {
 
 // On the generated garage's images, from 1 degree of noise, the default segments (refitted,
 // LSD at 0.5 and 0.6) end nearer the true rotation than LSD's own segments at 0.6 and 0.8, the
-// default before (README "LSD's half-pixel shift and sub-pixel segments").
+// default before (docs/accuracy.md "LSD's half-pixel shift and sub-pixel segments").
 TEST(Manhattan, RefitSegmentsTurnNearerOnAGeneratedGarage) {
   ManhattanOptions lsd_only;
   lsd_only.refine_sigma_px = 0;

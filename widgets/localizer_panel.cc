@@ -94,6 +94,11 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   translation_iterations_->setToolTip(tr("Translation stages: the translation models in order, the last repeated"));
   forward_model_ = new QLabel(this);
   shrinkable(forward_model_);
+  forward_vertical_ = new QCheckBox(tr("vertical too"), this);
+  forward_vertical_->setChecked(false);
+  forward_vertical_->setToolTip(tr("The forward stages also apply the vertical part of their prediction (camera "
+                                   "y), only the sideways part dropped: lower medians on the test garages, a "
+                                   "slightly higher mean on the unseen ones, so not the default"));
   SetTranslationModel({});
   SetForwardModel({});
   auto* manhattan_row = new QHBoxLayout();
@@ -104,7 +109,10 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
   translation_row->addWidget(translation_iterations_);
   translation_row->addWidget(translation_model_, 1);
   form->addRow(tr("Translation"), translation_row);
-  form->addRow(tr("Forward"), forward_model_);
+  auto* forward_row = new QHBoxLayout();
+  forward_row->addWidget(forward_vertical_);
+  forward_row->addWidget(forward_model_, 1);
+  form->addRow(tr("Forward"), forward_row);
   nmi_channel_ = new QComboBox(this);
   nmi_channel_->addItems({"auto", "intensity", "depth-edges", "both"});
   nmi_channel_->setToolTip(tr("nmi: what the grey image is compared with: the map's intensity, its "
@@ -246,6 +254,7 @@ LocalizerPanelValues LocalizerPanel::values() const {
   v.manhattan_wider = manhattan_wider_->isChecked();
   v.wide = wide_->isChecked();
   v.translation_iterations = translation_iterations_->value();
+  v.forward_vertical = forward_vertical_->isChecked();
   v.starts = starts_->value();
   v.start_mean = start_mean_->isChecked();
   v.start_spread_m = start_spread_m_->value();
@@ -308,7 +317,10 @@ void LocalizerPanel::SetForwardModel(const QStringList& names) {
   forward_model_->setToolTip(tr("After the translation stages: one iteration of each of these networks, of "
                                 "its prediction the move along the camera's optical axis alone: %1")
                                  .arg(names.empty() ? tr("none open (File > Open forward model)") : Chain(names)));
+  forward_vertical_->setEnabled(!names.empty());
 }
+
+void LocalizerPanel::SetForwardVertical(bool on) { forward_vertical_->setChecked(on); }
 
 QString LocalizerPanel::forward_model_text() const { return forward_model_->text(); }
 

@@ -33,6 +33,9 @@ struct LocalizerPanelValues {
   // translation stages are the default chain's); unchecking it puts back what was set before.
   bool wide = false;
   int translation_iterations = 1;  // learned, with translation models open: the translation stages
+  // The forward stages apply the vertical part (camera y) of their prediction too, only the
+  // sideways part dropped (camloc-cli localize --forward-vertical; not the default).
+  bool forward_vertical = false;
   // Run and Run sequence: starts per frame (1: the guess alone; more: MultiStartLocalizer,
   // the others drawn within +-start_spread_m per axis, +-start_spread_deg per angle).
   int starts = 1;
@@ -74,6 +77,7 @@ class LocalizerPanel : public QWidget {
   // optical axis alone), empty when none.
   void SetForwardModel(const QStringList& names);
   QString forward_model_text() const;  // what the dock shows of them
+  void SetForwardVertical(bool on);
   void SetStarts(int n, double spread_m, double spread_deg);
   void SetStartMean(bool on);
   // The refine model's file name, or empty when none is open (its options are disabled then).
@@ -118,6 +122,7 @@ class LocalizerPanel : public QWidget {
   QCheckBox* wide_;
   QSpinBox* translation_iterations_;
   QLabel* forward_model_;
+  QCheckBox* forward_vertical_;
   QSpinBox* starts_;
   QDoubleSpinBox *start_spread_m_, *start_spread_deg_;
   QCheckBox* start_mean_;

@@ -301,12 +301,14 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   // forward model open, after the translation stages (as camloc-cli localize
   // --forward-model).
   const int num_forward = translation ? static_cast<int>(forward_nets_.size()) : 0;
-  auto make_after_manhattan = [this, &renderer, &o, num_learned, num_translation, num_forward](int k) {
+  const bool forward_vertical = values.forward_vertical;
+  auto make_after_manhattan = [this, &renderer, &o, num_learned, num_translation, num_forward,
+                               forward_vertical](int k) {
     const bool last = k + 1 == num_translation + num_forward;
     if (k >= num_translation) {
       return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
           renderer, localize::MakeTranslationPredictor(forward_nets_[static_cast<size_t>(k - num_translation)]),
-          o.ForwardStage(num_learned - 1 + k, last)));
+          o.ForwardStage(num_learned - 1 + k, last, forward_vertical)));
     }
     const auto& net = translation_nets_[std::min(static_cast<size_t>(k), translation_nets_.size() - 1)];
     return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(

@@ -479,6 +479,25 @@ TEST_F(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
       EXPECT_EQ(its[k].pose_before.translation(), its[k - 1].pose_after.translation());
     }
   }
+  // "vertical too": the forward stage applies its prediction's vertical part as well, and
+  // still no sideways part (camloc-cli localize --forward-vertical).
+  window.localizer_panel()->SetForwardVertical(true);
+  EXPECT_TRUE(window.localizer_panel()->values().forward_vertical);
+  window.localizer_controller()->Run();
+  ASSERT_TRUE(jobs.WaitForIdle(60000));
+  {
+    const auto& last = window.localizer_controller()->iterations().back();
+    EXPECT_EQ(last.stage, 12);
+    ASSERT_EQ(last.candidates.size(), 1u);
+    const Eigen::Vector3d moved =
+        last.pose_before.rotation().conjugate() * (last.pose_after.translation() - last.pose_before.translation());
+    const Eigen::Vector3d predicted = last.candidates[0].delta.translation();
+    EXPECT_LT(std::abs(moved.x()), 1e-9);
+    EXPECT_GT(std::abs(moved.y()), 0.0);
+    EXPECT_NEAR(moved.y(), predicted.y(), 1e-9);
+    EXPECT_NEAR(moved.z(), predicted.z(), 1e-9);
+  }
+  window.localizer_panel()->SetForwardVertical(false);
   expect_steps_give_the_run();
 #ifdef CAMLOC_CLI_PATH
   // Run sequence with the whole chain gives what camloc-cli localize gives for the same

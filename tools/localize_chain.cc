@@ -75,13 +75,14 @@ Status ApplyBundledChain(LocalizeArgs* a) {
                          "/models; CAMLOC_RESOURCE_DIR chooses the folder)");
   };
   if (Status st = path(chain->first, &a->model); !st.ok()) return st;
-  for (const auto* list : {&chain->refine, &chain->translation, &chain->forward}) {
-    auto& to = list == &chain->refine ? a->refine_models
-               : list == &chain->translation ? a->translation_models : a->forward_models;
-    for (const std::string& relative : *list) {
+  const std::pair<const std::vector<std::string>*, std::vector<std::string>*> lists[] = {
+      {&chain->refine, &a->refine_models}, {&chain->translation, &a->translation_models},
+      {&chain->forward, &a->forward_models}};
+  for (const auto& [from, to] : lists) {
+    for (const std::string& relative : *from) {
       std::string p;
       if (Status st = path(relative, &p); !st.ok()) return st;
-      to.push_back(p);
+      to->push_back(p);
     }
   }
   if (!a->refine_iterations_given) a->refine_iterations = chain->refine_iterations;

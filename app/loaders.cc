@@ -4,7 +4,6 @@
 #include <filesystem>
 
 #include "core/io/trajectory_io.h"
-#include "core/localize/bundled_chain.h"
 
 namespace fs = std::filesystem;
 
@@ -87,11 +86,5 @@ Result<SequenceData> LoadSequence(const std::string& dir) {
 std::string MapPathForSequence(const std::string& sequence_dir) {
   return (fs::path(sequence_dir).parent_path() / "map.pcd").string();
 }
-
-std::vector<std::string> BundledRefineModels() { return localize::BundledChainNamed("default")->refine; }
-
-std::vector<std::string> BundledTranslationModels() { return localize::BundledChainNamed("default")->translation; }
-
-std::string BundledForwardModel() { return localize::BundledChainNamed("default")->forward.front(); }
 
 }  // namespace camloc::app

@@ -23,13 +23,4 @@ Result<SequenceData> LoadSequence(const std::string& dir);
 // The map of a sequence: <garage>/map.pcd, the sequence's parent.
 std::string MapPathForSequence(const std::string& sequence_dir);
 
-// The bundled chain the GUI opens when started without --model (camloc-cli localize
-// --chain default; core/localize/bundled_chain.h), as paths below the resources folder
-// ("models/NAME.pt"; camloc::ResourcePath finds them): the refine stages, in order; the
-// translation stages, in order (the 320x240 stage, the fine one, the finer one three times
-// and the 480x360 one three times); the forward stage after them (the 640x480 network).
-std::vector<std::string> BundledRefineModels();
-std::vector<std::string> BundledTranslationModels();
-std::string BundledForwardModel();
-
 }  // namespace camloc::app

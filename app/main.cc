@@ -161,50 +161,47 @@ int main(int argc, char** argv) {
   window.show();
 
   const QStringList args = cli.positionalArguments();
-  if (cli.isSet(model_opt)) {
+  // Without --model the GUI opens the bundled chains' files (camloc-cli localize --chain
+  // default; the far chain's first stage as the wide model), from the build tree or the
+  // installed share/camloc: those of each list that are present, in order.
+  const camloc::localize::BundledChain chain = *camloc::localize::BundledChainNamed("default");
+  const auto present = [](const std::vector<std::string>& names) {
+    QStringList paths;
+    for (const std::string& name : names) {
+      const QString path = QString::fromStdString(camloc::ResourcePath(name));
+      if (!QFileInfo::exists(path)) break;
+      paths << path;
+    }
+    return paths;
+  };
+  const bool bundled = !cli.isSet(model_opt);
+  if (!bundled) {
     window.open_controller()->OpenModel(cli.value(model_opt));
-  } else {
-    // The bundled model, from the build tree or the installed share/camloc.
-    const QString bundled = QString::fromStdString(camloc::ResourcePath(camloc::localize::BundledChainNamed("default")->first));
-    if (QFileInfo::exists(bundled)) window.open_controller()->OpenModel(bundled);
+  } else if (const QStringList first = present({chain.first}); !first.isEmpty()) {
+    window.open_controller()->OpenModel(first.front());  // the bundled model
   }
   if (cli.isSet(refine_opt)) {
     window.open_controller()->OpenRefineModels(cli.values(refine_opt));
-  } else if (!cli.isSet(model_opt)) {
-    // The bundled refine stages go with the bundled model (those present, in order).
-    QStringList bundled;
-    for (const std::string& name : camloc::app::BundledRefineModels()) {
-      const QString path = QString::fromStdString(camloc::ResourcePath(name));
-      if (!QFileInfo::exists(path)) break;
-      bundled << path;
-    }
-    window.open_controller()->OpenRefineModels(bundled);
+  } else if (bundled) {
+    window.open_controller()->OpenRefineModels(present(chain.refine));
   }
   if (cli.isSet(translation_opt)) {
     window.localizer_controller()->OpenTranslationModels(cli.values(translation_opt));
-  } else if (!cli.isSet(model_opt)) {
-    // The bundled translation stages (those present, in order).
-    QStringList bundled;
-    for (const std::string& name : camloc::app::BundledTranslationModels()) {
-      const QString path = QString::fromStdString(camloc::ResourcePath(name));
-      if (!QFileInfo::exists(path)) break;
-      bundled << path;
-    }
-    window.localizer_controller()->OpenTranslationModels(bundled);
+  } else if (bundled) {
+    window.localizer_controller()->OpenTranslationModels(present(chain.translation));
   }
   if (cli.isSet(forward_opt)) {
     window.localizer_controller()->OpenForwardModels(cli.values(forward_opt));
-  } else if (!cli.isSet(model_opt)) {
-    // The bundled forward stage.
-    const QString path = QString::fromStdString(camloc::ResourcePath(camloc::app::BundledForwardModel()));
-    if (QFileInfo::exists(path)) window.localizer_controller()->OpenForwardModels({path});
+  } else if (bundled) {
+    if (const QStringList forward = present(chain.forward); !forward.isEmpty())
+      window.localizer_controller()->OpenForwardModels(forward);
   }
   if (cli.isSet(wide_opt)) {
     window.localizer_controller()->OpenWideModel(cli.value(wide_opt));
-  } else if (!cli.isSet(model_opt)) {
+  } else if (bundled) {
     // Open but not checked: it harms guesses within 0.5 m / 5 deg.
-    const QString path = QString::fromStdString(camloc::ResourcePath(camloc::localize::BundledChainNamed("far")->first));
-    if (QFileInfo::exists(path)) window.localizer_controller()->OpenWideModel(path);
+    if (const QStringList wide = present({camloc::localize::BundledChainNamed("far")->first}); !wide.isEmpty())
+      window.localizer_controller()->OpenWideModel(wide.front());
   }
   if (!args.isEmpty()) window.open_controller()->Open(args.front(), cli.value(seq_opt));
 

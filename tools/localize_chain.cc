@@ -87,7 +87,7 @@ Status ApplyBundledChain(LocalizeArgs* a) {
   }
   if (!a->refine_iterations_given) a->refine_iterations = chain->refine_iterations;
   if (a->candidates == -1) a->candidates = chain->candidates;
-  a->manhattan = a->manhattan || chain->manhattan;
+  a->manhattan = true;
   return Status::Ok();
 }
 

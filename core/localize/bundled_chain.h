@@ -18,7 +18,7 @@ struct BundledChain {
   std::vector<std::string> refine;        // the refine stages, plain regression
   std::vector<int> refine_iterations;     // one per refine stage
   int candidates = -1;                    // the first stage's candidates (-1: the localizer's default, 4)
-  bool manhattan = true;                  // the Manhattan rotation stage after the refine stages
+  // Both chains run the Manhattan rotation stage after the refine stages.
   std::vector<std::string> translation;   // the translation stages (a file may repeat)
   std::vector<std::string> forward;       // the forward stages after them
   std::string description;                // one line, for --help and the logs

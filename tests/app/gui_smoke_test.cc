@@ -26,6 +26,7 @@
 #include "core/io/image_io.h"
 #include "core/io/point_cloud_io.h"
 #include "core/io/trajectory_io.h"
+#include "core/localize/bundled_chain.h"
 #include "tests/app/gui_smoke_data.h"
 #include "tests/app/main_window_harness.h"
 #include "tests/testing/testing.h"
@@ -429,13 +430,13 @@ TEST_F(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   // the 480x360 one three times each (each file read once, shared by its three stages).
   QStringList bundled;
   std::string bundled_cli;  // the same as camloc-cli localize options
-  for (const std::string& name : BundledTranslationModels()) {
+  for (const std::string& name : localize::BundledChainNamed("default")->translation) {
     bundled << QString(CAMLOC_SOURCE_DIR) + "/resources/" + QString::fromStdString(name);
     bundled_cli += " --translation-model " + bundled.back().toStdString();
   }
   window.localizer_controller()->OpenTranslationModels(bundled);
   // And the bundled forward stage after them.
-  const QString forward = QString(CAMLOC_SOURCE_DIR) + "/resources/" + QString::fromStdString(BundledForwardModel());
+  const QString forward = QString(CAMLOC_SOURCE_DIR) + "/resources/" + QString::fromStdString(localize::BundledChainNamed("default")->forward.front());
   bundled_cli += " --forward-model " + forward.toStdString();
   window.localizer_controller()->OpenForwardModels({forward});
   ASSERT_TRUE(jobs.WaitForIdle(60000));

@@ -32,7 +32,6 @@ TEST(BundledChainTest, EveryChainNamesBundledFilesAndFittingOptions) {
     ASSERT_FALSE(c->refine.empty());
     EXPECT_EQ(c->refine_iterations.size(), c->refine.size());
     for (int it : c->refine_iterations) EXPECT_GT(it, 0);
-    EXPECT_TRUE(c->manhattan);
     ASSERT_FALSE(c->translation.empty());
     ASSERT_EQ(c->forward.size(), 1u);
     for (const auto* list : {&c->refine, &c->translation, &c->forward})

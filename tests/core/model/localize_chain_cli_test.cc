@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -412,6 +413,13 @@ TEST_F(LocalizeChainCliTest, BundledChainsRunTheStagesTheirOptionsSpellOut) {
   const std::string seq = *root_ + "/data/G0/T1_J0_K0";
   const std::string resources = std::string(CAMLOC_SOURCE_DIR) + "/resources";
   const std::string m = resources + "/models/";
+  // CAMLOC_RESOURCE_DIR as the test found it, put back at the end of the test.
+  const char* env = std::getenv("CAMLOC_RESOURCE_DIR");
+  const std::optional<std::string> saved = env ? std::optional<std::string>(env) : std::nullopt;
+  struct Restore {
+    const std::optional<std::string>& value;
+    ~Restore() { value ? setenv("CAMLOC_RESOURCE_DIR", value->c_str(), 1) : unsetenv("CAMLOC_RESOURCE_DIR"); }
+  } restore{saved};
   ASSERT_EQ(setenv("CAMLOC_RESOURCE_DIR", resources.c_str(), 1), 0);
   const std::string base = "localize --data " + seq + " --frames 0:1 --threads 1 --quiet ";
   const auto out = [&](const std::string& name) { return " --out " + *root_ + "/" + name + ".tum"; };
@@ -473,7 +481,6 @@ TEST_F(LocalizeChainCliTest, BundledChainsRunTheStagesTheirOptionsSpellOut) {
   ASSERT_EQ(setenv("CAMLOC_RESOURCE_DIR", empty.c_str(), 1), 0);
   EXPECT_NE(Run(base + "--chain default" + out("x")), 0);
   EXPECT_THAT(err_, HasSubstr(empty + "/models/enforcenet.pt: no such model file"));
-  ASSERT_EQ(setenv("CAMLOC_RESOURCE_DIR", resources.c_str(), 1), 0);
 }
 
 }  // namespace

@@ -430,13 +430,14 @@ TEST_F(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   // the 480x360 one three times each (each file read once, shared by its three stages).
   QStringList bundled;
   std::string bundled_cli;  // the same as camloc-cli localize options
-  for (const std::string& name : localize::BundledChainNamed("default")->translation) {
+  const localize::BundledChain chain = *localize::BundledChainNamed("default");
+  for (const std::string& name : chain.translation) {
     bundled << QString(CAMLOC_SOURCE_DIR) + "/resources/" + QString::fromStdString(name);
     bundled_cli += " --translation-model " + bundled.back().toStdString();
   }
   window.localizer_controller()->OpenTranslationModels(bundled);
   // And the bundled forward stage after them.
-  const QString forward = QString(CAMLOC_SOURCE_DIR) + "/resources/" + QString::fromStdString(localize::BundledChainNamed("default")->forward.front());
+  const QString forward = QString(CAMLOC_SOURCE_DIR) + "/resources/" + QString::fromStdString(chain.forward.front());
   bundled_cli += " --forward-model " + forward.toStdString();
   window.localizer_controller()->OpenForwardModels({forward});
   ASSERT_TRUE(jobs.WaitForIdle(60000));

@@ -41,6 +41,13 @@ if(CAMLOC_BUILD_BENCHMARKS AND TARGET camloc_model)
              --translation-model ${CMAKE_SOURCE_DIR}/resources/models/enforcenet-translate320.pt)
     set_tests_properties(bench_localize_refine PROPERTIES LABELS bench TIMEOUT 120
       PASS_REGULAR_EXPRESSION "refine stage [^\n]*enforcenet-refine.pt: 2 iterations, plain regression\nrefine stage [^\n]*enforcenet.pt: 2 iterations, plain regression\nmanhattan stage: [^\n]*\ntranslation stage [^\n]*enforcenet-translate320.pt: [^\n]*mirror averaging on\n.*summary median_ms=[0-9.]+ p95_ms=[0-9.]+\n$")
+    # The bundled default chain (camloc-cli localize --chain default): its stages listed in
+    # order, the translation stages' files as the chain repeats them, the forward stage last
+    # (ctest's expressions have no {n}: the repeats are written out).
+    add_test(NAME bench_localize_chain COMMAND camloc-bench-localize --chain default --frames 1 --threads 2)
+    set_tests_properties(bench_localize_chain PROPERTIES LABELS bench TIMEOUT 300
+      ENVIRONMENT "CAMLOC_RESOURCE_DIR=${CMAKE_SOURCE_DIR}/resources"
+      PASS_REGULAR_EXPRESSION "model [^\n]*models/enforcenet.pt [^\n]*\n[^\n]*\nsettings K=4 [^\n]*\nchain default [^\n]*\nrefine stage [^\n]*enforcenet-refine.pt: 1 iterations[^\n]*\nrefine stage [^\n]*enforcenet-refine2.pt: 1 iterations[^\n]*\nmanhattan stage: [^\n]*\ntranslation stage [^\n]*enforcenet-translate320.pt: [^\n]*\ntranslation stage [^\n]*enforcenet-translate320-fine.pt: [^\n]*\ntranslation stage [^\n]*enforcenet-translate320-finer.pt: [^\n]*\ntranslation stage [^\n]*enforcenet-translate320-finer.pt: [^\n]*\ntranslation stage [^\n]*enforcenet-translate320-finer.pt: [^\n]*\ntranslation stage [^\n]*enforcenet-translate480.pt: [^\n]*\ntranslation stage [^\n]*enforcenet-translate480.pt: [^\n]*\ntranslation stage [^\n]*enforcenet-translate480.pt: [^\n]*\nforward stage [^\n]*enforcenet-forward640.pt: 1 iteration, forward translation only, mirror averaging on\n.*summary median_ms=[0-9.]+ p95_ms=[0-9.]+\n$")
     # The throughput of a sequence both ways (one frame at a time on two threads, two at
     # once on one each): a line a round, the summary last.
     add_test(NAME bench_localize_throughput COMMAND camloc-bench-localize --throughput --frames 4 --rounds 2

@@ -8,10 +8,15 @@
 //   camloc-bench-localize [--frames N] [--model MODEL] [--candidates K] [--iterations I]
 //                         [--threads T] [--refine-model MODEL2 [--refine-iterations N]]
 //                         [--manhattan] [--translation-model MODEL3 [--translation-mirror on|off]]
+//                         [--forward-model MODEL4] [--chain default|far]
 // (--refine-model may be repeated: one stage each, --refine-iterations for every one;
 // --manhattan adds the Manhattan rotation stage last, as camloc-cli localize --manhattan;
-// --translation-model adds the translation stage after it, averaged over the mirror image
-// unless --translation-mirror off.)
+// --translation-model adds a translation stage after it, averaged over the mirror image
+// unless --translation-mirror off; --forward-model a forward stage after those (the
+// forward translation alone). Both may be repeated, a stage each. --chain NAME builds
+// the bundled chain of that name (core/localize/bundled_chain.h: the stages and models
+// camloc-cli localize --chain NAME runs) from the resource folder's models, in place of
+// the model options; --candidates and --refine-iterations still apply.)
 //
 // --throughput [--rounds R] times a sequence instead: the same frames localized one at a
 // time on T threads (camloc-cli localize --parallel within), then T at once on one thread
@@ -23,14 +28,17 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "core/base/openmp_wait.h"
 #include "core/base/parallel.h"
+#include "core/base/resources.h"
 #include "core/base/timer.h"
 #include "core/geometry/perturb.h"
+#include "core/localize/bundled_chain.h"
 #include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/manhattan.h"
@@ -55,11 +63,11 @@ int main(int argc, char** argv) {
   RestartWithShortOpenMpSpin(argv);
   int frames = 40, threads = 0;
   std::string model_path;
-  std::vector<std::string> refine_paths;
-  int refine_iterations = 1;
-  bool manhattan = false, throughput = false;
+  std::vector<std::string> refine_paths, translation_paths, forward_paths;
+  std::vector<int> refine_iterations{1};  // one for every refine stage, or one each (--chain)
+  bool manhattan = false, throughput = false, candidates_given = false, refine_iterations_given = false;
   int rounds = 3;
-  std::string translation_path, translation_mirror = "on";
+  std::string translation_mirror = "on", chain_name;
   localize::LearnedLocalizerOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -72,13 +80,15 @@ int main(int argc, char** argv) {
     };
     if (a == "--frames") frames = std::atoi(next());
     else if (a == "--model") model_path = next();
-    else if (a == "--candidates") options.num_candidates = std::atoi(next());
+    else if (a == "--candidates") options.num_candidates = std::atoi(next()), candidates_given = true;
     else if (a == "--iterations") options.max_iterations = std::atoi(next());
     else if (a == "--threads") threads = std::atoi(next());
     else if (a == "--refine-model") refine_paths.push_back(next());
-    else if (a == "--refine-iterations") refine_iterations = std::atoi(next());
+    else if (a == "--refine-iterations") refine_iterations = {std::atoi(next())}, refine_iterations_given = true;
     else if (a == "--manhattan") manhattan = true;
-    else if (a == "--translation-model") translation_path = next();
+    else if (a == "--translation-model") translation_paths.push_back(next());
+    else if (a == "--forward-model") forward_paths.push_back(next());
+    else if (a == "--chain") chain_name = next();
     else if (a == "--translation-mirror") translation_mirror = next();
     else if (a == "--throughput") throughput = true;
     else if (a == "--rounds") rounds = std::atoi(next());
@@ -86,12 +96,45 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "usage: camloc-bench-localize [--frames N] [--model MODEL] [--candidates K] "
                            "[--iterations I] [--threads T] [--refine-model MODEL2 [--refine-iterations N]] "
                            "[--manhattan] [--translation-model MODEL3 [--translation-mirror on|off]] "
-                           "[--throughput [--rounds R]]\n");
+                           "[--forward-model MODEL4] [--chain default|far] [--throughput [--rounds R]]\n");
       return 2;
     }
   }
   if (translation_mirror != "on" && translation_mirror != "off") {
     std::fprintf(stderr, "error: --translation-mirror: expected on or off, got '%s'\n", translation_mirror.c_str());
+    return 2;
+  }
+  if (!chain_name.empty()) {
+    auto chain = localize::BundledChainNamed(chain_name);
+    if (!chain.ok()) {
+      std::fprintf(stderr, "error: --chain: %s\n", chain.message().c_str());
+      return 2;
+    }
+    if (!model_path.empty() || !refine_paths.empty() || !translation_paths.empty() || !forward_paths.empty() ||
+        manhattan) {
+      std::fprintf(stderr, "error: --chain %s sets the models and stages; leave out --model, --refine-model, "
+                           "--manhattan, --translation-model and --forward-model\n", chain_name.c_str());
+      return 2;
+    }
+    if (ResourceDir().empty()) {
+      std::fprintf(stderr, "error: --chain: no resource folder with the bundled models (set CAMLOC_RESOURCE_DIR)\n");
+      return 2;
+    }
+    model_path = ResourcePath(chain->first);
+    for (const std::string& r : chain->refine) refine_paths.push_back(ResourcePath(r));
+    for (const std::string& r : chain->translation) translation_paths.push_back(ResourcePath(r));
+    for (const std::string& r : chain->forward) forward_paths.push_back(ResourcePath(r));
+    if (!refine_iterations_given) refine_iterations = chain->refine_iterations;
+    if (!candidates_given && chain->candidates > 0) options.num_candidates = chain->candidates;
+    manhattan = true;
+  }
+  if (refine_iterations.size() != 1 && refine_iterations.size() != refine_paths.size()) {
+    std::fprintf(stderr, "error: --refine-iterations: one for every refine stage or one each\n");
+    return 2;
+  }
+  const auto refine_iterations_of = [&](size_t i) { return refine_iterations[refine_iterations.size() == 1 ? 0 : i]; };
+  if (!forward_paths.empty() && translation_paths.empty()) {
+    std::fprintf(stderr, "error: --forward-model needs --translation-model (it runs after the translation stages)\n");
     return 2;
   }
   if (frames < 1) frames = 1;
@@ -124,14 +167,20 @@ int main(int argc, char** argv) {
     }
     refine_nets.push_back(std::make_shared<const model::PoseNet>(std::move(*refine_net)));
   }
-  std::shared_ptr<const model::PoseNet> translation_net;
-  if (!translation_path.empty()) {
-    auto net3 = model::PoseNet::Load(translation_path);
+  // The translation stages, then the forward stages; a file given twice is read once.
+  std::vector<std::pair<std::string, bool>> late_stages;  // path, forward only
+  for (const std::string& path : translation_paths) late_stages.emplace_back(path, false);
+  for (const std::string& path : forward_paths) late_stages.emplace_back(path, true);
+  std::map<std::string, std::shared_ptr<const localize::PosePredictor>> late_predictors;
+  for (const auto& [path, forward] : late_stages) {
+    if (late_predictors.count(path)) continue;
+    auto net3 = model::PoseNet::Load(path);
     if (!net3.ok()) {
-      std::fprintf(stderr, "error: --translation-model: %s\n", net3.message().c_str());
+      std::fprintf(stderr, "error: %s: %s\n", forward ? "--forward-model" : "--translation-model", net3.message().c_str());
       return 1;
     }
-    translation_net = std::make_shared<const model::PoseNet>(std::move(*net3));
+    late_predictors[path] = localize::MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net3)),
+                                                               /*mirror=*/translation_mirror == "on");
   }
   const auto build = [&](int stage_threads) -> std::shared_ptr<const localize::Localizer> {
     localize::LearnedLocalizerOptions o = options;
@@ -139,13 +188,13 @@ int main(int argc, char** argv) {
     if (stage_threads == 1) o.render.threads = 1;
     localize::LearnedLocalizerOptions first_options = o;
     // A later learned stage evaluates the final pose anyway.
-    first_options.score_final = refine_paths.empty() && translation_path.empty();
+    first_options.score_final = refine_paths.empty() && late_stages.empty();
     std::vector<std::shared_ptr<const localize::Localizer>> stages{
         std::make_shared<const localize::LearnedLocalizer>(renderer, predictor, first_options)};
     for (size_t i = 0; i < refine_nets.size(); ++i) {  // as camloc-cli localize builds a cascade
       const localize::LearnedLocalizerOptions refine_options =
-          o.RefineStage(refine_iterations, 1, static_cast<int>(i),
-                        /*last=*/i + 1 == refine_paths.size() && translation_path.empty());
+          o.RefineStage(refine_iterations_of(i), 1, static_cast<int>(i),
+                        /*last=*/i + 1 == refine_paths.size() && late_stages.empty());
       if (const Status rs = refine_options.Check(); !rs.ok()) {
         std::fprintf(stderr, "error: --refine-iterations: %s\n", rs.message().c_str());
         return nullptr;
@@ -154,10 +203,13 @@ int main(int argc, char** argv) {
           renderer, std::make_shared<localize::PoseNetPredictor>(refine_nets[i]), refine_options));
     }
     if (manhattan) stages.push_back(std::make_shared<const localize::ManhattanLocalizer>());
-    if (translation_net)  // as camloc-cli localize --translation-model
+    for (size_t i = 0; i < late_stages.size(); ++i) {  // as camloc-cli localize --translation/--forward-model
+      const auto& [path, forward] = late_stages[i];
+      const int stage = static_cast<int>(refine_paths.size() + i);
+      const bool last = i + 1 == late_stages.size();
       stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
-          renderer, localize::MakeTranslationPredictor(translation_net, /*mirror=*/translation_mirror == "on"),
-          o.TranslationStage(static_cast<int>(refine_paths.size()))));
+          renderer, late_predictors.at(path), forward ? o.ForwardStage(stage, last) : o.TranslationStage(stage, last)));
+    }
     if (stages.size() == 1) return stages[0];
     return std::make_shared<const localize::ChainedLocalizer>(std::move(stages));
   };
@@ -186,12 +238,13 @@ int main(int argc, char** argv) {
     std::printf("settings K=%d iterations=%d spread=%.2fm/%.1fdeg shrink=%.2f threads=%d (hardware %d)\n",
                 options.num_candidates, options.max_iterations, options.spread_trans_m, options.spread_rot_deg,
                 options.spread_shrink, threads, HardwareThreads());
-    for (const std::string& path : refine_paths)
-      std::printf("refine stage %s: %d iterations, plain regression\n", path.c_str(), refine_iterations);
+    if (!chain_name.empty()) std::printf("chain %s (camloc-cli localize --chain %s)\n", chain_name.c_str(), chain_name.c_str());
+    for (size_t i = 0; i < refine_paths.size(); ++i)
+      std::printf("refine stage %s: %d iterations, plain regression\n", refine_paths[i].c_str(), refine_iterations_of(i));
     if (manhattan) std::printf("manhattan stage: rotation from the image's line segments\n");
-    if (!translation_path.empty())
-      std::printf("translation stage %s: 1 iteration, translation only, mirror averaging %s\n",
-                  translation_path.c_str(), translation_mirror.c_str());
+    for (const auto& [path, forward] : late_stages)
+      std::printf("%s stage %s: 1 iteration, %s only, mirror averaging %s\n", forward ? "forward" : "translation",
+                  path.c_str(), forward ? "forward translation" : "translation", translation_mirror.c_str());
   };
 
   if (throughput) {

@@ -40,6 +40,7 @@
 #include "app/controllers/plots_controller.h"
 #include "app/controllers/timeline_controller.h"
 #include "app/job_runner.h"
+#include "core/localize/bundled_chain.h"
 #include "app/session.h"
 #include "widgets/annotation_panel.h"
 #include "widgets/error_plots.h"
@@ -92,6 +93,12 @@ MainWindow::MainWindow(Session* session, JobRunner* jobs, QWidget* parent)
   addDockWidget(Qt::LeftDockWidgetArea, seq_dock);
 
   auto* loc_panel = localizer_panel_ = new widgets::LocalizerPanel(this);
+  {
+    // "wide stage first" sets what the bundled far chain runs (its refine stages all take
+    // the same number of iterations; the dock has one box for them).
+    const auto far = localize::BundledChainNamed("far");
+    if (far.ok()) loc_panel->SetWideSettings(far->candidates, far->refine_iterations.front());
+  }
   auto* loc_dock = new QDockWidget(tr("Localizer"), this);
   loc_dock->setObjectName("localizer");
   loc_dock->setWidget(loc_panel);

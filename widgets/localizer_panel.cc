@@ -225,8 +225,8 @@ LocalizerPanel::LocalizerPanel(QWidget* parent) : QWidget(parent) {
     // The far-guess chain's translation stages are the default chain's: left as they are.
     if (on) {
       before_wide_ = {candidates_->value(), refine_iterations_->value()};
-      candidates_->setValue(1);
-      refine_iterations_->setValue(3);
+      if (wide_settings_[0] > 0) candidates_->setValue(wide_settings_[0]);
+      if (wide_settings_[1] > 0) refine_iterations_->setValue(wide_settings_[1]);
     } else {
       candidates_->setValue(before_wide_[0]);
       refine_iterations_->setValue(before_wide_[1]);
@@ -347,6 +347,10 @@ void LocalizerPanel::SetWideModel(const QString& name) {
 }
 
 void LocalizerPanel::SetWide(bool on) { wide_->setChecked(on); }
+
+void LocalizerPanel::SetWideSettings(int candidates, int refine_iterations) {
+  wide_settings_ = {candidates, refine_iterations};
+}
 
 void LocalizerPanel::SetNmiChannel(const QString& channel) {
   const int i = nmi_channel_->findText(channel);

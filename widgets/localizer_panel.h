@@ -86,6 +86,9 @@ class LocalizerPanel : public QWidget {
   // (its box is disabled then).
   void SetWideModel(const QString& name);
   void SetWide(bool on);
+  // What checking "wide stage first" sets: the first stage's candidates and the refine
+  // stages' iterations (the app gives the bundled far chain's); until set, it sets neither.
+  void SetWideSettings(int candidates, int refine_iterations);
   void SetNmiChannel(const QString& channel);
   void SetManualPose(const std::array<double, 6>& xyz_rpy_deg);
   void SetIterations(const std::vector<IterationRow>& rows);
@@ -128,6 +131,7 @@ class LocalizerPanel : public QWidget {
   QCheckBox* start_mean_;
   // What "wide stage first" replaced: candidates and refine iterations.
   std::array<int, 2> before_wide_{4, 1};
+  std::array<int, 2> wide_settings_{-1, -1};  // what it sets (SetWideSettings); -1: leave it
   QLabel* wide_model_;
   bool has_wide_model_ = false;
   bool has_refine_model_ = false;

@@ -456,8 +456,12 @@ TEST_F(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   EXPECT_TRUE(logged("forward model " + forward + ": enforcenet, 687079 parameters, input 640x480"));
   window.localizer_panel()->SetMaxIterations(2);
   window.localizer_panel()->SetWide(true);
-  EXPECT_EQ(window.localizer_panel()->values().candidates, 1);
-  EXPECT_EQ(window.localizer_panel()->values().refine_iterations, 3);
+  // What the bundled far chain runs (camloc-cli localize --chain far).
+  const localize::BundledChain far = *localize::BundledChainNamed("far");
+  EXPECT_EQ(window.localizer_panel()->values().candidates, far.candidates);
+  EXPECT_EQ(window.localizer_panel()->values().refine_iterations, far.refine_iterations.front());
+  EXPECT_EQ(far.candidates, 1);
+  EXPECT_EQ(far.refine_iterations, std::vector<int>({3, 3}));
   EXPECT_EQ(window.localizer_panel()->values().translation_iterations, 8);
   window.localizer_controller()->Run();
   ASSERT_TRUE(jobs.WaitForIdle(60000));

@@ -4,12 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <map>
 #include <string>
 #include <utility>
 
-#include "core/base/resources.h"
 #include "core/io/io_util.h"
 #include "core/localize/bundled_chain.h"
 #include "core/localize/chained_localizer.h"
@@ -23,11 +21,6 @@
 
 namespace camloc::cli {
 namespace {
-
-bool IsFile(const std::string& path) {
-  std::error_code ec;
-  return std::filesystem::is_regular_file(path, ec);
-}
 
 // "T,R": two finite numbers separated by a comma, nothing else.
 bool ParsePair(const std::string& text, double* first, double* second) {
@@ -58,33 +51,19 @@ Status SetNmiOptions(const LocalizeArgs& a, bool frame_parallel, localize::NmiLo
 
 Status ApplyBundledChain(LocalizeArgs* a) {
   if (a->chain.empty()) return Status::Ok();
-  auto chain = localize::BundledChainNamed(a->chain);
-  if (!chain.ok()) return Status::Error("--chain: " + chain.message());
+  if (const auto named = localize::BundledChainNamed(a->chain); !named.ok())
+    return Status::Error("--chain: " + named.message());
   const std::string prefix = "--chain " + a->chain + ": ";
   if (!a->model.empty() || !a->refine_models.empty() || !a->translation_models.empty() || !a->forward_models.empty())
     return Status::Error(prefix + "the chain sets the models; leave out --model, --refine-model, --translation-model "
                          "and --forward-model (or give those and no --chain)");
   if (a->method != "enforcenet") return Status::Error(prefix + "the bundled chains run --method enforcenet, not " + a->method);
-  const std::string dir = ResourceDir();
-  if (dir.empty())
-    return Status::Error(prefix + "no resource folder with the bundled models (set CAMLOC_RESOURCE_DIR)");
-  const auto path = [&](const std::string& relative, std::string* out) {
-    *out = ResourcePath(relative);
-    if (IsFile(*out)) return Status::Ok();
-    return Status::Error(prefix + *out + ": no such model file (the bundled models are in " + dir +
-                         "/models; CAMLOC_RESOURCE_DIR chooses the folder)");
-  };
-  if (Status st = path(chain->first, &a->model); !st.ok()) return st;
-  const std::pair<const std::vector<std::string>*, std::vector<std::string>*> lists[] = {
-      {&chain->refine, &a->refine_models}, {&chain->translation, &a->translation_models},
-      {&chain->forward, &a->forward_models}};
-  for (const auto& [from, to] : lists) {
-    for (const std::string& relative : *from) {
-      std::string p;
-      if (Status st = path(relative, &p); !st.ok()) return st;
-      to->push_back(p);
-    }
-  }
+  auto chain = localize::ResolvedBundledChain(a->chain);
+  if (!chain.ok()) return Status::Error(prefix + chain.message());
+  a->model = chain->first;
+  a->refine_models = chain->refine;
+  a->translation_models = chain->translation;
+  a->forward_models = chain->forward;
   if (!a->refine_iterations_given) a->refine_iterations = chain->refine_iterations;
   if (a->candidates == -1) a->candidates = chain->candidates;
   a->manhattan = true;

@@ -29,5 +29,9 @@ struct BundledChain {
 std::vector<std::string> BundledChainNames();
 // The chain of that name; an error that lists the names otherwise.
 Result<BundledChain> BundledChainNamed(const std::string& name);
+// The same chain with every model file resolved in the resource folder (ResourcePath):
+// paths to files that exist. An error naming the missing file, or saying there is no
+// resource folder (CAMLOC_RESOURCE_DIR chooses it), otherwise.
+Result<BundledChain> ResolvedBundledChain(const std::string& name);
 
 }  // namespace camloc::localize

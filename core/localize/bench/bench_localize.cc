@@ -35,7 +35,6 @@
 
 #include "core/base/openmp_wait.h"
 #include "core/base/parallel.h"
-#include "core/base/resources.h"
 #include "core/base/timer.h"
 #include "core/geometry/perturb.h"
 #include "core/localize/bundled_chain.h"
@@ -105,25 +104,21 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!chain_name.empty()) {
-    auto chain = localize::BundledChainNamed(chain_name);
-    if (!chain.ok()) {
-      std::fprintf(stderr, "error: --chain: %s\n", chain.message().c_str());
-      return 2;
-    }
     if (!model_path.empty() || !refine_paths.empty() || !translation_paths.empty() || !forward_paths.empty() ||
         manhattan) {
       std::fprintf(stderr, "error: --chain %s sets the models and stages; leave out --model, --refine-model, "
                            "--manhattan, --translation-model and --forward-model\n", chain_name.c_str());
       return 2;
     }
-    if (ResourceDir().empty()) {
-      std::fprintf(stderr, "error: --chain: no resource folder with the bundled models (set CAMLOC_RESOURCE_DIR)\n");
+    const auto chain = localize::ResolvedBundledChain(chain_name);
+    if (!chain.ok()) {
+      std::fprintf(stderr, "error: --chain: %s\n", chain.message().c_str());
       return 2;
     }
-    model_path = ResourcePath(chain->first);
-    for (const std::string& r : chain->refine) refine_paths.push_back(ResourcePath(r));
-    for (const std::string& r : chain->translation) translation_paths.push_back(ResourcePath(r));
-    for (const std::string& r : chain->forward) forward_paths.push_back(ResourcePath(r));
+    model_path = chain->first;
+    refine_paths = chain->refine;
+    translation_paths = chain->translation;
+    forward_paths = chain->forward;
     if (!refine_iterations_given) refine_iterations = chain->refine_iterations;
     if (!candidates_given && chain->candidates > 0) options.num_candidates = chain->candidates;
     manhattan = true;

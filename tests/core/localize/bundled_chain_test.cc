@@ -1,12 +1,15 @@
 // The bundled chains (core/localize/bundled_chain.h): every file they name is in the source
-// tree's resources/, their stage options fit their stages, and an unknown name is refused
-// with the names there are.
+// tree's resources/, their stage options fit their stages, an unknown name is refused
+// with the names there are, and ResolvedBundledChain finds the files in the resource folder
+// or names the one missing.
 #include "core/localize/bundled_chain.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,6 +64,53 @@ TEST(BundledChainTest, UnknownNameIsRefusedWithTheNames) {
   ASSERT_FALSE(c.ok());
   EXPECT_THAT(c.message(), HasSubstr("unknown chain 'fast'"));
   EXPECT_THAT(c.message(), HasSubstr("default, far"));
+}
+
+// CAMLOC_RESOURCE_DIR set for a test, put back as it was at the end.
+class ResourceDirFor {
+ public:
+  explicit ResourceDirFor(const std::string& dir) {
+    if (const char* env = std::getenv("CAMLOC_RESOURCE_DIR")) before_ = env;
+    setenv("CAMLOC_RESOURCE_DIR", dir.c_str(), 1);
+  }
+  ~ResourceDirFor() { before_ ? setenv("CAMLOC_RESOURCE_DIR", before_->c_str(), 1) : unsetenv("CAMLOC_RESOURCE_DIR"); }
+
+ private:
+  std::optional<std::string> before_;
+};
+
+TEST(BundledChainTest, ResolvedChainHoldsThePathsOfTheResourceFoldersFiles) {
+  const std::string resources = std::string(CAMLOC_SOURCE_DIR) + "/resources";
+  const ResourceDirFor env(resources);
+  for (const std::string& name : BundledChainNames()) {
+    SCOPED_TRACE(name);
+    auto named = BundledChainNamed(name);
+    auto resolved = ResolvedBundledChain(name);
+    ASSERT_TRUE(named.ok() && resolved.ok()) << resolved.message();
+    EXPECT_EQ(resolved->first, resources + "/" + named->first);
+    const std::vector<std::string>* lists[][2] = {{&named->refine, &resolved->refine},
+                                                  {&named->translation, &resolved->translation},
+                                                  {&named->forward, &resolved->forward}};
+    for (const auto& [from, to] : lists) {
+      ASSERT_EQ(from->size(), to->size());
+      for (size_t i = 0; i < from->size(); ++i) EXPECT_EQ((*to)[i], resources + "/" + (*from)[i]);
+    }
+    // The options are the chain's own.
+    EXPECT_EQ(resolved->refine_iterations, named->refine_iterations);
+    EXPECT_EQ(resolved->candidates, named->candidates);
+  }
+}
+
+TEST(BundledChainTest, ResolvedChainNamesTheMissingFileOrTheUnknownName) {
+  const std::string empty = (std::filesystem::path(testing::TempDir()) / "camloc-no-models").lexically_normal().string();
+  std::filesystem::create_directories(empty);
+  const ResourceDirFor env(empty);
+  auto c = ResolvedBundledChain("far");
+  ASSERT_FALSE(c.ok());
+  EXPECT_THAT(c.message(), HasSubstr(empty + "/models/enforcenet-wide.pt: no such model file"));
+  auto unknown = ResolvedBundledChain("fast");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_THAT(unknown.message(), HasSubstr("unknown chain 'fast'"));
 }
 
 }  // namespace

@@ -5,11 +5,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "core/io/io_util.h"
 #include "core/localize/bundled_chain.h"
+#include "core/localize/chain_plan.h"
 #include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/manhattan.h"
@@ -76,9 +79,15 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
                                                            bool frame_parallel, int frame_threads) {
   using R = Result<std::unique_ptr<localize::Localizer>>;
   const auto Err = [](const std::string& message) { return R::Error(message); };
-  std::unique_ptr<localize::Localizer> localizer;
+  std::unique_ptr<localize::Localizer> localizer;  // --method nmi: the NMI search
   const bool learned = a.method == "enforcenet" || a.method == "poseregression";
-  localize::LearnedLocalizerOptions learned_options;  // the first stage's; later stages derive theirs
+  // The learned chain: its first stage's options and network, the refine stages' networks
+  // and options (localize::PlanChain orders the stages and derives their options).
+  localize::LearnedLocalizerOptions o;
+  std::shared_ptr<const localize::PosePredictor> first_predictor;
+  std::vector<std::shared_ptr<const localize::PosePredictor>> refine_predictors;
+  localize::ChainShape shape;
+  std::optional<localize::CandidateFusion> refine_fusion;
   if (learned) {
     if (a.model.empty()) return Err("--method " + a.method + " needs --model MODEL (a model file written by camloc-cli train)");
     model::SetComputeThreads(frame_threads);
@@ -87,7 +96,6 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
     if (a.method == "enforcenet" && !net->config().has_value_head())
       return Err(a.model + ": a " + model::ArchitectureName(net->config().arch) +
                   " model has no value head; use --method poseregression");
-    localize::LearnedLocalizerOptions& o = learned_options;
     o.use_value = a.method == "enforcenet";
     if (a.candidates > 0) o.num_candidates = a.candidates;
     if (a.iterations > 0) o.max_iterations = a.iterations;
@@ -102,12 +110,9 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
     o.threads = frame_threads;
     if (frame_parallel) o.render.threads = 1;
     o.correct_rotation = !a.translation_only;
-    // A later stage evaluates the final pose anyway.
-    o.score_final = a.refine_models.empty() && a.translation_models.empty();
     const Status st = o.Check();
     if (!st.ok()) return Err(st.message());
-    auto predictor = std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
-    localizer = std::make_unique<localize::LearnedLocalizer>(renderer, predictor, o);
+    first_predictor = std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*net)));
     if (!a.refine_models.empty()) {
       const size_t n = a.refine_models.size();
       for (const auto& [name, count] : {std::pair<const char*, size_t>{"--refine-iterations", a.refine_iterations.size()},
@@ -116,60 +121,35 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
           return Err(std::string(name) + ": expected one value for every --refine-model or one each (" +
                       std::to_string(n) + "), got " + std::to_string(count));
       const auto per_stage = [](const std::vector<int>& v, size_t i) { return v[v.size() == 1 ? 0 : i]; };
-      std::optional<localize::CandidateFusion> refine_fusion;
       if (!a.refine_fusion.empty()) {
         auto f = localize::ParseCandidateFusion(a.refine_fusion);
         if (!f.ok()) return Err("--refine-fusion: " + f.message());
         refine_fusion = *f;
       }
-      std::vector<std::shared_ptr<const localize::Localizer>> stages{std::move(localizer)};
       for (size_t i = 0; i < n; ++i) {
-        const std::string& path = a.refine_models[i];
-        auto refine_net = model::PoseNet::Load(path);
+        auto refine_net = model::PoseNet::Load(a.refine_models[i]);
         if (!refine_net.ok()) return Err("--refine-model: " + refine_net.message());
-        localize::LearnedLocalizerOptions ro = o.RefineStage(per_stage(a.refine_iterations, i),
-                                                             per_stage(a.refine_candidates, i),
-                                                             static_cast<int>(i),
-                                                             /*last=*/i + 1 == n && a.translation_models.empty());
-        ro.correct_rotation = !a.refine_translation_only;
-        if (refine_fusion) ro.fusion = *refine_fusion;
-        if (a.refine_spread_trans_m >= 0) ro.spread_trans_m = a.refine_spread_trans_m;
-        if (a.refine_spread_rot_deg >= 0) ro.spread_rot_deg = a.refine_spread_rot_deg;
-        if (Status rs = ro.Check(); !rs.ok())
-          return Err("--refine-iterations/--refine-candidates/--refine-spread-* (" + path + "): " + rs.message());
-        stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
-            renderer,
-            std::make_shared<localize::PoseNetPredictor>(std::make_shared<const model::PoseNet>(std::move(*refine_net))),
-            ro));
+        refine_predictors.push_back(std::make_shared<localize::PoseNetPredictor>(
+            std::make_shared<const model::PoseNet>(std::move(*refine_net))));
+        shape.refine.push_back({per_stage(a.refine_iterations, i), per_stage(a.refine_candidates, i)});
       }
-      localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
     }
   } else if (a.method == "nmi") {
     if (!a.refine_models.empty()) return Err("--refine-model needs a learned --method (enforcenet or poseregression)");
     if (a.nmi_polish) return Err("--nmi-polish needs a learned --method (enforcenet or poseregression)");
-    localize::NmiLocalizerOptions o;
-    if (a.iterations > 0) o.levels = a.iterations;
-    if (const Status st = SetNmiOptions(a, frame_parallel, &o); !st.ok()) return Err(st.message());
-    localizer = std::make_unique<localize::NmiLocalizer>(renderer, o);
+    localize::NmiLocalizerOptions no;
+    if (a.iterations > 0) no.levels = a.iterations;
+    if (const Status st = SetNmiOptions(a, frame_parallel, &no); !st.ok()) return Err(st.message());
+    localizer = std::make_unique<localize::NmiLocalizer>(renderer, no);
   } else if (a.method == "manhattan") {
     if (!a.refine_models.empty()) return Err("--refine-model needs a learned --method (enforcenet or poseregression)");
   } else {
     return Err("--method: expected enforcenet, poseregression, nmi or manhattan, got '" + a.method + "'");
   }
-  // Later stages go after those built so far (one chain; --method manhattan alone: none yet).
-  const auto append_stage = [&localizer](std::shared_ptr<const localize::Localizer> stage) {
-    std::vector<std::shared_ptr<const localize::Localizer>> stages;
-    if (auto* chain = dynamic_cast<localize::ChainedLocalizer*>(localizer.get()))
-      stages = chain->stages();
-    else if (localizer)
-      stages.push_back(std::move(localizer));
-    stages.push_back(std::move(stage));
-    localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
-  };
   const char* const kEarlyNeeds =
       "--manhattan-early needs --manhattan and --refine-model (it runs between the first stage and the refine stages)";
   const bool manhattan_stage = a.method == "manhattan" || a.manhattan;
-  std::shared_ptr<const localize::Localizer> manhattan_stage_ptr;  // reused by --nmi-polish
+  std::shared_ptr<const localize::Localizer> manhattan;  // the Manhattan stage (run twice by --nmi-polish)
   const bool manhattan_options = a.manhattan_yaw != "auto" || !a.manhattan_sigma_deg.empty() ||
                                  !std::isnan(a.manhattan_min_length_px) || a.manhattan_width != -1 ||
                                  !std::isnan(a.manhattan_length_exponent) ||
@@ -211,20 +191,9 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
     if (!std::isnan(a.manhattan_wide_turn_penalty)) mo.wide_turn_penalty = a.manhattan_wide_turn_penalty;
     if (!std::isnan(a.manhattan_refine_sigma_px)) mo.refine_sigma_px = a.manhattan_refine_sigma_px;
     if (const Status st = mo.Check(); !st.ok()) return Err("--manhattan-*: " + st.message());
-    auto manhattan = std::make_shared<const localize::ManhattanLocalizer>(mo);
-    manhattan_stage_ptr = manhattan;
-    if (a.manhattan_early) {
-      // Also right after the first stage: the refine stages start from its rotation.
-      auto* chain = dynamic_cast<localize::ChainedLocalizer*>(localizer.get());
-      if (!a.manhattan || !chain || a.refine_models.empty()) return Err(kEarlyNeeds);
-      std::vector<std::shared_ptr<const localize::Localizer>> stages = chain->stages();
-      stages.insert(stages.begin() + 1, manhattan);
-      localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
-    }
-    append_stage(std::move(manhattan));
-  } else if (a.manhattan_early) {
-    return Err(kEarlyNeeds);
+    manhattan = std::make_shared<const localize::ManhattanLocalizer>(mo);
   }
+  if (a.manhattan_early && (!a.manhattan || !learned || a.refine_models.empty())) return Err(kEarlyNeeds);
   if (!a.translation_mirror.empty() && a.translation_models.empty())
     return Err("--translation-mirror needs --translation-model");
   if ((a.translation_shift_px != 0 || !a.translation_shift_pattern.empty()) && a.translation_models.empty())
@@ -247,48 +216,88 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
   if (a.forward_vertical && a.forward_models.empty()) return Err("--forward-vertical needs --forward-model");
   if (!a.forward_models.empty() && a.translation_models.empty())
     return Err("--forward-model needs --translation-model (it runs after the translation stages)");
-  if (!a.translation_models.empty()) {
-    if (!learned) return Err("--translation-model needs a learned --method (enforcenet or poseregression)");
-    // The translation stages, then the forward stages (the forward translation alone).
-    std::vector<std::pair<std::string, bool>> stage_models;  // path, forward only
-    for (const std::string& path : a.translation_models) stage_models.emplace_back(path, false);
-    for (const std::string& path : a.forward_models) stage_models.emplace_back(path, true);
-    const size_t n = stage_models.size();
-    std::shared_ptr<const localize::PosePredictor> last_predictor;  // the last translation stage's
-    std::map<std::string, std::shared_ptr<const localize::PosePredictor>> by_path;  // a file given twice is read once
-    for (size_t i = 0; i < n; ++i) {
-      const auto& [path, forward] = stage_models[i];
+  if (!a.translation_models.empty() && !learned)
+    return Err("--translation-model needs a learned --method (enforcenet or poseregression)");
+  // The translation stages' networks, then the forward stages' (the forward translation
+  // alone); a file given twice is read once.
+  std::vector<std::shared_ptr<const localize::PosePredictor>> translation_predictors, forward_predictors;
+  std::map<std::string, std::shared_ptr<const localize::PosePredictor>> by_path;
+  for (const auto& [paths, predictors, option] :
+       {std::tuple{&a.translation_models, &translation_predictors, "--translation-model: "},
+        std::tuple{&a.forward_models, &forward_predictors, "--forward-model: "}}) {
+    for (const std::string& path : *paths) {
       auto& predictor = by_path[path];
       if (!predictor) {
         auto net = model::PoseNet::Load(path);
-        if (!net.ok()) return Err((forward ? "--forward-model: " : "--translation-model: ") + net.message());
+        if (!net.ok()) return Err(option + net.message());
         predictor = localize::MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net)),
                                                        /*mirror=*/a.translation_mirror != "off", translation_shifts);
       }
-      if (!forward) last_predictor = predictor;
-      const int stage = static_cast<int>(a.refine_models.size() + i);
-      const bool last = i + 1 == n && !a.nmi_polish;
-      append_stage(std::make_shared<const localize::LearnedLocalizer>(
-          renderer, predictor,
-          forward ? learned_options.ForwardStage(stage, last, a.forward_vertical)
-                  : learned_options.TranslationStage(stage, last)));
+      predictors->push_back(predictor);
     }
-    if (a.nmi_polish) {
-      // NMI over the six degrees of freedom from the chain's estimate, in a small region;
-      // then the Manhattan stage again from its rotation and the last translation stage.
-      localize::NmiLocalizerOptions o;
-      o.levels = a.nmi_levels == -1 ? 2 : a.nmi_levels;
-      o.step_trans_m = 0.05;
-      o.step_rot_deg = 0.5;
-      o.max_offset_trans_m = 0.3;
-      o.max_offset_rot_deg = 2;
-      if (const Status st = SetNmiOptions(a, frame_parallel, &o); !st.ok()) return Err("--nmi-polish: " + st.message());
-      append_stage(std::make_shared<const localize::NmiLocalizer>(renderer, o));
-      if (manhattan_stage_ptr) append_stage(manhattan_stage_ptr);
-      append_stage(std::make_shared<const localize::LearnedLocalizer>(
-          renderer, last_predictor,
-          learned_options.TranslationStage(static_cast<int>(a.refine_models.size() + n), /*last=*/true)));
+  }
+  localize::NmiLocalizerOptions polish;  // --nmi-polish: NMI over the six degrees of freedom, in a small region
+  if (a.nmi_polish) {
+    polish.levels = a.nmi_levels == -1 ? 2 : a.nmi_levels;
+    polish.step_trans_m = 0.05;
+    polish.step_rot_deg = 0.5;
+    polish.max_offset_trans_m = 0.3;
+    polish.max_offset_rot_deg = 2;
+    if (const Status st = SetNmiOptions(a, frame_parallel, &polish); !st.ok()) return Err("--nmi-polish: " + st.message());
+  }
+
+  if (learned) {
+    shape.manhattan = a.manhattan;
+    shape.manhattan_early = a.manhattan_early;
+    shape.translation = static_cast<int>(translation_predictors.size());
+    shape.forward = static_cast<int>(forward_predictors.size());
+    shape.forward_vertical = a.forward_vertical;
+    shape.nmi_polish = a.nmi_polish;
+    if (const Status st = shape.Check(); !st.ok()) return Err(st.message());
+    const std::vector<localize::PlannedStage> plan = localize::PlanChain(o, shape);
+    std::vector<std::shared_ptr<const localize::Localizer>> stages;
+    for (const localize::PlannedStage& p : plan) {
+      switch (p.kind) {
+        case localize::StageKind::kFirst:
+          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(renderer, first_predictor, p.options));
+          break;
+        case localize::StageKind::kRefine: {
+          localize::LearnedLocalizerOptions ro = p.options;
+          ro.correct_rotation = !a.refine_translation_only;
+          if (refine_fusion) ro.fusion = *refine_fusion;
+          if (a.refine_spread_trans_m >= 0) ro.spread_trans_m = a.refine_spread_trans_m;
+          if (a.refine_spread_rot_deg >= 0) ro.spread_rot_deg = a.refine_spread_rot_deg;
+          if (Status rs = ro.Check(); !rs.ok())
+            return Err("--refine-iterations/--refine-candidates/--refine-spread-* (" +
+                        a.refine_models[static_cast<size_t>(p.index)] + "): " + rs.message());
+          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
+              renderer, refine_predictors[static_cast<size_t>(p.index)], ro));
+          break;
+        }
+        case localize::StageKind::kManhattan: stages.push_back(manhattan); break;
+        case localize::StageKind::kTranslation:
+          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
+              renderer, translation_predictors[static_cast<size_t>(p.index)], p.options));
+          break;
+        case localize::StageKind::kForward:
+          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
+              renderer, forward_predictors[static_cast<size_t>(p.index)], p.options));
+          break;
+        case localize::StageKind::kNmi:
+          stages.push_back(std::make_shared<const localize::NmiLocalizer>(renderer, polish));
+          break;
+      }
     }
+    if (plan.size() == 1)
+      localizer = std::make_unique<localize::LearnedLocalizer>(renderer, first_predictor, plan.front().options);
+    else
+      localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
+  } else if (manhattan) {
+    // --method nmi --manhattan: NMI then the Manhattan stage; --method manhattan: that alone.
+    std::vector<std::shared_ptr<const localize::Localizer>> stages;
+    if (localizer) stages.push_back(std::move(localizer));
+    stages.push_back(manhattan);
+    localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
   }
   if (a.starts != 1 || a.start_options_given) {
     if (a.starts == 1) return Err("--start-spread, --start-radius and --start-fusion need --starts N (N > 1)");

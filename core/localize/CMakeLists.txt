@@ -1,7 +1,7 @@
 # The localizers: the learned iterative one of EnforceNet (candidates scored by the value
 # head) and the classical NMI baseline, with a shared trace. The PoseNet adapter is built
 # when core/model (LibTorch) is part of the build.
-set(CAMLOC_LOCALIZE_SRCS bundled_chain.cc localizer.cc chained_localizer.cc learned_localizer.cc manhattan.cc multi_start.cc nelder_mead.cc nmi.cc nmi_localizer.cc sequence.cc
+set(CAMLOC_LOCALIZE_SRCS bundled_chain.cc chain_plan.cc localizer.cc chained_localizer.cc learned_localizer.cc manhattan.cc multi_start.cc nelder_mead.cc nmi.cc nmi_localizer.cc sequence.cc
     synthetic_room.cc trace_io.cc)
 set(CAMLOC_LOCALIZE_DEPS camloc::render camloc::map camloc::geometry opencv_core Eigen3::Eigen)
 set(CAMLOC_LOCALIZE_PRIVATE_DEPS opencv_imgproc nlohmann_json::nlohmann_json)

@@ -38,11 +38,13 @@
 #include "core/base/timer.h"
 #include "core/geometry/perturb.h"
 #include "core/localize/bundled_chain.h"
+#include "core/localize/chain_plan.h"
 #include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/manhattan.h"
 #include "core/localize/sequence.h"
 #include "core/localize/synthetic_room.h"
+#include "core/map/manhattan_axes.h"
 #include "core/model/pose_net.h"
 
 using namespace camloc;
@@ -151,8 +153,6 @@ int main(int argc, char** argv) {
       std::make_shared<const model::PoseNet>(std::move(net).value()));
   const PointCloud room = localize::MakeSyntheticRoom();
   auto renderer = std::make_shared<const render::DepthRenderer>(room);
-  // The chain, its learned stages rendering and running the network on `stage_threads`
-  // threads (1: one frame's stages all on the calling thread). nullptr after an error.
   std::vector<std::shared_ptr<const model::PoseNet>> refine_nets;
   for (const std::string& path : refine_paths) {
     auto refine_net = model::PoseNet::Load(path);
@@ -177,33 +177,63 @@ int main(int argc, char** argv) {
     late_predictors[path] = localize::MakeTranslationPredictor(std::make_shared<const model::PoseNet>(std::move(*net3)),
                                                                /*mirror=*/translation_mirror == "on");
   }
+  // The Manhattan stage, the room's axes found from its planes as camloc-cli localize
+  // finds a map's.
+  std::shared_ptr<const localize::Localizer> manhattan_stage;
+  if (manhattan) {
+    const auto axes = map::EstimateManhattanAxes(room);
+    if (!axes.ok()) {
+      std::fprintf(stderr, "error: the Manhattan stage found no axes in the room: %s\n", axes.message().c_str());
+      return 1;
+    }
+    localize::ManhattanOptions mo;
+    mo.axes_yaw_rad = axes->yaw_rad;
+    manhattan_stage = std::make_shared<const localize::ManhattanLocalizer>(mo);
+  }
+  localize::ChainShape shape;
+  for (size_t i = 0; i < refine_paths.size(); ++i) shape.refine.push_back({refine_iterations_of(i), 1});
+  shape.manhattan = manhattan;
+  shape.translation = static_cast<int>(translation_paths.size());
+  shape.forward = static_cast<int>(forward_paths.size());
+  if (const Status ss = shape.Check(); !ss.ok()) {
+    std::fprintf(stderr, "error: %s\n", ss.message().c_str());
+    return 2;
+  }
+  // The chain (localize::PlanChain, as camloc-cli localize builds it), its learned stages
+  // rendering and running the network on `stage_threads` threads (1: one frame's stages
+  // all on the calling thread). nullptr after an error.
   const auto build = [&](int stage_threads) -> std::shared_ptr<const localize::Localizer> {
     localize::LearnedLocalizerOptions o = options;
     o.threads = stage_threads;
     if (stage_threads == 1) o.render.threads = 1;
-    localize::LearnedLocalizerOptions first_options = o;
-    // A later learned stage evaluates the final pose anyway.
-    first_options.score_final = refine_paths.empty() && late_stages.empty();
-    std::vector<std::shared_ptr<const localize::Localizer>> stages{
-        std::make_shared<const localize::LearnedLocalizer>(renderer, predictor, first_options)};
-    for (size_t i = 0; i < refine_nets.size(); ++i) {  // as camloc-cli localize builds a cascade
-      const localize::LearnedLocalizerOptions refine_options =
-          o.RefineStage(refine_iterations_of(i), 1, static_cast<int>(i),
-                        /*last=*/i + 1 == refine_paths.size() && late_stages.empty());
-      if (const Status rs = refine_options.Check(); !rs.ok()) {
-        std::fprintf(stderr, "error: --refine-iterations: %s\n", rs.message().c_str());
-        return nullptr;
+    std::vector<std::shared_ptr<const localize::Localizer>> stages;
+    for (const localize::PlannedStage& p : localize::PlanChain(o, shape)) {
+      if (p.learned()) {
+        if (const Status ps = p.options.Check(); !ps.ok()) {
+          std::fprintf(stderr, "error: %s stage: %s\n", localize::PlannedStageName(p).c_str(), ps.message().c_str());
+          return nullptr;
+        }
       }
-      stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
-          renderer, std::make_shared<localize::PoseNetPredictor>(refine_nets[i]), refine_options));
-    }
-    if (manhattan) stages.push_back(std::make_shared<const localize::ManhattanLocalizer>());
-    for (size_t i = 0; i < late_stages.size(); ++i) {  // as camloc-cli localize --translation/--forward-model
-      const auto& [path, forward] = late_stages[i];
-      const int stage = static_cast<int>(refine_paths.size() + i);
-      const bool last = i + 1 == late_stages.size();
-      stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
-          renderer, late_predictors.at(path), forward ? o.ForwardStage(stage, last) : o.TranslationStage(stage, last)));
+      const size_t k = static_cast<size_t>(p.index);
+      switch (p.kind) {
+        case localize::StageKind::kFirst:
+          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(renderer, predictor, p.options));
+          break;
+        case localize::StageKind::kRefine:
+          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
+              renderer, std::make_shared<localize::PoseNetPredictor>(refine_nets[k]), p.options));
+          break;
+        case localize::StageKind::kManhattan: stages.push_back(manhattan_stage); break;
+        case localize::StageKind::kTranslation:
+          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
+              renderer, late_predictors.at(translation_paths[k]), p.options));
+          break;
+        case localize::StageKind::kForward:
+          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
+              renderer, late_predictors.at(forward_paths[k]), p.options));
+          break;
+        case localize::StageKind::kNmi: break;  // not planned: no NMI polish here
+      }
     }
     if (stages.size() == 1) return stages[0];
     return std::make_shared<const localize::ChainedLocalizer>(std::move(stages));

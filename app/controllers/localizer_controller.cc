@@ -15,6 +15,7 @@
 #include "core/geometry/perturb.h"
 #include "core/io/image_io.h"
 #include "core/io/trajectory_io.h"
+#include "core/localize/chain_plan.h"
 #include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/manhattan.h"
@@ -259,84 +260,87 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
       values.manhattan_wider ? manhattan_options.WithWideSearch() : manhattan_options.WithNarrowSearch();
   const bool translation = manhattan && !translation_nets_.empty();
 
-  // The learned stages in order, as camloc-cli localize chains them: the model (in its
-  // place the wide model when far guesses are asked for) with the panel's candidates and
-  // iterations, then the refine stages (plain regression, one pose an iteration, each with
-  // its model). Every stage after the first has a refine stage's options: its own seed,
-  // and only the last learned stage of the chain scores its final pose.
-  struct LearnedStage {
-    QString name;
-    std::shared_ptr<const model::PoseNet> net;
-    int iterations, candidates;
-  };
-  std::vector<LearnedStage> learned;
-  if (values.wide && wide_net_)
-    learned.push_back({tr("wide"), wide_net_, values.max_iterations, values.candidates});
-  else
-    learned.push_back({QString(), net_, values.max_iterations, values.candidates});
+  // The stages in order, as camloc-cli localize chains them (localize::PlanChain): the
+  // model (in its place the wide model when far guesses are asked for) with the panel's
+  // candidates and iterations, then the refine stages (plain regression, one pose an
+  // iteration, each with its model), the Manhattan stage, the translation stages (for k
+  // below the number open the k-th translation model, the last one for those beyond, as
+  // camloc-cli localize given --translation-model for each stage) and the forward stages
+  // (the forward part of the prediction alone, one for each forward model open).
+  const bool wide = values.wide && wide_net_;
+  const std::shared_ptr<const model::PoseNet> first_net = wide ? wide_net_ : net_;
+  localize::ChainShape shape;
   if (!refine_nets_.empty() && values.refine_iterations > 0)
-    for (size_t s = 0; s < refine_nets_.size(); ++s)
-      learned.push_back({s == 0 ? tr("refine") : tr("refine %1").arg(s + 1), refine_nets_[s], values.refine_iterations, 1});
-  const int num_learned = static_cast<int>(learned.size());
-  // Stage i's options as a Run has them; `iterations` > 0: only its first `iterations`
-  // iterations (a Step's, which are a Run's first ones: same candidates, same spreads).
-  auto options_of = [&o, &learned](int i, int iterations, bool last) {
-    const LearnedStage& l = learned[static_cast<size_t>(i)];
-    localize::LearnedLocalizerOptions r =
-        i == 0 ? o : o.RefineStage(l.iterations, l.candidates, i - 1, last);
-    r.score_final = last;
+    for (size_t s = 0; s < refine_nets_.size(); ++s) shape.refine.push_back({values.refine_iterations, 1});
+  shape.manhattan = manhattan;
+  shape.translation = translation ? std::max(1, values.translation_iterations) : 0;
+  shape.forward = translation ? static_cast<int>(forward_nets_.size()) : 0;
+  shape.forward_vertical = values.forward_vertical;
+  if (Status st = shape.Check(); !st.ok()) return st;
+  const std::vector<localize::PlannedStage> plan = localize::PlanChain(o, shape);
+  const int manhattan_levels = static_cast<int>(manhattan_options.sigma_deg.size());
+  // Stage i of the plan; `iterations` > 0: only its first `iterations` iterations (a
+  // Step's, which are a Run's first ones: same candidates, same spreads; the Manhattan
+  // stage's first levels).
+  auto make_stage = [&](size_t i, int iterations) -> std::shared_ptr<const localize::Localizer> {
+    const localize::PlannedStage& p = plan[i];
+    const size_t k = static_cast<size_t>(p.index);
+    localize::LearnedLocalizerOptions r = p.options;
     if (iterations > 0) r.max_iterations = std::min(r.max_iterations, iterations);
-    return r;
-  };
-  auto make_learned = [&renderer, &learned, &options_of](int i, int iterations, bool last) {
-    return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
-        renderer, std::make_shared<const localize::PoseNetPredictor>(learned[static_cast<size_t>(i)].net),
-        options_of(i, iterations, last)));
-  };
-  // The k-th stage after the Manhattan stage: for k below num_translation the k-th
-  // translation model open, the last one for those beyond (as camloc-cli localize given
-  // --translation-model for each stage); above, the forward stages.
-  const int num_translation = translation ? std::max(1, values.translation_iterations) : 0;
-  // Then the forward stages (the forward part of the prediction alone), one for each
-  // forward model open, after the translation stages (as camloc-cli localize
-  // --forward-model).
-  const int num_forward = translation ? static_cast<int>(forward_nets_.size()) : 0;
-  const bool forward_vertical = values.forward_vertical;
-  auto make_after_manhattan = [this, &renderer, &o, num_learned, num_translation, num_forward,
-                               forward_vertical](int k) {
-    const bool last = k + 1 == num_translation + num_forward;
-    if (k >= num_translation) {
-      return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
-          renderer, localize::MakeTranslationPredictor(forward_nets_[static_cast<size_t>(k - num_translation)]),
-          o.ForwardStage(num_learned - 1 + k, last, forward_vertical)));
+    switch (p.kind) {
+      case localize::StageKind::kFirst:
+      case localize::StageKind::kRefine:
+        return std::make_shared<localize::LearnedLocalizer>(
+            renderer,
+            std::make_shared<const localize::PoseNetPredictor>(p.kind == localize::StageKind::kFirst ? first_net
+                                                                                                     : refine_nets_[k]),
+            r);
+      case localize::StageKind::kTranslation:
+        return std::make_shared<localize::LearnedLocalizer>(
+            renderer, localize::MakeTranslationPredictor(translation_nets_[std::min(k, translation_nets_.size() - 1)]), r);
+      case localize::StageKind::kForward:
+        return std::make_shared<localize::LearnedLocalizer>(renderer, localize::MakeTranslationPredictor(forward_nets_[k]),
+                                                            r);
+      case localize::StageKind::kManhattan:
+      case localize::StageKind::kNmi: {  // no NMI polish here
+        localize::ManhattanOptions levels = manhattan_options;
+        if (iterations > 0) levels.sigma_deg.resize(static_cast<size_t>(std::min(iterations, manhattan_levels)));
+        return std::make_shared<localize::ManhattanLocalizer>(levels);
+      }
     }
-    const auto& net = translation_nets_[std::min(static_cast<size_t>(k), translation_nets_.size() - 1)];
-    return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::LearnedLocalizer>(
-        renderer, localize::MakeTranslationPredictor(net), o.TranslationStage(num_learned - 1 + k, last)));
+    return nullptr;
   };
-  // The stages in order, numbered as IterationTrace::stage numbers them.
+  // The stages' names, numbered as IterationTrace::stage numbers them.
   std::vector<QString> names;
-  for (const auto& l : learned) names.push_back(l.name);
-  const int manhattan_stage = static_cast<int>(names.size());
-  if (manhattan) names.push_back(tr("manhattan"));
-  const int translation_stage = static_cast<int>(names.size());
-  for (int k = 0; k < num_translation; ++k)
-    names.push_back(k == 0 ? tr("translation") : tr("translation %1").arg(k + 1));
-  for (int k = 0; k < num_forward; ++k) names.push_back(k == 0 ? tr("forward") : tr("forward %1").arg(k + 1));
+  for (const localize::PlannedStage& p : plan) {
+    const auto numbered = [&p](const QString& first, const QString& later) {
+      return p.index == 0 ? first : later.arg(p.index + 1);
+    };
+    switch (p.kind) {
+      case localize::StageKind::kFirst: names.push_back(wide ? tr("wide") : QString()); break;
+      case localize::StageKind::kRefine: names.push_back(numbered(tr("refine"), tr("refine %1"))); break;
+      case localize::StageKind::kManhattan:
+      case localize::StageKind::kNmi: names.push_back(tr("manhattan")); break;
+      case localize::StageKind::kTranslation:
+        names.push_back(numbered(tr("translation"), tr("translation %1")));
+        break;
+      case localize::StageKind::kForward: names.push_back(numbered(tr("forward"), tr("forward %1"))); break;
+    }
+  }
   if (stage_names) *stage_names = names;
 
-  const int manhattan_levels = static_cast<int>(manhattan_options.sigma_deg.size());
   if (step) {
     // A step is the next iteration a Run would make after the rows so far: the stage of
     // the last row goes on unless it has made all its iterations (levels) or, a learned
-    // stage, converged; then the next stage begins; beyond the last, the last stage again.
-    // The step re-runs its stage from where the stage began for as many iterations as it
-    // has made, plus one, and keeps the last: a Run's iterations exactly, since a stage's
-    // iterations draw their candidates from one sequence (frame seeded).
-    const int num_stages = static_cast<int>(names.size());
+    // stage that scores candidates or regresses the whole pose, converged; then the next
+    // stage begins; beyond the last, the last stage again. The step re-runs its stage from
+    // where the stage began for as many iterations as it has made, plus one, and keeps the
+    // last: a Run's iterations exactly, since a stage's iterations draw their candidates
+    // from one sequence (frame seeded).
+    const int num_stages = static_cast<int>(plan.size());
     auto iterations_of = [&](int s) {
-      if (s < num_learned) return learned[static_cast<size_t>(s)].iterations;
-      return s == manhattan_stage && manhattan ? manhattan_levels : 1;
+      const localize::PlannedStage& p = plan[static_cast<size_t>(s)];
+      return p.learned() ? p.options.max_iterations : manhattan_levels;
     };
     int s = 0, made = 0;
     step->start = *initial_;
@@ -345,29 +349,25 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
       size_t first = iterations_.size() - 1;
       while (first > 0 && iterations_[first - 1].stage == last.stage) --first;
       const int ran = static_cast<int>(iterations_.size() - first);
-      const bool converged = last.stage < num_learned && last.step_trans_m < o.stop_trans_m &&
-                             last.step_rot_deg < o.stop_rot_deg;
-      if (last.stage >= 0 && last.stage < num_stages && ran < iterations_of(last.stage) && !converged) {
+      const bool in_plan = last.stage >= 0 && last.stage < num_stages;
+      const auto kind = in_plan ? plan[static_cast<size_t>(last.stage)].kind : localize::StageKind::kNmi;
+      const bool converged = (kind == localize::StageKind::kFirst || kind == localize::StageKind::kRefine) &&
+                             last.step_trans_m < o.stop_trans_m && last.step_rot_deg < o.stop_rot_deg;
+      if (in_plan && ran < iterations_of(last.stage) && !converged) {
         s = last.stage;
         made = ran;
         step->start = iterations_[first].pose_before;
       } else {
-        s = last.stage >= 0 && last.stage + 1 < num_stages ? last.stage + 1 : num_stages - 1;
+        s = in_plan && last.stage + 1 < num_stages ? last.stage + 1 : num_stages - 1;
         step->start = last.pose_after;
       }
     }
     step->iterations = made + 1;
     if (stage) *stage = s;
-    if (s < num_learned) return make_learned(s, made + 1, s + 1 == num_learned && !translation);
-    if (s >= translation_stage) return make_after_manhattan(s - translation_stage);
-    localize::ManhattanOptions levels = manhattan_options;
-    levels.sigma_deg.resize(static_cast<size_t>(std::min(made + 1, manhattan_levels)));
-    return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ManhattanLocalizer>(levels));
+    return make_stage(static_cast<size_t>(s), made + 1);
   }
   std::vector<std::shared_ptr<const localize::Localizer>> stages;
-  for (int i = 0; i < num_learned; ++i) stages.push_back(make_learned(i, -1, i + 1 == num_learned && !translation));
-  if (manhattan) stages.push_back(std::make_shared<localize::ManhattanLocalizer>(manhattan_options));
-  for (int k = 0; k < num_translation + num_forward; ++k) stages.push_back(make_after_manhattan(k));
+  for (size_t i = 0; i < plan.size(); ++i) stages.push_back(make_stage(i, -1));
   if (stages.size() == 1) return stages.front();
   return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ChainedLocalizer>(std::move(stages)));
 }

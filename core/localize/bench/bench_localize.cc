@@ -25,6 +25,7 @@
 //   summary within_fps=<x> frames_fps=<y> ratio=<y/x>
 // (medians over the rounds), and how far the two ways' estimates lie apart.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -180,6 +181,7 @@ int main(int argc, char** argv) {
   // The Manhattan stage, the room's axes found from its planes as camloc-cli localize
   // finds a map's.
   std::shared_ptr<const localize::Localizer> manhattan_stage;
+  double axes_yaw_deg = 0;
   if (manhattan) {
     const auto axes = map::EstimateManhattanAxes(room);
     if (!axes.ok()) {
@@ -188,6 +190,8 @@ int main(int argc, char** argv) {
     }
     localize::ManhattanOptions mo;
     mo.axes_yaw_rad = axes->yaw_rad;
+    axes_yaw_deg = axes->yaw_rad * 180.0 / M_PI;
+    if (std::abs(axes_yaw_deg) < 5e-4) axes_yaw_deg = 0;  // not -0.000
     manhattan_stage = std::make_shared<const localize::ManhattanLocalizer>(mo);
   }
   localize::ChainShape shape;
@@ -266,7 +270,9 @@ int main(int argc, char** argv) {
     if (!chain_name.empty()) std::printf("chain %s (camloc-cli localize --chain %s)\n", chain_name.c_str(), chain_name.c_str());
     for (size_t i = 0; i < refine_paths.size(); ++i)
       std::printf("refine stage %s: %d iterations, plain regression\n", refine_paths[i].c_str(), refine_iterations_of(i));
-    if (manhattan) std::printf("manhattan stage: rotation from the image's line segments\n");
+    if (manhattan)
+      std::printf("manhattan stage: rotation from the image's line segments, the room's axes turned %.3f deg\n",
+                  axes_yaw_deg);
     for (const auto& [path, forward] : late_stages)
       std::printf("%s stage %s: 1 iteration, %s only, mirror averaging %s\n", forward ? "forward" : "translation",
                   path.c_str(), forward ? "forward translation" : "translation", translation_mirror.c_str());

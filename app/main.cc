@@ -163,45 +163,55 @@ int main(int argc, char** argv) {
   const QStringList args = cli.positionalArguments();
   // Without --model the GUI opens the bundled chains' files (camloc-cli localize --chain
   // default; the far chain's first stage as the wide model), from the build tree or the
-  // installed share/camloc: those of each list that are present, in order.
-  const camloc::localize::BundledChain chain = *camloc::localize::BundledChainNamed("default");
-  const auto present = [](const std::vector<std::string>& names) {
-    QStringList paths;
-    for (const std::string& name : names) {
-      const QString path = QString::fromStdString(camloc::ResourcePath(name));
-      if (!QFileInfo::exists(path)) break;
-      paths << path;
-    }
-    return paths;
-  };
+  // installed share/camloc: those of each list that are present, in order, and says in the
+  // log which file each list stopped at.
   const bool bundled = !cli.isSet(model_opt);
+  const camloc::localize::PresentChain chain = camloc::localize::PresentBundledChain("default");
+  const camloc::localize::PresentChain far = camloc::localize::PresentBundledChain("far");
+  const auto paths = [](const std::vector<std::string>& files) {
+    QStringList list;
+    for (const std::string& f : files) list << QString::fromStdString(f);
+    return list;
+  };
   if (!bundled) {
     window.open_controller()->OpenModel(cli.value(model_opt));
-  } else if (const QStringList first = present({chain.first}); !first.isEmpty()) {
-    window.open_controller()->OpenModel(first.front());  // the bundled model
+  } else if (!chain.chain.first.empty()) {
+    window.open_controller()->OpenModel(QString::fromStdString(chain.chain.first));  // the bundled model
   }
   if (cli.isSet(refine_opt)) {
     window.open_controller()->OpenRefineModels(cli.values(refine_opt));
   } else if (bundled) {
-    window.open_controller()->OpenRefineModels(present(chain.refine));
+    window.open_controller()->OpenRefineModels(paths(chain.chain.refine));
   }
   if (cli.isSet(translation_opt)) {
     window.localizer_controller()->OpenTranslationModels(cli.values(translation_opt));
   } else if (bundled) {
-    window.localizer_controller()->OpenTranslationModels(present(chain.translation));
+    window.localizer_controller()->OpenTranslationModels(paths(chain.chain.translation));
   }
   if (cli.isSet(forward_opt)) {
     window.localizer_controller()->OpenForwardModels(cli.values(forward_opt));
-  } else if (bundled) {
-    if (const QStringList forward = present(chain.forward); !forward.isEmpty())
-      window.localizer_controller()->OpenForwardModels(forward);
+  } else if (bundled && !chain.chain.forward.empty()) {
+    window.localizer_controller()->OpenForwardModels(paths(chain.chain.forward));
   }
   if (cli.isSet(wide_opt)) {
     window.localizer_controller()->OpenWideModel(cli.value(wide_opt));
-  } else if (bundled) {
+  } else if (bundled && !far.chain.first.empty()) {
     // Open but not checked: it harms guesses within 0.5 m / 5 deg.
-    if (const QStringList wide = present({camloc::localize::BundledChainNamed("far")->first}); !wide.isEmpty())
-      window.localizer_controller()->OpenWideModel(wide.front());
+    window.localizer_controller()->OpenWideModel(QString::fromStdString(far.chain.first));
+  }
+  if (bundled) {
+    // A partial install: the chain runs the stages whose files are there.
+    QStringList missing = paths(chain.missing);
+    if (far.chain.first.empty() && !far.missing.empty() && !missing.contains(QString::fromStdString(far.missing.front())))
+      missing << QString::fromStdString(far.missing.front());
+    if (!missing.isEmpty()) {
+      const QString message =
+          QObject::tr("the bundled localizer chain is incomplete (missing: %1); the stages of each list before its "
+                      "missing file are open (File > Open model... adds others)")
+              .arg(missing.join(", "));
+      Q_EMIT session.Log(1, message);
+      std::fprintf(stderr, "warning: %s\n", qPrintable(message));
+    }
   }
   if (!args.isEmpty()) window.open_controller()->Open(args.front(), cli.value(seq_opt));
 

@@ -66,4 +66,40 @@ Result<BundledChain> ResolvedBundledChain(const std::string& name) {
   return chain;
 }
 
+PresentChain PresentBundledChain(const std::string& name) {
+  PresentChain p;
+  auto named = BundledChainNamed(name);
+  if (!named.ok()) {
+    p.missing.push_back(named.message());
+    return p;
+  }
+  p.chain = *named;
+  const std::string dir = ResourceDir();
+  if (dir.empty()) {
+    p.chain.first.clear();
+    p.chain.refine.clear();
+    p.chain.translation.clear();
+    p.chain.forward.clear();
+    p.missing.push_back("no resource folder with the bundled models (set CAMLOC_RESOURCE_DIR)");
+    return p;
+  }
+  const auto present = [&p](std::vector<std::string>* files) {
+    for (size_t i = 0; i < files->size(); ++i) {
+      std::string& file = (*files)[i];
+      file = ResourcePath(file);
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(file, ec)) {
+        p.missing.push_back(file);
+        files->resize(i);
+        return;
+      }
+    }
+  };
+  std::vector<std::string> first{p.chain.first};
+  present(&first);
+  p.chain.first = first.empty() ? std::string() : first.front();
+  for (std::vector<std::string>* list : {&p.chain.refine, &p.chain.translation, &p.chain.forward}) present(list);
+  return p;
+}
+
 }  // namespace camloc::localize

@@ -34,4 +34,15 @@ Result<BundledChain> BundledChainNamed(const std::string& name);
 // resource folder (CAMLOC_RESOURCE_DIR chooses it), otherwise.
 Result<BundledChain> ResolvedBundledChain(const std::string& name);
 
+// What of a chain the resource folder holds, as the GUI opens it at start-up: every list
+// (first, refine, translation, forward) with paths resolved and cut before its first
+// missing file, so that a partial install still localizes with the stages before it;
+// `missing` names those first missing files (empty: the chain is complete). No resource
+// folder: every list empty, `missing` saying so. Precondition: a name of BundledChainNames().
+struct PresentChain {
+  BundledChain chain;
+  std::vector<std::string> missing;
+};
+PresentChain PresentBundledChain(const std::string& name);
+
 }  // namespace camloc::localize

@@ -9,6 +9,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -111,6 +112,35 @@ TEST(BundledChainTest, ResolvedChainNamesTheMissingFileOrTheUnknownName) {
   auto unknown = ResolvedBundledChain("fast");
   ASSERT_FALSE(unknown.ok());
   EXPECT_THAT(unknown.message(), HasSubstr("unknown chain 'fast'"));
+}
+
+// A partial install: each list as far as its files go, the first missing file of each named.
+TEST(BundledChainTest, PresentChainStopsEachListAtItsFirstMissingFile) {
+  const std::string dir = (std::filesystem::path(testing::TempDir()) / "camloc-some-models").lexically_normal().string();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir + "/models");
+  const auto named = BundledChainNamed("default");
+  ASSERT_TRUE(named.ok());
+  // The first model, the first refine model, the translation stages up to the 480x360 one
+  // (not it), and no forward model.
+  std::vector<std::string> files{named->first, named->refine[0]};
+  for (const std::string& t : named->translation)
+    if (t.find("480") == std::string::npos) files.push_back(t);
+  for (const std::string& f : files) std::ofstream(dir + "/" + f) << "x";
+  const ResourceDirFor env(dir);
+  const PresentChain p = PresentBundledChain("default");
+  EXPECT_EQ(p.chain.first, dir + "/" + named->first);
+  EXPECT_EQ(p.chain.refine, std::vector<std::string>{dir + "/" + named->refine[0]});
+  ASSERT_EQ(p.chain.translation.size(), 5u);  // translate320, fine, finer three times
+  EXPECT_EQ(p.chain.translation.back(), dir + "/" + named->translation[4]);
+  EXPECT_TRUE(p.chain.forward.empty());
+  EXPECT_EQ(p.missing, (std::vector<std::string>{dir + "/" + named->refine[1], dir + "/" + named->translation[5],
+                                                 dir + "/" + named->forward[0]}));
+  // Complete in the source tree's resources.
+  const ResourceDirFor complete(std::string(CAMLOC_SOURCE_DIR) + "/resources");
+  const PresentChain all = PresentBundledChain("default");
+  EXPECT_TRUE(all.missing.empty());
+  EXPECT_EQ(all.chain.translation.size(), named->translation.size());
 }
 
 }  // namespace

@@ -47,13 +47,18 @@ class Result {
   const std::string& message() const { return status_.message(); }
 
   // Preconditions: ok(). Throws CheckError-like std::logic_error otherwise.
+  // A temporary Result gives its value by value (moved out), so that
+  // `for (auto& x : Make().value().items)` and `const auto& v = *Make();` hold the value
+  // for as long as they use it rather than a reference into the destroyed Result. (`->`
+  // on a temporary still points into it: fine within one expression, not to keep.)
   T& value() & { Require(); return *value_; }
   const T& value() const& { Require(); return *value_; }
-  T&& value() && { Require(); return std::move(*value_); }
+  T value() && { Require(); return std::move(*value_); }
   T* operator->() { return &value(); }
   const T* operator->() const { return &value(); }
   T& operator*() & { return value(); }
   const T& operator*() const& { return value(); }
+  T operator*() && { return std::move(*this).value(); }
 
  private:
   void Require() const {

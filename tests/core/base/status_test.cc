@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <type_traits>
+#include <vector>
+
 #include "core/base/parallel.h"
 #include "core/base/progress.h"
 
@@ -33,6 +37,28 @@ TEST(StatusTest, ResultCarriesValueOrMessage) {
   EXPECT_EQ(out, 0);
   EXPECT_TRUE(UsesReturnIfError(5, &out).ok());
   EXPECT_EQ(out, 5);
+}
+
+// A temporary Result hands its value over by value: a range-for over a member of
+// Make().value() (or a reference bound to *Make()) keeps the value alive, where a reference
+// into the destroyed Result would dangle.
+Result<std::vector<std::string>> Words() { return std::vector<std::string>{"first", "refine", "forward"}; }
+
+TEST(StatusTest, TemporaryResultGivesItsValueByValue) {
+  static_assert(std::is_same_v<decltype(Words().value()), std::vector<std::string>>);
+  static_assert(std::is_same_v<decltype(*Words()), std::vector<std::string>>);
+  Result<std::vector<std::string>> kept = Words();
+  static_assert(std::is_same_v<decltype(kept.value()), std::vector<std::string>&>);
+  std::string joined;
+  for (const std::string& w : Words().value()) joined += w + " ";
+  const auto& held = *Words();
+  EXPECT_EQ(joined, "first refine forward ");
+  EXPECT_EQ(held.size(), 3u);
+  // Moving out of a named Result leaves it holding a moved-from value, still ok().
+  const std::vector<std::string> taken = std::move(kept).value();
+  EXPECT_EQ(taken.size(), 3u);
+  EXPECT_TRUE(kept.ok());
+  EXPECT_THROW(Result<int>::Error("no").value(), std::logic_error);
 }
 
 TEST(StatusTest, CheckThrowsWithMessage) {

@@ -43,6 +43,18 @@ out=$("$script" "$tmp/data" "$tmp/res" --tail 0.06)
   { echo "tail iteration 2"; exit 1; }
 out=$("$script" "$tmp/data" "$tmp/res" --tail 1)
 [[ "$out" == *"iteration 1: all mean |E_x| 0.000 |E_y| 0.020 |E_z| 0.000 m; the tail no frames"* ]] || { echo "empty tail"; exit 1; }
+# --by-route: a second route (J2) whose one frame ends 0.1 m ahead; each route's median
+# E_trans per iteration (J0: 0.02 then the median of 0.05 and 0.0894).
+mkdir -p "$tmp/data/G0/T1_J2_K0"
+echo "1.0 0 0 0 $q" > "$tmp/data/G0/T1_J2_K0/poses.tum"
+stem2=$tmp/res/DPDT/mix/enforcenet/G0/T1_J2_K0
+{ echo "frame,stamp,E_trans_m"; echo "0,1.0,0.1"; } > "$stem2.errors.csv"
+echo "1.0 0 0 0.2 $q" > "$stem2.iter1.tum"
+echo "1.0 0 0 0.1 $q" > "$stem2.iter2.tum"
+out=$("$script" "$tmp/data" "$tmp/res" --by-route)
+[[ "$out" == *"route J0: 2 frames, median E_trans after iterations 1..2: 0.020 0.070 m"* ]] || { echo "by-route J0"; exit 1; }
+[[ "$out" == *"route J2: 1 frames, median E_trans after iterations 1..2: 0.200 0.100 m"* ]] || { echo "by-route J2"; exit 1; }
+rm -r "$tmp/data/G0/T1_J2_K0" "$stem2".*
 rm "$stem.init.txt"
 # Errors name what is missing.
 rm "$stem.iter1.tum" "$stem.iter2.tum"

@@ -1,6 +1,7 @@
 #include "core/localize/bundled_chain.h"
 
 #include <filesystem>
+#include <utility>
 
 #include "core/base/resources.h"
 
@@ -47,23 +48,15 @@ Result<BundledChain> BundledChainNamed(const std::string& name) {
 
 Result<BundledChain> ResolvedBundledChain(const std::string& name) {
   using R = Result<BundledChain>;
-  R chain = BundledChainNamed(name);
-  if (!chain.ok()) return chain;
+  if (auto named = BundledChainNamed(name); !named.ok()) return named;
   const std::string dir = ResourceDir();
   if (dir.empty()) return R::Error("no resource folder with the bundled models (set CAMLOC_RESOURCE_DIR)");
-  std::string missing;
-  const auto resolve = [&](std::string* file) {
-    *file = ResourcePath(*file);
-    std::error_code ec;
-    if (missing.empty() && !std::filesystem::is_regular_file(*file, ec)) missing = *file;
-  };
-  resolve(&chain->first);
-  for (std::vector<std::string>* list : {&chain->refine, &chain->translation, &chain->forward})
-    for (std::string& file : *list) resolve(&file);
-  if (!missing.empty())
-    return R::Error(missing + ": no such model file (the bundled models are in " + dir +
+  // The first missing file of the first list that lacks one, in stage order.
+  PresentChain present = PresentBundledChain(name);
+  if (!present.missing.empty())
+    return R::Error(present.missing.front() + ": no such model file (the bundled models are in " + dir +
                     "/models; CAMLOC_RESOURCE_DIR chooses the folder)");
-  return chain;
+  return std::move(present.chain);
 }
 
 PresentChain PresentBundledChain(const std::string& name) {

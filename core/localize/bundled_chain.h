@@ -38,7 +38,8 @@ Result<BundledChain> ResolvedBundledChain(const std::string& name);
 // (first, refine, translation, forward) with paths resolved and cut before its first
 // missing file, so that a partial install still localizes with the stages before it;
 // `missing` names those first missing files (empty: the chain is complete). No resource
-// folder: every list empty, `missing` saying so. Precondition: a name of BundledChainNames().
+// folder or an unknown name: every list empty, `missing` saying why.
+// ResolvedBundledChain is this with a missing file refused.
 struct PresentChain {
   BundledChain chain;
   std::vector<std::string> missing;

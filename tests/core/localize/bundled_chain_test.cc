@@ -141,6 +141,10 @@ TEST(BundledChainTest, PresentChainStopsEachListAtItsFirstMissingFile) {
   const PresentChain all = PresentBundledChain("default");
   EXPECT_TRUE(all.missing.empty());
   EXPECT_EQ(all.chain.translation.size(), named->translation.size());
+  const PresentChain unknown = PresentBundledChain("fast");
+  EXPECT_TRUE(unknown.chain.first.empty() && unknown.chain.translation.empty());
+  ASSERT_EQ(unknown.missing.size(), 1u);
+  EXPECT_THAT(unknown.missing.front(), HasSubstr("unknown chain 'fast'"));
 }
 
 }  // namespace

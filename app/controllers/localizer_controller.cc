@@ -350,9 +350,9 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
       while (first > 0 && iterations_[first - 1].stage == last.stage) --first;
       const int ran = static_cast<int>(iterations_.size() - first);
       const bool in_plan = last.stage >= 0 && last.stage < num_stages;
-      const auto kind = in_plan ? plan[static_cast<size_t>(last.stage)].kind : localize::StageKind::kNmi;
-      const bool converged = (kind == localize::StageKind::kFirst || kind == localize::StageKind::kRefine) &&
-                             last.step_trans_m < o.stop_trans_m && last.step_rot_deg < o.stop_rot_deg;
+      const bool whole_pose = in_plan && (plan[static_cast<size_t>(last.stage)].kind == localize::StageKind::kFirst ||
+                                          plan[static_cast<size_t>(last.stage)].kind == localize::StageKind::kRefine);
+      const bool converged = whole_pose && last.step_trans_m < o.stop_trans_m && last.step_rot_deg < o.stop_rot_deg;
       if (in_plan && ran < iterations_of(last.stage) && !converged) {
         s = last.stage;
         made = ran;

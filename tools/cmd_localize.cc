@@ -223,7 +223,7 @@ int Run(const LocalizeArgs& a) {
   auto built = BuildLocalizer(a, renderer, *map_cloud, map_path, frame_parallel, frame_threads);
   map_cloud.reset();
   if (!built.ok()) return Fail(built.message());
-  std::unique_ptr<localize::Localizer> localizer = std::move(*built);
+  const std::shared_ptr<const localize::Localizer> localizer = std::move(built).value();
   const bool learned = a.method == "enforcenet" || a.method == "poseregression";
 
   // The frames.

@@ -73,13 +73,12 @@ Status ApplyBundledChain(LocalizeArgs* a) {
   return Status::Ok();
 }
 
-Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& a,
-                                                           std::shared_ptr<const render::DepthRenderer> renderer,
-                                                           const PointCloud& map, const std::string& map_path,
-                                                           bool frame_parallel, int frame_threads) {
-  using R = Result<std::unique_ptr<localize::Localizer>>;
+Result<std::shared_ptr<const localize::Localizer>> BuildLocalizer(
+    const LocalizeArgs& a, std::shared_ptr<const render::DepthRenderer> renderer, const PointCloud& map,
+    const std::string& map_path, bool frame_parallel, int frame_threads) {
+  using R = Result<std::shared_ptr<const localize::Localizer>>;
   const auto Err = [](const std::string& message) { return R::Error(message); };
-  std::unique_ptr<localize::Localizer> localizer;  // --method nmi: the NMI search
+  std::shared_ptr<const localize::Localizer> localizer;  // --method nmi: the NMI search
   const bool learned = a.method == "enforcenet" || a.method == "poseregression";
   // The learned chain: its first stage's options and network, the refine stages' networks
   // and options (localize::PlanChain orders the stages and derives their options).
@@ -140,7 +139,7 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
     localize::NmiLocalizerOptions no;
     if (a.iterations > 0) no.levels = a.iterations;
     if (const Status st = SetNmiOptions(a, frame_parallel, &no); !st.ok()) return Err(st.message());
-    localizer = std::make_unique<localize::NmiLocalizer>(renderer, no);
+    localizer = std::make_shared<const localize::NmiLocalizer>(renderer, no);
   } else if (a.method == "manhattan") {
     if (!a.refine_models.empty()) return Err("--refine-model needs a learned --method (enforcenet or poseregression)");
   } else {
@@ -254,50 +253,34 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
     shape.forward_vertical = a.forward_vertical;
     shape.nmi_polish = a.nmi_polish;
     if (const Status st = shape.Check(); !st.ok()) return Err(st.message());
-    const std::vector<localize::PlannedStage> plan = localize::PlanChain(o, shape);
-    std::vector<std::shared_ptr<const localize::Localizer>> stages;
-    for (const localize::PlannedStage& p : plan) {
-      switch (p.kind) {
-        case localize::StageKind::kFirst:
-          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(renderer, first_predictor, p.options));
-          break;
-        case localize::StageKind::kRefine: {
-          localize::LearnedLocalizerOptions ro = p.options;
-          ro.correct_rotation = !a.refine_translation_only;
-          if (refine_fusion) ro.fusion = *refine_fusion;
-          if (a.refine_spread_trans_m >= 0) ro.spread_trans_m = a.refine_spread_trans_m;
-          if (a.refine_spread_rot_deg >= 0) ro.spread_rot_deg = a.refine_spread_rot_deg;
-          if (Status rs = ro.Check(); !rs.ok())
-            return Err("--refine-iterations/--refine-candidates/--refine-spread-* (" +
-                        a.refine_models[static_cast<size_t>(p.index)] + "): " + rs.message());
-          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
-              renderer, refine_predictors[static_cast<size_t>(p.index)], ro));
-          break;
-        }
-        case localize::StageKind::kManhattan: stages.push_back(manhattan); break;
-        case localize::StageKind::kTranslation:
-          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
-              renderer, translation_predictors[static_cast<size_t>(p.index)], p.options));
-          break;
-        case localize::StageKind::kForward:
-          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
-              renderer, forward_predictors[static_cast<size_t>(p.index)], p.options));
-          break;
-        case localize::StageKind::kNmi:
-          stages.push_back(std::make_shared<const localize::NmiLocalizer>(renderer, polish));
-          break;
-      }
+    localize::ChainStages with;
+    with.first = first_predictor;
+    with.refine = refine_predictors;
+    with.translation = translation_predictors;
+    with.forward = forward_predictors;
+    with.manhattan = manhattan;
+    if (a.nmi_polish) with.nmi = std::make_shared<const localize::NmiLocalizer>(renderer, polish);
+    std::vector<localize::PlannedStage> plan = localize::PlanChain(o, shape);
+    for (localize::PlannedStage& p : plan) {
+      if (p.kind != localize::StageKind::kRefine) continue;
+      localize::LearnedLocalizerOptions& ro = p.options;
+      ro.correct_rotation = !a.refine_translation_only;
+      if (refine_fusion) ro.fusion = *refine_fusion;
+      if (a.refine_spread_trans_m >= 0) ro.spread_trans_m = a.refine_spread_trans_m;
+      if (a.refine_spread_rot_deg >= 0) ro.spread_rot_deg = a.refine_spread_rot_deg;
+      if (Status rs = ro.Check(); !rs.ok())
+        return Err("--refine-iterations/--refine-candidates/--refine-spread-* (" +
+                    a.refine_models[static_cast<size_t>(p.index)] + "): " + rs.message());
     }
-    if (plan.size() == 1)
-      localizer = std::make_unique<localize::LearnedLocalizer>(renderer, first_predictor, plan.front().options);
-    else
-      localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
+    auto chain = localize::MakeChain(plan, renderer, with);
+    if (!chain.ok()) return Err(chain.message());
+    localizer = std::move(chain).value();
   } else if (manhattan) {
     // --method nmi --manhattan: NMI then the Manhattan stage; --method manhattan: that alone.
     std::vector<std::shared_ptr<const localize::Localizer>> stages;
     if (localizer) stages.push_back(std::move(localizer));
     stages.push_back(manhattan);
-    localizer = std::make_unique<localize::ChainedLocalizer>(std::move(stages));
+    localizer = std::make_shared<const localize::ChainedLocalizer>(std::move(stages));
   }
   if (a.starts != 1 || a.start_options_given) {
     if (a.starts == 1) return Err("--start-spread, --start-radius and --start-fusion need --starts N (N > 1)");
@@ -312,7 +295,7 @@ Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& 
     if (!ParsePair(a.start_spread, &mo.spread_trans_m, &mo.spread_rot_deg))
       return Err("--start-spread: expected T,R (+- metres per axis, +- degrees per angle), got '" + a.start_spread + "'");
     if (const Status st = mo.Check(); !st.ok()) return Err("--starts/--start-spread/--start-radius: " + st.message());
-    localizer = std::make_unique<localize::MultiStartLocalizer>(std::shared_ptr<const localize::Localizer>(std::move(localizer)), mo);
+    localizer = std::make_shared<const localize::MultiStartLocalizer>(std::move(localizer), mo);
   }
 
   return localizer;

@@ -72,9 +72,8 @@ Status ApplyBundledChain(LocalizeArgs* a);
 // stages, --starts), rendering `renderer`'s map; `map` (read from `map_path`) gives the
 // Manhattan stage its axes. `frame_parallel`: frames run at once, each on one thread;
 // `frame_threads`: the threads within a frame (0 = all). The error says which option.
-Result<std::unique_ptr<localize::Localizer>> BuildLocalizer(const LocalizeArgs& a,
-                                                           std::shared_ptr<const render::DepthRenderer> renderer,
-                                                           const PointCloud& map, const std::string& map_path,
-                                                           bool frame_parallel, int frame_threads);
+Result<std::shared_ptr<const localize::Localizer>> BuildLocalizer(
+    const LocalizeArgs& a, std::shared_ptr<const render::DepthRenderer> renderer, const PointCloud& map,
+    const std::string& map_path, bool frame_parallel, int frame_threads);
 
 }  // namespace camloc::cli

@@ -279,36 +279,30 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
   if (Status st = shape.Check(); !st.ok()) return st;
   const std::vector<localize::PlannedStage> plan = localize::PlanChain(o, shape);
   const int manhattan_levels = static_cast<int>(manhattan_options.sigma_deg.size());
-  // Stage i of the plan; `iterations` > 0: only its first `iterations` iterations (a
-  // Step's, which are a Run's first ones: same candidates, same spreads; the Manhattan
-  // stage's first levels).
-  auto make_stage = [&](size_t i, int iterations) -> std::shared_ptr<const localize::Localizer> {
+  // What the stages run: each translation stage k the k-th translation model open, the
+  // last one for those beyond.
+  localize::ChainStages with;
+  with.first = std::make_shared<const localize::PoseNetPredictor>(first_net);
+  for (const auto& net : refine_nets_) with.refine.push_back(std::make_shared<const localize::PoseNetPredictor>(net));
+  std::vector<std::shared_ptr<const localize::PosePredictor>> translation_predictors;
+  for (const auto& net : translation_nets_) translation_predictors.push_back(localize::MakeTranslationPredictor(net));
+  for (int k = 0; k < shape.translation; ++k)
+    with.translation.push_back(translation_predictors[std::min(static_cast<size_t>(k), translation_predictors.size() - 1)]);
+  for (const auto& net : forward_nets_) with.forward.push_back(localize::MakeTranslationPredictor(net));
+  if (manhattan) with.manhattan = std::make_shared<const localize::ManhattanLocalizer>(manhattan_options);
+  // Stage i of the plan, only its first `iterations` iterations (a Step's, which are a
+  // Run's first ones: same candidates, same spreads; the Manhattan stage's first levels).
+  auto make_stage = [&](size_t i, int iterations) -> R {
     const localize::PlannedStage& p = plan[i];
-    const size_t k = static_cast<size_t>(p.index);
     localize::LearnedLocalizerOptions r = p.options;
-    if (iterations > 0) r.max_iterations = std::min(r.max_iterations, iterations);
-    switch (p.kind) {
-      case localize::StageKind::kFirst:
-      case localize::StageKind::kRefine:
-        return std::make_shared<localize::LearnedLocalizer>(
-            renderer,
-            std::make_shared<const localize::PoseNetPredictor>(p.kind == localize::StageKind::kFirst ? first_net
-                                                                                                     : refine_nets_[k]),
-            r);
-      case localize::StageKind::kTranslation:
-        return std::make_shared<localize::LearnedLocalizer>(
-            renderer, localize::MakeTranslationPredictor(translation_nets_[std::min(k, translation_nets_.size() - 1)]), r);
-      case localize::StageKind::kForward:
-        return std::make_shared<localize::LearnedLocalizer>(renderer, localize::MakeTranslationPredictor(forward_nets_[k]),
-                                                            r);
-      case localize::StageKind::kManhattan:
-      case localize::StageKind::kNmi: {  // no NMI polish here
-        localize::ManhattanOptions levels = manhattan_options;
-        if (iterations > 0) levels.sigma_deg.resize(static_cast<size_t>(std::min(iterations, manhattan_levels)));
-        return std::make_shared<localize::ManhattanLocalizer>(levels);
-      }
+    r.max_iterations = std::min(r.max_iterations, iterations);
+    localize::ChainStages w = with;
+    if (p.kind == localize::StageKind::kManhattan) {
+      localize::ManhattanOptions levels = manhattan_options;
+      levels.sigma_deg.resize(static_cast<size_t>(std::min(iterations, manhattan_levels)));
+      w.manhattan = std::make_shared<const localize::ManhattanLocalizer>(levels);
     }
-    return nullptr;
+    return localize::MakePlannedStage(p, r, renderer, w);
   };
   // The stages' names, numbered as IterationTrace::stage numbers them.
   std::vector<QString> names;
@@ -319,8 +313,8 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     switch (p.kind) {
       case localize::StageKind::kFirst: names.push_back(wide ? tr("wide") : QString()); break;
       case localize::StageKind::kRefine: names.push_back(numbered(tr("refine"), tr("refine %1"))); break;
-      case localize::StageKind::kManhattan:
-      case localize::StageKind::kNmi: names.push_back(tr("manhattan")); break;
+      case localize::StageKind::kManhattan: names.push_back(tr("manhattan")); break;
+      case localize::StageKind::kNmi: names.push_back(tr("nmi")); break;
       case localize::StageKind::kTranslation:
         names.push_back(numbered(tr("translation"), tr("translation %1")));
         break;
@@ -366,10 +360,7 @@ Result<std::shared_ptr<const localize::Localizer>> LocalizerController::MakeLoca
     if (stage) *stage = s;
     return make_stage(static_cast<size_t>(s), made + 1);
   }
-  std::vector<std::shared_ptr<const localize::Localizer>> stages;
-  for (size_t i = 0; i < plan.size(); ++i) stages.push_back(make_stage(i, -1));
-  if (stages.size() == 1) return stages.front();
-  return std::shared_ptr<const localize::Localizer>(std::make_shared<localize::ChainedLocalizer>(std::move(stages)));
+  return localize::MakeChain(plan, renderer, with);
 }
 
 Result<localize::Frame> LocalizerController::LoadFrame(const SequenceData* seq, int frame) {

@@ -1,5 +1,7 @@
 #include "core/localize/chain_plan.h"
 
+#include "core/localize/chained_localizer.h"
+
 namespace camloc::localize {
 
 Status ChainShape::Check() const {
@@ -79,6 +81,49 @@ std::string PlannedStageName(const PlannedStage& stage) {
     case StageKind::kNmi: return "nmi";
   }
   return "?";
+}
+
+Result<std::shared_ptr<const Localizer>> MakePlannedStage(const PlannedStage& stage,
+                                                          const LearnedLocalizerOptions& options,
+                                                          const std::shared_ptr<const render::DepthRenderer>& renderer,
+                                                          const ChainStages& with) {
+  using R = Result<std::shared_ptr<const Localizer>>;
+  const std::string name = PlannedStageName(stage);
+  if (!stage.learned()) {
+    const std::shared_ptr<const Localizer>& given = stage.kind == StageKind::kManhattan ? with.manhattan : with.nmi;
+    if (!given) return R::Error("the " + name + " stage was not given");
+    return given;
+  }
+  const auto pick = [&stage](const std::vector<std::shared_ptr<const PosePredictor>>& of) {
+    const size_t k = static_cast<size_t>(stage.index);
+    return stage.index >= 0 && k < of.size() ? of[k] : nullptr;
+  };
+  std::shared_ptr<const PosePredictor> predictor;
+  switch (stage.kind) {
+    case StageKind::kFirst: predictor = with.first; break;
+    case StageKind::kRefine: predictor = pick(with.refine); break;
+    case StageKind::kTranslation: predictor = pick(with.translation); break;
+    case StageKind::kForward: predictor = pick(with.forward); break;
+    case StageKind::kManhattan:
+    case StageKind::kNmi: break;  // not learned: returned above
+  }
+  if (!predictor || !renderer) return R::Error("the " + name + " stage has no network or no map");
+  if (const Status st = options.Check(); !st.ok()) return R::Error(name + " stage: " + st.message());
+  return std::shared_ptr<const Localizer>(std::make_shared<const LearnedLocalizer>(renderer, predictor, options));
+}
+
+Result<std::shared_ptr<const Localizer>> MakeChain(const std::vector<PlannedStage>& plan,
+                                                   const std::shared_ptr<const render::DepthRenderer>& renderer,
+                                                   const ChainStages& with) {
+  std::vector<std::shared_ptr<const Localizer>> stages;
+  for (const PlannedStage& p : plan) {
+    auto stage = MakePlannedStage(p, p.options, renderer, with);
+    if (!stage.ok()) return stage.status();
+    stages.push_back(std::move(stage).value());
+  }
+  if (stages.empty()) return Result<std::shared_ptr<const Localizer>>::Error("an empty chain");
+  if (stages.size() == 1) return stages.front();
+  return std::shared_ptr<const Localizer>(std::make_shared<const ChainedLocalizer>(std::move(stages)));
 }
 
 }  // namespace camloc::localize

@@ -1,7 +1,8 @@
 // The order of a learned chain's stages and the options of each, in one place: camloc-cli
 // localize (tools/localize_chain.cc), camloc-bench-localize and the GUI's localizer
 // (app/controllers/localizer_controller.cc) each load their own networks, then build the
-// stages this plan lists, so all three run the same chain for the same shape.
+// stages this plan lists with MakePlannedStage, so all three run the same chain for the
+// same shape.
 //
 // The order: the first stage (candidates scored by the value head), [the Manhattan stage,
 // with manhattan_early], the refine stages (plain regression), the Manhattan stage, the
@@ -12,11 +13,15 @@
 // last learned stage scores its final pose.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/base/status.h"
 #include "core/localize/learned_localizer.h"
+#include "core/localize/localizer.h"
+#include "core/localize/pose_predictor.h"
+#include "core/render/depth_renderer.h"
 
 namespace camloc::localize {
 
@@ -59,5 +64,31 @@ std::vector<PlannedStage> PlanChain(const LearnedLocalizerOptions& first, const 
 // "first", "refine 2", "manhattan", "translation 3", "forward", "nmi": the stage's kind and
 // its number among its kind counting from 1 (the number left out for the first of a kind).
 std::string PlannedStageName(const PlannedStage& stage);
+
+// What a plan's stages run, by kind: a learned stage takes the predictor of its kind at its
+// index (PlannedStage::index), the Manhattan and NMI stages the localizer given.
+struct ChainStages {
+  std::shared_ptr<const PosePredictor> first;
+  std::vector<std::shared_ptr<const PosePredictor>> refine;
+  std::vector<std::shared_ptr<const PosePredictor>> translation;
+  std::vector<std::shared_ptr<const PosePredictor>> forward;
+  std::shared_ptr<const Localizer> manhattan;
+  std::shared_ptr<const Localizer> nmi;
+};
+
+// The localizer of `stage`: for a learned stage a LearnedLocalizer rendering with
+// `renderer` and running its kind's predictor with `options` (the stage's own, or the
+// caller's changes of them); otherwise the Manhattan or NMI stage of `with`. An error
+// naming the stage when `with` lacks what it runs or `options` fail their Check.
+Result<std::shared_ptr<const Localizer>> MakePlannedStage(const PlannedStage& stage,
+                                                          const LearnedLocalizerOptions& options,
+                                                          const std::shared_ptr<const render::DepthRenderer>& renderer,
+                                                          const ChainStages& with);
+
+// Every stage of `plan` with its own options (MakePlannedStage), chained; a plan of one
+// stage gives that stage alone.
+Result<std::shared_ptr<const Localizer>> MakeChain(const std::vector<PlannedStage>& plan,
+                                                   const std::shared_ptr<const render::DepthRenderer>& renderer,
+                                                   const ChainStages& with);
 
 }  // namespace camloc::localize

@@ -206,41 +206,22 @@ int main(int argc, char** argv) {
   // The chain (localize::PlanChain, as camloc-cli localize builds it), its learned stages
   // rendering and running the network on `stage_threads` threads (1: one frame's stages
   // all on the calling thread). nullptr after an error.
+  localize::ChainStages with;
+  with.first = predictor;
+  for (const auto& net : refine_nets) with.refine.push_back(std::make_shared<const localize::PoseNetPredictor>(net));
+  for (const std::string& path : translation_paths) with.translation.push_back(late_predictors.at(path));
+  for (const std::string& path : forward_paths) with.forward.push_back(late_predictors.at(path));
+  with.manhattan = manhattan_stage;
   const auto build = [&](int stage_threads) -> std::shared_ptr<const localize::Localizer> {
     localize::LearnedLocalizerOptions o = options;
     o.threads = stage_threads;
     if (stage_threads == 1) o.render.threads = 1;
-    std::vector<std::shared_ptr<const localize::Localizer>> stages;
-    for (const localize::PlannedStage& p : localize::PlanChain(o, shape)) {
-      if (p.learned()) {
-        if (const Status ps = p.options.Check(); !ps.ok()) {
-          std::fprintf(stderr, "error: %s stage: %s\n", localize::PlannedStageName(p).c_str(), ps.message().c_str());
-          return nullptr;
-        }
-      }
-      const size_t k = static_cast<size_t>(p.index);
-      switch (p.kind) {
-        case localize::StageKind::kFirst:
-          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(renderer, predictor, p.options));
-          break;
-        case localize::StageKind::kRefine:
-          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
-              renderer, std::make_shared<localize::PoseNetPredictor>(refine_nets[k]), p.options));
-          break;
-        case localize::StageKind::kManhattan: stages.push_back(manhattan_stage); break;
-        case localize::StageKind::kTranslation:
-          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
-              renderer, late_predictors.at(translation_paths[k]), p.options));
-          break;
-        case localize::StageKind::kForward:
-          stages.push_back(std::make_shared<const localize::LearnedLocalizer>(
-              renderer, late_predictors.at(forward_paths[k]), p.options));
-          break;
-        case localize::StageKind::kNmi: break;  // not planned: no NMI polish here
-      }
+    auto chain = localize::MakeChain(localize::PlanChain(o, shape), renderer, with);
+    if (!chain.ok()) {
+      std::fprintf(stderr, "error: %s\n", chain.message().c_str());
+      return nullptr;
     }
-    if (stages.size() == 1) return stages[0];
-    return std::make_shared<const localize::ChainedLocalizer>(std::move(stages));
+    return std::move(chain).value();
   };
   const std::shared_ptr<const localize::Localizer> localizer = build(threads);
   if (!localizer) return 2;

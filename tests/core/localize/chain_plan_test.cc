@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "core/localize/chained_localizer.h"
+#include "core/localize/synthetic_room.h"
 
 namespace camloc::localize {
 namespace {
@@ -128,6 +132,129 @@ TEST(ChainPlan, CheckNamesWhatIsMissing) {
   ChainShape zero;
   zero.refine = {{0, 1}};
   EXPECT_FALSE(zero.Check().ok());
+}
+
+
+// A predictor known by its name alone (the stages below are built, not run).
+class NamedPredictor : public PosePredictor {
+ public:
+  explicit NamedPredictor(std::string name) : name_(std::move(name)) {}
+  int input_width() const override { return 64; }
+  int input_height() const override { return 48; }
+  bool has_value() const override { return false; }
+  std::string name() const override { return name_; }
+  std::vector<Prediction> Predict(const cv::Mat&, const std::vector<cv::Mat>& depths, const std::vector<cv::Mat>&,
+                                  const std::vector<Pose>&, const PinholeCamera&) const override {
+    return std::vector<Prediction>(depths.size());
+  }
+
+ private:
+  std::string name_;
+};
+
+// A stage that is not learned, known by its name.
+class NamedStage : public Localizer {
+ public:
+  explicit NamedStage(std::string name) : name_(std::move(name)) {}
+  Result<LocalizationResult> Localize(const Frame&, const Pose& initial, Progress*) const override {
+    LocalizationResult r;
+    r.world_from_camera = initial;
+    return r;
+  }
+  std::string name() const override { return name_; }
+
+ private:
+  std::string name_;
+};
+
+ChainStages NamedStages(const ChainShape& shape) {
+  ChainStages with;
+  with.first = std::make_shared<NamedPredictor>("first");
+  for (size_t i = 0; i < shape.refine.size(); ++i)
+    with.refine.push_back(std::make_shared<NamedPredictor>("refine" + std::to_string(i)));
+  for (int i = 0; i < shape.translation; ++i)
+    with.translation.push_back(std::make_shared<NamedPredictor>("translation" + std::to_string(i)));
+  for (int i = 0; i < shape.forward; ++i)
+    with.forward.push_back(std::make_shared<NamedPredictor>("forward" + std::to_string(i)));
+  with.manhattan = std::make_shared<NamedStage>("manhattan");
+  with.nmi = std::make_shared<NamedStage>("nmi");
+  return with;
+}
+
+std::shared_ptr<const render::DepthRenderer> Room() {
+  static const auto renderer = std::make_shared<const render::DepthRenderer>(MakeSyntheticRoom());
+  return renderer;
+}
+
+TEST(ChainPlan, MakeChainRunsEachStagesOwnNetworkWithItsOptions) {
+  ChainShape shape = DefaultShape();
+  shape.translation = 3;
+  shape.forward = 2;
+  shape.nmi_polish = true;
+  const auto plan = PlanChain(LearnedLocalizerOptions(), shape);
+  const ChainStages with = NamedStages(shape);
+  auto chain = MakeChain(plan, Room(), with);
+  ASSERT_TRUE(chain.ok()) << chain.message();
+  const auto* chained = dynamic_cast<const ChainedLocalizer*>(chain->get());
+  ASSERT_NE(chained, nullptr);
+  ASSERT_EQ(chained->stages().size(), plan.size());
+  std::vector<std::string> names;
+  for (size_t i = 0; i < plan.size(); ++i) {
+    const auto& stage = chained->stages()[i];
+    names.push_back(stage->name());
+    if (const auto* learned = dynamic_cast<const LearnedLocalizer*>(stage.get())) {
+      ASSERT_TRUE(plan[i].learned()) << i;
+      EXPECT_EQ(learned->options().seed, plan[i].options.seed) << i;
+      EXPECT_EQ(learned->options().forward_only, plan[i].options.forward_only) << i;
+      EXPECT_EQ(learned->options().score_final, plan[i].options.score_final) << i;
+    } else {
+      EXPECT_FALSE(plan[i].learned()) << i;
+      EXPECT_EQ(stage, plan[i].kind == StageKind::kNmi ? with.nmi : with.manhattan) << i;
+    }
+  }
+  // The k-th stage of a kind runs the k-th network of that kind; the NMI polish's last
+  // translation stage repeats the last one.
+  EXPECT_EQ(names, (std::vector<std::string>{"first", "refine0", "refine1", "manhattan", "translation0",
+                                             "translation1", "translation2", "forward0", "forward1", "nmi",
+                                             "manhattan", "translation2"}));
+}
+
+TEST(ChainPlan, MakePlannedStageTakesTheCallersOptions) {
+  const auto plan = PlanChain(LearnedLocalizerOptions(), DefaultShape());
+  const ChainStages with = NamedStages(DefaultShape());
+  LearnedLocalizerOptions changed = plan[1].options;
+  changed.max_iterations = 5;
+  changed.correct_rotation = false;
+  auto stage = MakePlannedStage(plan[1], changed, Room(), with);
+  ASSERT_TRUE(stage.ok()) << stage.message();
+  const auto* learned = dynamic_cast<const LearnedLocalizer*>(stage->get());
+  ASSERT_NE(learned, nullptr);
+  EXPECT_EQ(learned->options().max_iterations, 5);
+  EXPECT_FALSE(learned->options().correct_rotation);
+  // Options that fail their check are refused, the stage named.
+  changed.max_iterations = 0;
+  auto bad = MakePlannedStage(plan[1], changed, Room(), with);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("refine stage"), std::string::npos) << bad.message();
+}
+
+TEST(ChainPlan, MakeChainNamesTheStageItLacks) {
+  const ChainShape shape = DefaultShape();
+  const auto plan = PlanChain(LearnedLocalizerOptions(), shape);
+  ChainStages one_short = NamedStages(shape);
+  one_short.translation.pop_back();
+  auto chain = MakeChain(plan, Room(), one_short);
+  ASSERT_FALSE(chain.ok());
+  EXPECT_NE(chain.message().find("translation 8"), std::string::npos) << chain.message();
+  ChainStages no_manhattan = NamedStages(shape);
+  no_manhattan.manhattan = nullptr;
+  chain = MakeChain(plan, Room(), no_manhattan);
+  ASSERT_FALSE(chain.ok());
+  EXPECT_NE(chain.message().find("manhattan"), std::string::npos) << chain.message();
+  // A plan of the first stage alone is that stage, not a chain of one.
+  auto alone = MakeChain(PlanChain(LearnedLocalizerOptions(), ChainShape()), Room(), NamedStages(ChainShape()));
+  ASSERT_TRUE(alone.ok()) << alone.message();
+  EXPECT_NE(dynamic_cast<const LearnedLocalizer*>(alone->get()), nullptr);
 }
 
 }  // namespace

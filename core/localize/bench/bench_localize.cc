@@ -203,15 +203,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n", ss.message().c_str());
     return 2;
   }
-  // The chain (localize::PlanChain, as camloc-cli localize builds it), its learned stages
-  // rendering and running the network on `stage_threads` threads (1: one frame's stages
-  // all on the calling thread). nullptr after an error.
+  // What the stages run (localize::MakeChain picks each stage's network by its kind and number).
   localize::ChainStages with;
   with.first = predictor;
   for (const auto& net : refine_nets) with.refine.push_back(std::make_shared<const localize::PoseNetPredictor>(net));
   for (const std::string& path : translation_paths) with.translation.push_back(late_predictors.at(path));
   for (const std::string& path : forward_paths) with.forward.push_back(late_predictors.at(path));
   with.manhattan = manhattan_stage;
+  // The chain (localize::PlanChain, as camloc-cli localize builds it), its learned stages
+  // rendering and running the network on `stage_threads` threads (1: one frame's stages
+  // all on the calling thread). nullptr after an error.
   const auto build = [&](int stage_threads) -> std::shared_ptr<const localize::Localizer> {
     localize::LearnedLocalizerOptions o = options;
     o.threads = stage_threads;

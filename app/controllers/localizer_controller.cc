@@ -16,7 +16,6 @@
 #include "core/io/image_io.h"
 #include "core/io/trajectory_io.h"
 #include "core/localize/chain_plan.h"
-#include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/manhattan.h"
 #include "core/localize/multi_start.h"

@@ -1,8 +1,8 @@
 // The order of a learned chain's stages and the options of each, in one place: camloc-cli
 // localize (tools/localize_chain.cc), camloc-bench-localize and the GUI's localizer
 // (app/controllers/localizer_controller.cc) each load their own networks, then build the
-// stages this plan lists with MakePlannedStage, so all three run the same chain for the
-// same shape.
+// stages this plan lists with MakeChain (MakePlannedStage for one stage), so all three run
+// the same chain for the same shape.
 //
 // The order: the first stage (candidates scored by the value head), [the Manhattan stage,
 // with manhattan_early], the refine stages (plain regression), the Manhattan stage, the

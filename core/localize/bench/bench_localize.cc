@@ -40,7 +40,6 @@
 #include "core/geometry/perturb.h"
 #include "core/localize/bundled_chain.h"
 #include "core/localize/chain_plan.h"
-#include "core/localize/chained_localizer.h"
 #include "core/localize/learned_localizer.h"
 #include "core/localize/manhattan.h"
 #include "core/localize/sequence.h"

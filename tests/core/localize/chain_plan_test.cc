@@ -134,7 +134,6 @@ TEST(ChainPlan, CheckNamesWhatIsMissing) {
   EXPECT_FALSE(zero.Check().ok());
 }
 
-
 // A predictor known by its name alone (the stages below are built, not run).
 class NamedPredictor : public PosePredictor {
  public:

@@ -126,6 +126,10 @@ int main(int argc, char** argv) {
   QCommandLineOption wide_opt("wide-model",
                               "First stage for far guesses, in the model's place when Far guesses: wide stage first is checked.",
                               "model");
+  QCommandLineOption chain_opt("chain",
+                               "Bundled chain whose files open when --model is not given: default (a forward camera) "
+                               "or side (a side-mounted camera; its networks also trained on side views).",
+                               "name", "default");
   QCommandLineOption frame_opt("frame", "Frame to show first.", "n", "0");
   QCommandLineOption localize_opt("localize", "Localize the shown frame before the screenshot.");
   QCommandLineOption shot_opt("screenshot", "Render the window (or --pane) to a PNG and exit.", "png");
@@ -139,7 +143,7 @@ int main(int argc, char** argv) {
   QCommandLineOption calib_perturb_opt("calib-perturb", "Calibration debugger: start from the calibration corrected by "
                                        "\"dx dy dz droll dpitch dyaw\" (m, deg, camera frame); Blink shows the given one.", "six numbers");
   QCommandLineOption calib_sweep_opt("calib-sweep", "Calibration debugger: sweep this axis (or two, \"yaw,pitch\") once open.", "axes");
-  for (auto* o : {&seq_opt, &model_opt, &refine_opt, &translation_opt, &forward_opt, &wide_opt, &frame_opt, &localize_opt, &shot_opt, &pane_opt, &calibrate_opt, &calib_image_opt,
+  for (auto* o : {&seq_opt, &model_opt, &refine_opt, &translation_opt, &forward_opt, &wide_opt, &chain_opt, &frame_opt, &localize_opt, &shot_opt, &pane_opt, &calibrate_opt, &calib_image_opt,
                   &calib_scan_opt, &calib_opt, &calib_ext_opt, &kitti_cam_opt, &calib_perturb_opt, &calib_sweep_opt})
     cli.addOption(*o);
   cli.process(qapp);
@@ -155,6 +159,18 @@ int main(int argc, char** argv) {
     return RunCalibrationDebugger(qapp, paths, cli.isSet(shot_opt) ? cli.value(shot_opt) : QString(), start);
   }
 
+  // The far chain is not one to open here: its first stage is the wide model, which "wide
+  // stage first" runs in the opened chain's place.
+  const QString chain_name = cli.value(chain_opt);
+  if (chain_name != "default" && chain_name != "side") {
+    std::fprintf(stderr, "camloc: --chain %s: not a chain to open (default or side)\n", qPrintable(chain_name));
+    return 2;
+  }
+  if (cli.isSet(chain_opt) && cli.isSet(model_opt)) {
+    std::fprintf(stderr, "camloc: --chain opens the bundled files; it does not go with --model\n");
+    return 2;
+  }
+
   Session session;
   JobRunner jobs;
   MainWindow window(&session, &jobs);
@@ -162,11 +178,11 @@ int main(int argc, char** argv) {
 
   const QStringList args = cli.positionalArguments();
   // Without --model the GUI opens the bundled chains' files (camloc-cli localize --chain
-  // default; the far chain's first stage as the wide model), from the build tree or the
+  // default, or --chain side; the far chain's first stage as the wide model), from the build tree or the
   // installed share/camloc: those of each list that are present, in order, and says in the
   // log which file each list stopped at.
   const bool bundled = !cli.isSet(model_opt);
-  const camloc::localize::PresentChain chain = camloc::localize::PresentBundledChain("default");
+  const camloc::localize::PresentChain chain = camloc::localize::PresentBundledChain(chain_name.toStdString());
   const camloc::localize::PresentChain far = camloc::localize::PresentBundledChain("far");
   const auto paths = [](const std::vector<std::string>& files) {
     QStringList list;

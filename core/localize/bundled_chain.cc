@@ -8,29 +8,36 @@
 namespace camloc::localize {
 namespace {
 
-// The translation stages both chains end with: the 320x240 stage, its fine and finer
+// The translation stages every chain ends with: the 320x240 stage, its fine and finer
 // versions (the finer three times), the 480x360 stage three times; then the 640x480
-// forward stage (README, "Localization accuracy").
-void AddTranslationStages(BundledChain* c) {
-  const std::string finer = "models/enforcenet-translate320-finer.pt", at480 = "models/enforcenet-translate480.pt";
-  c->translation = {"models/enforcenet-translate320.pt", "models/enforcenet-translate320-fine.pt", finer, finer, finer,
-                    at480, at480, at480};
-  c->forward = {"models/enforcenet-forward640.pt"};
+// forward stage (README, "Localization accuracy"). `kind` is "" for the forward camera's
+// files, "side-" for those also trained on side-mounted cameras.
+void AddTranslationStages(BundledChain* c, const std::string& kind) {
+  const std::string m = "models/enforcenet-" + kind;
+  const std::string finer = m + "translate320-finer.pt", at480 = m + "translate480.pt";
+  c->translation = {m + "translate320.pt", m + "translate320-fine.pt", finer, finer, finer, at480, at480, at480};
+  c->forward = {m + "forward640.pt"};
 }
 
 }  // namespace
 
-std::vector<std::string> BundledChainNames() { return {"default", "far"}; }
+std::vector<std::string> BundledChainNames() { return {"default", "far", "side"}; }
 
 Result<BundledChain> BundledChainNamed(const std::string& name) {
   BundledChain c;
   c.name = name;
-  c.refine = {"models/enforcenet-refine.pt", "models/enforcenet-refine2.pt"};
-  if (name == "default") {
-    c.first = "models/enforcenet.pt";
+  // The side chain is the default chain with every network fine-tuned on both camera
+  // mountings (resources/models/README.md, "Side-mounted cameras").
+  const std::string kind = name == "side" ? "side-" : "";
+  c.refine = {"models/enforcenet-" + kind + "refine.pt", "models/enforcenet-" + kind + "refine2.pt"};
+  if (name == "default" || name == "side") {
+    c.first = name == "side" ? "models/enforcenet-side.pt" : "models/enforcenet.pt";
     c.refine_iterations = {1, 1};
-    c.description = "guesses within about 0.5 m / 5 deg: the bundled model (4 candidates), both refine stages once, "
-                    "the Manhattan stage, the translation and forward stages";
+    c.description = name == "side"
+                        ? "a side-mounted camera, guesses within about 0.5 m / 5 deg: the default chain with networks "
+                          "also trained on side cameras"
+                        : "guesses within about 0.5 m / 5 deg: the bundled model (4 candidates), both refine stages "
+                          "once, the Manhattan stage, the translation and forward stages";
   } else if (name == "far") {
     c.first = "models/enforcenet-wide.pt";
     c.candidates = 1;
@@ -42,7 +49,7 @@ Result<BundledChain> BundledChainNamed(const std::string& name) {
     for (const std::string& n : BundledChainNames()) names += (names.empty() ? "" : ", ") + n;
     return Result<BundledChain>::Error("unknown chain '" + name + "' (the bundled chains: " + names + ")");
   }
-  AddTranslationStages(&c);
+  AddTranslationStages(&c, kind);
   return c;
 }
 

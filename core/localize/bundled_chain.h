@@ -18,14 +18,15 @@ struct BundledChain {
   std::vector<std::string> refine;        // the refine stages, plain regression
   std::vector<int> refine_iterations;     // one per refine stage
   int candidates = -1;                    // the first stage's candidates (-1: the localizer's default, 4)
-  // Both chains run the Manhattan rotation stage after the refine stages.
+  // Every chain runs the Manhattan rotation stage after the refine stages.
   std::vector<std::string> translation;   // the translation stages (a file may repeat)
   std::vector<std::string> forward;       // the forward stages after them
   std::string description;                // one line, for --help and the logs
 };
 
-// "default" (guesses within about 0.5 m / 5 deg) and "far" (about 2 m / 10 deg: the wide
-// first stage, one candidate, the refine stages three iterations each).
+// "default" (guesses within about 0.5 m / 5 deg), "far" (about 2 m / 10 deg: the wide
+// first stage, one candidate, the refine stages three iterations each) and "side" (the
+// default chain's stages with networks fine-tuned on forward and side-mounted cameras).
 std::vector<std::string> BundledChainNames();
 // The chain of that name; an error that lists the names otherwise.
 Result<BundledChain> BundledChainNamed(const std::string& name);

@@ -38,3 +38,13 @@ camloc_add_gui_test(app_annotation_controller_test annotation_controller_test.cc
 camloc_add_gui_test(app_plots_controller_test plots_controller_test.cc 60)
 # The calibration debugger's window on a real KITTI frame.
 camloc_add_gui_test(app_calibration_gui_test calibration_gui_test.cc 600 XVFB)
+# The GUI's --chain: a chain it does not open, or --chain beside --model, is refused with
+# a message (exit 2) before any window opens.
+if(TARGET camloc)
+  add_test(NAME app_gui_chain_far_refused COMMAND camloc --chain far)
+  add_test(NAME app_gui_chain_with_model_refused COMMAND camloc --chain side --model x.pt)
+  set_tests_properties(app_gui_chain_far_refused PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen
+                       PASS_REGULAR_EXPRESSION "--chain far: not a chain to open \\(default or side\\)" LABELS gui)
+  set_tests_properties(app_gui_chain_with_model_refused PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen
+                       PASS_REGULAR_EXPRESSION "--chain opens the bundled files; it does not go with --model" LABELS gui)
+endif()

@@ -25,7 +25,7 @@ bool Bundled(const std::string& relative) {
 }
 
 TEST(BundledChainTest, EveryChainNamesBundledFilesAndFittingOptions) {
-  ASSERT_THAT(BundledChainNames(), ElementsAre("default", "far"));
+  ASSERT_THAT(BundledChainNames(), ElementsAre("default", "far", "side"));
   for (const std::string& name : BundledChainNames()) {
     SCOPED_TRACE(name);
     auto c = BundledChainNamed(name);
@@ -60,11 +60,37 @@ TEST(BundledChainTest, FarChainStartsWideWithOneCandidateAndMoreRefineIterations
   EXPECT_EQ(d->translation.back(), "models/enforcenet-translate480.pt");
 }
 
+// The side chain is the default chain's shape, stage for stage, with every file its
+// side-camera version: the same options, no file of the forward camera's chain.
+TEST(BundledChainTest, SideChainIsTheDefaultShapeWithTheSideFiles) {
+  auto d = BundledChainNamed("default"), s = BundledChainNamed("side");
+  ASSERT_TRUE(d.ok() && s.ok());
+  const auto side_of = [](const std::string& file) {
+    const std::string prefix = "models/enforcenet";
+    EXPECT_EQ(file.rfind(prefix, 0), 0u) << file;
+    return prefix + "-side" + file.substr(prefix.size());  // enforcenet.pt -> enforcenet-side.pt
+  };
+  EXPECT_EQ(s->first, "models/enforcenet-side.pt");
+  EXPECT_EQ(s->candidates, d->candidates);
+  EXPECT_EQ(s->refine_iterations, d->refine_iterations);
+  const auto sides = [&](const std::vector<std::string>& files) {
+    std::vector<std::string> out;
+    for (const std::string& f : files) out.push_back(side_of(f));
+    return out;
+  };
+  EXPECT_EQ(s->refine, sides(d->refine));
+  EXPECT_EQ(s->translation, sides(d->translation));
+  EXPECT_EQ(s->forward, sides(d->forward));
+  EXPECT_THAT(s->refine, ElementsAre("models/enforcenet-side-refine.pt", "models/enforcenet-side-refine2.pt"));
+  EXPECT_EQ(s->translation.back(), "models/enforcenet-side-translate480.pt");
+  EXPECT_NE(s->description, d->description);
+}
+
 TEST(BundledChainTest, UnknownNameIsRefusedWithTheNames) {
   auto c = BundledChainNamed("fast");
   ASSERT_FALSE(c.ok());
   EXPECT_THAT(c.message(), HasSubstr("unknown chain 'fast'"));
-  EXPECT_THAT(c.message(), HasSubstr("default, far"));
+  EXPECT_THAT(c.message(), HasSubstr("default, far, side"));
 }
 
 // CAMLOC_RESOURCE_DIR set for a test, put back as it was at the end.

@@ -406,7 +406,7 @@ TEST_F(LocalizeChainCliTest, ManhattanAxesComeFromTheMap) {
   EXPECT_EQ(Run(common + out + " --map " + floor_map + " --manhattan-yaw 0 --quiet"), 0) << err_;
 }
 
-// --chain default and --chain far run the very stages their options spell out (the same
+// --chain default, far and side run the very stages their options spell out (the same
 // estimates to the last digit), options the chain does not set are kept, and the chain
 // refuses model options beside it, another method and a resource folder without the files.
 TEST_F(LocalizeChainCliTest, BundledChainsRunTheStagesTheirOptionsSpellOut) {
@@ -457,6 +457,23 @@ TEST_F(LocalizeChainCliTest, BundledChainsRunTheStagesTheirOptionsSpellOut) {
   ASSERT_FALSE(chain_far.empty());
   EXPECT_EQ(chain_far, testing::ReadTextFile(*root_ + "/spelled_far.tum"));
   EXPECT_NE(chain_far, chain_default);
+
+  // The side chain: the default chain's stages and options with the side-camera files.
+  std::string side_later = " --manhattan";
+  for (const char* t : {"translate320", "translate320-fine", "translate320-finer", "translate320-finer",
+                        "translate320-finer", "translate480", "translate480", "translate480"})
+    side_later += " --translation-model " + m + "enforcenet-side-" + t + ".pt";
+  side_later += " --forward-model " + m + "enforcenet-side-forward640.pt";
+  ASSERT_EQ(Run(base + "--chain side" + out("chain_side")), 0) << err_;
+  ASSERT_EQ(Run(base + "--model " + m + "enforcenet-side.pt --refine-model " + m + "enforcenet-side-refine.pt" +
+                " --refine-model " + m + "enforcenet-side-refine2.pt --refine-iterations 1" + side_later +
+                out("spelled_side")),
+            0)
+      << err_;
+  const std::string chain_side = testing::ReadTextFile(*root_ + "/chain_side.tum");
+  ASSERT_FALSE(chain_side.empty());
+  EXPECT_EQ(chain_side, testing::ReadTextFile(*root_ + "/spelled_side.tum"));
+  EXPECT_NE(chain_side, chain_default);
 
   // An option the chain sets, given too, wins.
   ASSERT_EQ(Run(base + "--chain default --refine-iterations 2 --candidates 2" + out("chain_override")), 0) << err_;

@@ -8,15 +8,17 @@
 namespace camloc::localize {
 namespace {
 
-// The translation stages every chain ends with: the 320x240 stage, its fine and finer
-// versions (the finer three times), the 480x360 stage three times; then the 640x480
-// forward stage (README, "Localization accuracy"). `kind` is "" for the forward camera's
-// files, "side-" for those also trained on side-mounted cameras.
-void AddTranslationStages(BundledChain* c, const std::string& kind) {
-  const std::string m = "models/enforcenet-" + kind;
-  const std::string finer = m + "translate320-finer.pt", at480 = m + "translate480.pt";
-  c->translation = {m + "translate320.pt", m + "translate320-fine.pt", finer, finer, finer, at480, at480, at480};
-  c->forward = {m + "forward640.pt"};
+// The stages after the first, in every chain: the two refine stages, then (after the
+// Manhattan stage) the 320x240 translation stage, its fine and finer versions (the finer
+// three times), the 480x360 stage three times, and the 640x480 forward stage (README,
+// "Localization accuracy"). `m` is the files' common prefix: "models/enforcenet" for the
+// forward camera's networks, "models/enforcenet-side" for those also trained on
+// side-mounted cameras (resources/models/README.md, "Side-mounted cameras").
+void AddLaterStages(BundledChain* c, const std::string& m) {
+  c->refine = {m + "-refine.pt", m + "-refine2.pt"};
+  const std::string finer = m + "-translate320-finer.pt", at480 = m + "-translate480.pt";
+  c->translation = {m + "-translate320.pt", m + "-translate320-fine.pt", finer, finer, finer, at480, at480, at480};
+  c->forward = {m + "-forward640.pt"};
 }
 
 }  // namespace
@@ -26,12 +28,10 @@ std::vector<std::string> BundledChainNames() { return {"default", "far", "side"}
 Result<BundledChain> BundledChainNamed(const std::string& name) {
   BundledChain c;
   c.name = name;
-  // The side chain is the default chain with every network fine-tuned on both camera
-  // mountings (resources/models/README.md, "Side-mounted cameras").
-  const std::string kind = name == "side" ? "side-" : "";
-  c.refine = {"models/enforcenet-" + kind + "refine.pt", "models/enforcenet-" + kind + "refine2.pt"};
+  // The side chain is the default chain with every network its side-camera version.
+  const std::string m = name == "side" ? "models/enforcenet-side" : "models/enforcenet";
   if (name == "default" || name == "side") {
-    c.first = name == "side" ? "models/enforcenet-side.pt" : "models/enforcenet.pt";
+    c.first = m + ".pt";
     c.refine_iterations = {1, 1};
     c.description = name == "side"
                         ? "a side-mounted camera, guesses within about 0.5 m / 5 deg: the default chain with networks "
@@ -49,7 +49,7 @@ Result<BundledChain> BundledChainNamed(const std::string& name) {
     for (const std::string& n : BundledChainNames()) names += (names.empty() ? "" : ", ") + n;
     return Result<BundledChain>::Error("unknown chain '" + name + "' (the bundled chains: " + names + ")");
   }
-  AddTranslationStages(&c, kind);
+  AddLaterStages(&c, m);
   return c;
 }
 

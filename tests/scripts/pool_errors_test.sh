@@ -29,7 +29,7 @@ expect="enforcenet: 6 frames, E_trans mean 0.170 m median 0.170 m, E_rot mean 2.
 [[ "$out" == *"enforcenet: mean |E_x| "*" m, |E_y| 0.000 m, |E_z| 0.210 m; median time a frame 30.0 ms"* ]] ||
   { echo "expected the per-axis line"; exit 1; }
 # |E_pitch| 0.4 0.5 0.6 0.7 0.8 0.9: mean and median 0.650; roll and yaw 0.
-[[ "$out" == *"enforcenet: E_rot 2.500 / 2.500 deg, |E_roll| 0.000 / 0.000, |E_pitch| 0.650 / 0.650, |E_yaw| 0.000 / 0.000 deg (mean / median)"* ]] ||
+[[ "$out" == *"enforcenet: E_trans 0.1700 / 0.1700 m, E_rot 2.500 / 2.500 deg, |E_roll| 0.000 / 0.000, |E_pitch| 0.650 / 0.650, |E_yaw| 0.000 / 0.000 deg (mean / median)"* ]] ||
   { echo "expected the rotation-axes line"; exit 1; }
 # E_z of the same three frames in both runs: 0.1 i and 0.1 i + 0.02, so the frames' means
 # (0.11, 0.21, 0.31) spread 0.082 m and the runs 0.010 m about them.

@@ -48,6 +48,18 @@ out=$("$script" --compare "$tmp/res-1" "$tmp/res-2" "$tmp/res-2" "$tmp/res-2")
   { echo "expected the pooled compare line in: $out"; exit 1; }
 if "$script" --compare "$tmp/res-1" 2>/dev/null; then echo "--compare with an odd number of directories was accepted"; exit 1; fi
 [[ "$("$script" "$tmp/res-1" "$tmp/res-2")" != *"differs by"* ]] || { echo "compare line without --compare"; exit 1; }
+# --bootstrap draws frames, each with both its runs ((0.11, 0.21), (0.12, 0.22), (0.13, 0.23)):
+# every resample's mean and median then lie within 0.16-0.18 m (rows drawn alone would reach
+# 0.11 m); without the option no such line.
+out=$("$script" --bootstrap "$tmp/res-1" "$tmp/res-2")
+line=$(grep "bootstrap over 3 frames (each with its runs), 2000 resamples" <<< "$out") ||
+  { echo "expected the bootstrap line in: $out"; exit 1; }
+python3 - "$line" <<'PY' || { echo "bootstrap intervals outside 0.16-0.18 m: $line"; exit 1; }
+import re, sys
+b = [float(v) for v in re.findall(r"(\d\.\d{4})-(\d\.\d{4})", sys.argv[1]) for v in v]
+assert len(b) == 4 and all(0.16 <= v <= 0.18 for v in b) and b[0] <= b[1] and b[2] <= b[3], b
+PY
+[[ "$("$script" "$tmp/res-1" "$tmp/res-2")" != *"bootstrap"* ]] || { echo "bootstrap line without --bootstrap"; exit 1; }
 # Per sequence: a second sequence of one frame (E_trans 0.5) in run 1.
 mkdir -p "$tmp/res-1/SPDT/mix/enforcenet/G1"
 { echo "$header"; echo "1,1.0,0.5,1,0,0,-0.4,0,0,0,-1,0.5,5,3,12,max_iterations,30"; } > "$tmp/res-1/SPDT/mix/enforcenet/G1/T2_J1_K0.errors.csv"

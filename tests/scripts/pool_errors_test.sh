@@ -56,7 +56,7 @@ line=$(grep "bootstrap over 3 frames (each with its runs), 2000 resamples" <<< "
   { echo "expected the bootstrap line in: $out"; exit 1; }
 python3 - "$line" <<'PY' || { echo "bootstrap intervals outside 0.16-0.18 m: $line"; exit 1; }
 import re, sys
-b = [float(v) for v in re.findall(r"(\d\.\d{4})-(\d\.\d{4})", sys.argv[1]) for v in v]
+b = [float(v) for pair in re.findall(r"(\d\.\d{4})-(\d\.\d{4})", sys.argv[1]) for v in pair]
 assert len(b) == 4 and all(0.16 <= v <= 0.18 for v in b) and b[0] <= b[1] and b[2] <= b[3], b
 PY
 [[ "$("$script" "$tmp/res-1" "$tmp/res-2")" != *"bootstrap"* ]] || { echo "bootstrap line without --bootstrap"; exit 1; }

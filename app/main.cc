@@ -128,7 +128,8 @@ int main(int argc, char** argv) {
                               "model");
   QCommandLineOption chain_opt("chain",
                                "Bundled chain whose files open when --model is not given: default (a forward camera) "
-                               "or side (a side-mounted camera; its networks also trained on side views).",
+                               "or side (a side-mounted camera; its networks also trained on side views). Its far "
+                               "chain's first stage (far, or side-far) opens as the wide model.",
                                "name", "default");
   QCommandLineOption frame_opt("frame", "Frame to show first.", "n", "0");
   QCommandLineOption localize_opt("localize", "Localize the shown frame before the screenshot.");
@@ -159,8 +160,8 @@ int main(int argc, char** argv) {
     return RunCalibrationDebugger(qapp, paths, cli.isSet(shot_opt) ? cli.value(shot_opt) : QString(), start);
   }
 
-  // The far chain is not one to open here: its first stage is the wide model, which "wide
-  // stage first" runs in the opened chain's place.
+  // The far chains are not ones to open here: their first stage is the wide model, which
+  // "wide stage first" runs in the opened chain's place.
   const QString chain_name = cli.value(chain_opt);
   if (chain_name != "default" && chain_name != "side") {
     std::fprintf(stderr, "camloc: --chain %s: not a chain to open (default or side)\n", qPrintable(chain_name));
@@ -178,12 +179,13 @@ int main(int argc, char** argv) {
 
   const QStringList args = cli.positionalArguments();
   // Without --model the GUI opens the bundled chains' files (camloc-cli localize --chain
-  // default, or --chain side; the far chain's first stage as the wide model), from the build tree or the
-  // installed share/camloc: those of each list that are present, in order, and says in the
-  // log which file each list stopped at.
+  // default, or --chain side; its far chain's first stage as the wide model), from the build
+  // tree or the installed share/camloc: those of each list that are present, in order, and
+  // says in the log which file each list stopped at.
   const bool bundled = !cli.isSet(model_opt);
   const camloc::localize::PresentChain chain = camloc::localize::PresentBundledChain(chain_name.toStdString());
-  const camloc::localize::PresentChain far = camloc::localize::PresentBundledChain("far");
+  // The far chain that goes with it (far, or side-far beside the side chain) gives the wide model.
+  const camloc::localize::PresentChain far = camloc::localize::PresentBundledChain(chain.chain.far_chain);
   const auto paths = [](const std::vector<std::string>& files) {
     QStringList list;
     for (const std::string& f : files) list << QString::fromStdString(f);

@@ -23,27 +23,30 @@ void AddLaterStages(BundledChain* c, const std::string& m) {
 
 }  // namespace
 
-std::vector<std::string> BundledChainNames() { return {"default", "far", "side"}; }
+std::vector<std::string> BundledChainNames() { return {"default", "far", "side", "side-far"}; }
 
 Result<BundledChain> BundledChainNamed(const std::string& name) {
   BundledChain c;
   c.name = name;
-  // The side chain is the default chain with every network its side-camera version.
-  const std::string m = name == "side" ? "models/enforcenet-side" : "models/enforcenet";
+  // The side chains are the default and far chains with every network its side-camera version.
+  const bool side = name == "side" || name == "side-far";
+  const std::string m = side ? "models/enforcenet-side" : "models/enforcenet";
   if (name == "default" || name == "side") {
     c.first = m + ".pt";
     c.refine_iterations = {1, 1};
-    c.description = name == "side"
-                        ? "a side-mounted camera, guesses within about 0.5 m / 5 deg: the default chain with networks "
-                          "also trained on side cameras"
-                        : "guesses within about 0.5 m / 5 deg: the bundled model (4 candidates), both refine stages "
-                          "once, the Manhattan stage, the translation and forward stages";
-  } else if (name == "far") {
-    c.first = "models/enforcenet-wide.pt";
+    c.far_chain = side ? "side-far" : "far";
+    c.description = side ? "a side-mounted camera, guesses within about 0.5 m / 5 deg: the default chain with networks "
+                           "also trained on side cameras"
+                         : "guesses within about 0.5 m / 5 deg: the bundled model (4 candidates), both refine stages "
+                           "once, the Manhattan stage, the translation and forward stages";
+  } else if (name == "far" || name == "side-far") {
+    c.first = m + "-wide.pt";
     c.candidates = 1;
     c.refine_iterations = {3, 3};
-    c.description = "guesses within about 2 m / 10 deg: the wide first stage (1 candidate), both refine stages three "
-                    "times, the Manhattan stage, the translation and forward stages";
+    c.description = side ? "a side-mounted camera, guesses off by up to about 2 m / 10 deg (it leaves decimetres to a "
+                           "metre): the far chain with networks also trained on side cameras"
+                         : "guesses within about 2 m / 10 deg: the wide first stage (1 candidate), both refine stages "
+                           "three times, the Manhattan stage, the translation and forward stages";
   } else {
     std::string names;
     for (const std::string& n : BundledChainNames()) names += (names.empty() ? "" : ", ") + n;

@@ -22,11 +22,17 @@ struct BundledChain {
   std::vector<std::string> translation;   // the translation stages (a file may repeat)
   std::vector<std::string> forward;       // the forward stages after them
   std::string description;                // one line, for --help and the logs
+  // The chain for far guesses whose later stages are this chain's ("far" for "default",
+  // "side-far" for "side"; empty for those two): the GUI opens its first stage as the wide
+  // model beside this chain.
+  std::string far_chain;
 };
 
 // "default" (guesses within about 0.5 m / 5 deg), "far" (about 2 m / 10 deg: the wide
-// first stage, one candidate, the refine stages three iterations each) and "side" (the
-// default chain's stages with networks fine-tuned on forward and side-mounted cameras).
+// first stage, one candidate, the refine stages three iterations each), "side" (the
+// default chain's stages with networks fine-tuned on forward and side-mounted cameras) and
+// "side-far" (the far chain's stages and options with the side networks, its wide first
+// stage fine-tuned on both mountings too).
 std::vector<std::string> BundledChainNames();
 // The chain of that name; an error that lists the names otherwise.
 Result<BundledChain> BundledChainNamed(const std::string& name);

@@ -47,4 +47,17 @@ if(TARGET camloc)
                        PASS_REGULAR_EXPRESSION "--chain far: not a chain to open \\(default or side\\)" LABELS gui)
   set_tests_properties(app_gui_chain_with_model_refused PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen
                        PASS_REGULAR_EXPRESSION "--chain opens the bundled files; it does not go with --model" LABELS gui)
+  # Each chain opens the first stage of its own far chain as the wide model: the forward
+  # camera's wide model beside the default chain, the side camera's beside the side chain.
+  add_test(NAME app_gui_chain_default_opens_far_wide_model
+           COMMAND camloc --chain default --screenshot ${CMAKE_CURRENT_BINARY_DIR}/chain_default.png)
+  add_test(NAME app_gui_chain_side_opens_side_wide_model
+           COMMAND camloc --chain side --screenshot ${CMAKE_CURRENT_BINARY_DIR}/chain_side.png)
+  set_tests_properties(app_gui_chain_default_opens_far_wide_model PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen
+                       PASS_REGULAR_EXPRESSION "wide model [^\n]*/models/enforcenet-wide\\.pt:"
+                       FAIL_REGULAR_EXPRESSION "enforcenet-side;incomplete" LABELS gui)
+  set_tests_properties(app_gui_chain_side_opens_side_wide_model PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen
+                       PASS_REGULAR_EXPRESSION "wide model [^\n]*/models/enforcenet-side-wide\\.pt:"
+                       FAIL_REGULAR_EXPRESSION "models/enforcenet-wide\\.pt;models/enforcenet\\.pt;incomplete"
+                       LABELS gui)
 endif()

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace camloc::localize {
@@ -25,7 +26,7 @@ bool Bundled(const std::string& relative) {
 }
 
 TEST(BundledChainTest, EveryChainNamesBundledFilesAndFittingOptions) {
-  ASSERT_THAT(BundledChainNames(), ElementsAre("default", "far", "side"));
+  ASSERT_THAT(BundledChainNames(), ElementsAre("default", "far", "side", "side-far"));
   for (const std::string& name : BundledChainNames()) {
     SCOPED_TRACE(name);
     auto c = BundledChainNamed(name);
@@ -60,37 +61,65 @@ TEST(BundledChainTest, FarChainStartsWideWithOneCandidateAndMoreRefineIterations
   EXPECT_EQ(d->translation.back(), "models/enforcenet-translate480.pt");
 }
 
-// The side chain is the default chain's shape, stage for stage, with every file its
-// side-camera version: the same options, no file of the forward camera's chain.
-TEST(BundledChainTest, SideChainIsTheDefaultShapeWithTheSideFiles) {
-  auto d = BundledChainNamed("default"), s = BundledChainNamed("side");
-  ASSERT_TRUE(d.ok() && s.ok());
+// The side chains are the default and far chains' shapes, stage for stage, with every file
+// its side-camera version: the same options, no file of the forward camera's chains.
+TEST(BundledChainTest, SideChainsAreTheForwardShapesWithTheSideFiles) {
   const auto side_of = [](const std::string& file) {
     const std::string prefix = "models/enforcenet";
     EXPECT_EQ(file.rfind(prefix, 0), 0u) << file;
     return prefix + "-side" + file.substr(prefix.size());  // enforcenet.pt -> enforcenet-side.pt
   };
-  EXPECT_EQ(s->first, "models/enforcenet-side.pt");
-  EXPECT_EQ(s->candidates, d->candidates);
-  EXPECT_EQ(s->refine_iterations, d->refine_iterations);
   const auto sides = [&](const std::vector<std::string>& files) {
     std::vector<std::string> out;
     for (const std::string& f : files) out.push_back(side_of(f));
     return out;
   };
-  EXPECT_EQ(s->refine, sides(d->refine));
-  EXPECT_EQ(s->translation, sides(d->translation));
-  EXPECT_EQ(s->forward, sides(d->forward));
-  EXPECT_THAT(s->refine, ElementsAre("models/enforcenet-side-refine.pt", "models/enforcenet-side-refine2.pt"));
-  EXPECT_EQ(s->translation.back(), "models/enforcenet-side-translate480.pt");
-  EXPECT_NE(s->description, d->description);
+  for (const auto& [forward, side] : {std::pair<std::string, std::string>{"default", "side"}, {"far", "side-far"}}) {
+    SCOPED_TRACE(side);
+    auto d = BundledChainNamed(forward), s = BundledChainNamed(side);
+    ASSERT_TRUE(d.ok() && s.ok());
+    EXPECT_EQ(s->first, side_of(d->first));
+    EXPECT_EQ(s->candidates, d->candidates);
+    EXPECT_EQ(s->refine_iterations, d->refine_iterations);
+    EXPECT_EQ(s->refine, sides(d->refine));
+    EXPECT_EQ(s->translation, sides(d->translation));
+    EXPECT_EQ(s->forward, sides(d->forward));
+    EXPECT_THAT(s->refine, ElementsAre("models/enforcenet-side-refine.pt", "models/enforcenet-side-refine2.pt"));
+    EXPECT_EQ(s->translation.back(), "models/enforcenet-side-translate480.pt");
+    EXPECT_NE(s->description, d->description);
+  }
+  EXPECT_EQ(BundledChainNamed("side")->first, "models/enforcenet-side.pt");
+  EXPECT_EQ(BundledChainNamed("side-far")->first, "models/enforcenet-side-wide.pt");
+}
+
+// Each chain for guesses within 0.5 m names the far chain with its own later stages (the
+// GUI's wide model beside it); the far chains name none.
+TEST(BundledChainTest, EachNearChainNamesTheFarChainWithItsLaterStages) {
+  for (const std::string& name : BundledChainNames()) {
+    SCOPED_TRACE(name);
+    auto c = BundledChainNamed(name);
+    ASSERT_TRUE(c.ok());
+    if (c->candidates == 1) {  // a far chain
+      EXPECT_TRUE(c->far_chain.empty()) << c->far_chain;
+      continue;
+    }
+    auto far = BundledChainNamed(c->far_chain);
+    ASSERT_TRUE(far.ok()) << c->far_chain;
+    EXPECT_EQ(far->candidates, 1);
+    EXPECT_NE(far->first, c->first);
+    EXPECT_EQ(far->refine, c->refine);
+    EXPECT_EQ(far->translation, c->translation);
+    EXPECT_EQ(far->forward, c->forward);
+  }
+  EXPECT_EQ(BundledChainNamed("default")->far_chain, "far");
+  EXPECT_EQ(BundledChainNamed("side")->far_chain, "side-far");
 }
 
 TEST(BundledChainTest, UnknownNameIsRefusedWithTheNames) {
   auto c = BundledChainNamed("fast");
   ASSERT_FALSE(c.ok());
   EXPECT_THAT(c.message(), HasSubstr("unknown chain 'fast'"));
-  EXPECT_THAT(c.message(), HasSubstr("default, far, side"));
+  EXPECT_THAT(c.message(), HasSubstr("default, far, side, side-far"));
 }
 
 // CAMLOC_RESOURCE_DIR set for a test, put back as it was at the end.

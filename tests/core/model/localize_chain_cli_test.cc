@@ -475,6 +475,19 @@ TEST_F(LocalizeChainCliTest, BundledChainsRunTheStagesTheirOptionsSpellOut) {
   EXPECT_EQ(chain_side, testing::ReadTextFile(*root_ + "/spelled_side.tum"));
   EXPECT_NE(chain_side, chain_default);
 
+  // The side far chain: the far chain's stages and options with the side-camera files.
+  ASSERT_EQ(Run(base + "--chain side-far" + out("chain_side_far")), 0) << err_;
+  ASSERT_EQ(Run(base + "--model " + m + "enforcenet-side-wide.pt --candidates 1 --refine-model " + m +
+                "enforcenet-side-refine.pt --refine-model " + m + "enforcenet-side-refine2.pt --refine-iterations 3 3" +
+                side_later + out("spelled_side_far")),
+            0)
+      << err_;
+  const std::string chain_side_far = testing::ReadTextFile(*root_ + "/chain_side_far.tum");
+  ASSERT_FALSE(chain_side_far.empty());
+  EXPECT_EQ(chain_side_far, testing::ReadTextFile(*root_ + "/spelled_side_far.tum"));
+  EXPECT_NE(chain_side_far, chain_side);
+  EXPECT_NE(chain_side_far, chain_far);
+
   // An option the chain sets, given too, wins.
   ASSERT_EQ(Run(base + "--chain default --refine-iterations 2 --candidates 2" + out("chain_override")), 0) << err_;
   ASSERT_EQ(Run(base + "--model " + m + "enforcenet.pt --candidates 2" + refine + " --refine-iterations 2" + later +

@@ -8,7 +8,7 @@
 //   camloc-bench-localize [--frames N] [--model MODEL] [--candidates K] [--iterations I]
 //                         [--threads T] [--refine-model MODEL2 [--refine-iterations N]]
 //                         [--manhattan] [--translation-model MODEL3 [--translation-mirror on|off]]
-//                         [--forward-model MODEL4] [--chain default|far|side]
+//                         [--forward-model MODEL4] [--chain default|far|side|side-far]
 // (--refine-model may be repeated: one stage each, --refine-iterations for every one;
 // --manhattan adds the Manhattan rotation stage last, as camloc-cli localize --manhattan;
 // --translation-model adds a translation stage after it, averaged over the mirror image
@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "usage: camloc-bench-localize [--frames N] [--model MODEL] [--candidates K] "
                            "[--iterations I] [--threads T] [--refine-model MODEL2 [--refine-iterations N]] "
                            "[--manhattan] [--translation-model MODEL3 [--translation-mirror on|off]] "
-                           "[--forward-model MODEL4] [--chain default|far|side] [--throughput [--rounds R]]\n");
+                           "[--forward-model MODEL4] [--chain default|far|side|side-far] "
+                           "[--throughput [--rounds R]]\n");
       return 2;
     }
   }

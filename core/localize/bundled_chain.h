@@ -23,8 +23,8 @@ struct BundledChain {
   std::vector<std::string> forward;       // the forward stages after them
   std::string description;                // one line, for --help and the logs
   // The chain for far guesses whose later stages are this chain's ("far" for "default",
-  // "side-far" for "side"; empty for those two): the GUI opens its first stage as the wide
-  // model beside this chain.
+  // "side-far" for "side"; empty for the far chains themselves): the GUI opens its first
+  // stage as the wide model beside this chain.
   std::string far_chain;
 };
 

@@ -43,8 +43,8 @@ Result<BundledChain> BundledChainNamed(const std::string& name) {
     c.first = m + "-wide.pt";
     c.candidates = 1;
     c.refine_iterations = {3, 3};
-    c.description = side ? "a side-mounted camera, guesses off by up to about 2 m / 10 deg (it leaves decimetres to a "
-                           "metre): the far chain with networks also trained on side cameras"
+    c.description = side ? "a side-mounted camera, guesses off by up to about 2 m / 10 deg (it leaves about half a "
+                           "metre at the median): the far chain with networks also trained on side cameras"
                          : "guesses within about 2 m / 10 deg: the wide first stage (1 candidate), both refine stages "
                            "three times, the Manhattan stage, the translation and forward stages";
   } else {

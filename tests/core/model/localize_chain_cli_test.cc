@@ -448,43 +448,35 @@ TEST_F(LocalizeChainCliTest, BundledChainsRunTheStagesTheirOptionsSpellOut) {
             "enforcenet+enforcenet+enforcenet+manhattan+enforcenet+enforcenet+enforcenet+enforcenet+enforcenet+"
             "enforcenet+enforcenet+enforcenet+enforcenet");
 
-  ASSERT_EQ(Run(base + "--chain far" + out("chain_far")), 0) << err_;
-  ASSERT_EQ(Run(base + "--model " + m + "enforcenet-wide.pt --candidates 1" + refine + " --refine-iterations 3 3" +
-                later + out("spelled_far")),
-            0)
-      << err_;
-  const std::string chain_far = testing::ReadTextFile(*root_ + "/chain_far.tum");
-  ASSERT_FALSE(chain_far.empty());
-  EXPECT_EQ(chain_far, testing::ReadTextFile(*root_ + "/spelled_far.tum"));
+  // Runs --chain NAME and the options it stands for: both must give the same estimates,
+  // which it returns.
+  const auto chain_as_spelled = [&](const std::string& name, const std::string& spelled) {
+    EXPECT_EQ(Run(base + "--chain " + name + out("chain_" + name)), 0) << err_;
+    EXPECT_EQ(Run(base + spelled + out("spelled_" + name)), 0) << err_;
+    const std::string estimates = testing::ReadTextFile(*root_ + "/chain_" + name + ".tum");
+    EXPECT_FALSE(estimates.empty()) << name;
+    EXPECT_EQ(estimates, testing::ReadTextFile(*root_ + "/spelled_" + name + ".tum")) << name;
+    return estimates;
+  };
+
+  const std::string chain_far = chain_as_spelled(
+      "far", "--model " + m + "enforcenet-wide.pt --candidates 1" + refine + " --refine-iterations 3 3" + later);
   EXPECT_NE(chain_far, chain_default);
 
-  // The side chain: the default chain's stages and options with the side-camera files.
+  // The side chains: the default and far chains' stages and options with the side-camera files.
   std::string side_later = " --manhattan";
   for (const char* t : {"translate320", "translate320-fine", "translate320-finer", "translate320-finer",
                         "translate320-finer", "translate480", "translate480", "translate480"})
     side_later += " --translation-model " + m + "enforcenet-side-" + t + ".pt";
   side_later += " --forward-model " + m + "enforcenet-side-forward640.pt";
-  ASSERT_EQ(Run(base + "--chain side" + out("chain_side")), 0) << err_;
-  ASSERT_EQ(Run(base + "--model " + m + "enforcenet-side.pt --refine-model " + m + "enforcenet-side-refine.pt" +
-                " --refine-model " + m + "enforcenet-side-refine2.pt --refine-iterations 1" + side_later +
-                out("spelled_side")),
-            0)
-      << err_;
-  const std::string chain_side = testing::ReadTextFile(*root_ + "/chain_side.tum");
-  ASSERT_FALSE(chain_side.empty());
-  EXPECT_EQ(chain_side, testing::ReadTextFile(*root_ + "/spelled_side.tum"));
+  const std::string side_refine =
+      " --refine-model " + m + "enforcenet-side-refine.pt --refine-model " + m + "enforcenet-side-refine2.pt";
+  const std::string chain_side = chain_as_spelled(
+      "side", "--model " + m + "enforcenet-side.pt" + side_refine + " --refine-iterations 1" + side_later);
   EXPECT_NE(chain_side, chain_default);
-
-  // The side far chain: the far chain's stages and options with the side-camera files.
-  ASSERT_EQ(Run(base + "--chain side-far" + out("chain_side_far")), 0) << err_;
-  ASSERT_EQ(Run(base + "--model " + m + "enforcenet-side-wide.pt --candidates 1 --refine-model " + m +
-                "enforcenet-side-refine.pt --refine-model " + m + "enforcenet-side-refine2.pt --refine-iterations 3 3" +
-                side_later + out("spelled_side_far")),
-            0)
-      << err_;
-  const std::string chain_side_far = testing::ReadTextFile(*root_ + "/chain_side_far.tum");
-  ASSERT_FALSE(chain_side_far.empty());
-  EXPECT_EQ(chain_side_far, testing::ReadTextFile(*root_ + "/spelled_side_far.tum"));
+  const std::string chain_side_far =
+      chain_as_spelled("side-far", "--model " + m + "enforcenet-side-wide.pt --candidates 1" + side_refine +
+                                       " --refine-iterations 3 3" + side_later);
   EXPECT_NE(chain_side_far, chain_side);
   EXPECT_NE(chain_side_far, chain_far);
 

@@ -160,12 +160,18 @@ int main(int argc, char** argv) {
     return RunCalibrationDebugger(qapp, paths, cli.isSet(shot_opt) ? cli.value(shot_opt) : QString(), start);
   }
 
-  // The far chains are not ones to open here: their first stage is the wide model, which
-  // "wide stage first" runs in the opened chain's place.
+  // The chains to open are those that name a far chain; the far chains are not: their
+  // first stage is the wide model, which "wide stage first" runs in the opened chain's place.
   const QString chain_name = cli.value(chain_opt);
-  if (chain_name != "default" && chain_name != "side") {
-    std::fprintf(stderr, "camloc: --chain %s: not a chain to open (default or side)\n", qPrintable(chain_name));
-    return 2;
+  {
+    QStringList openable;
+    for (const std::string& n : camloc::localize::BundledChainNames())
+      if (!camloc::localize::BundledChainNamed(n)->far_chain.empty()) openable << QString::fromStdString(n);
+    if (!openable.contains(chain_name)) {
+      std::fprintf(stderr, "camloc: --chain %s: not a chain to open (%s)\n", qPrintable(chain_name),
+                   qPrintable(openable.join(" or ")));
+      return 2;
+    }
   }
   if (cli.isSet(chain_opt) && cli.isSet(model_opt)) {
     std::fprintf(stderr, "camloc: --chain opens the bundled files; it does not go with --model\n");

@@ -93,26 +93,28 @@ TEST(BundledChainTest, SideChainsAreTheForwardShapesWithTheSideFiles) {
 }
 
 // Each chain for guesses within 0.5 m names the far chain with its own later stages (the
-// GUI's wide model beside it); the far chains name none.
+// GUI's wide model beside it, and what the GUI opens); the far chains name none.
 TEST(BundledChainTest, EachNearChainNamesTheFarChainWithItsLaterStages) {
+  std::vector<std::string> near, named;
   for (const std::string& name : BundledChainNames()) {
     SCOPED_TRACE(name);
     auto c = BundledChainNamed(name);
     ASSERT_TRUE(c.ok());
-    if (c->candidates == 1) {  // a far chain
-      EXPECT_TRUE(c->far_chain.empty()) << c->far_chain;
-      continue;
-    }
+    if (c->far_chain.empty()) continue;
+    near.push_back(name);
+    named.push_back(c->far_chain);
     auto far = BundledChainNamed(c->far_chain);
     ASSERT_TRUE(far.ok()) << c->far_chain;
+    EXPECT_TRUE(far->far_chain.empty()) << far->far_chain;
     EXPECT_EQ(far->candidates, 1);
     EXPECT_NE(far->first, c->first);
     EXPECT_EQ(far->refine, c->refine);
     EXPECT_EQ(far->translation, c->translation);
     EXPECT_EQ(far->forward, c->forward);
   }
-  EXPECT_EQ(BundledChainNamed("default")->far_chain, "far");
-  EXPECT_EQ(BundledChainNamed("side")->far_chain, "side-far");
+  // Every chain is a near one or the far one of a near one.
+  EXPECT_THAT(near, ElementsAre("default", "side"));
+  EXPECT_THAT(named, ElementsAre("far", "side-far"));
 }
 
 TEST(BundledChainTest, UnknownNameIsRefusedWithTheNames) {

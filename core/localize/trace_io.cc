@@ -67,8 +67,13 @@ struct Reader {
     if (!q.is_array() || q.size() != 4) Fail(w + ".q", "expected 4 numbers (qx qy qz qw)");
     for (const auto& v : t) if (!v.is_number()) Fail(w + ".t", "expected numbers");
     for (const auto& v : q) if (!v.is_number()) Fail(w + ".q", "expected numbers");
-    const Eigen::Quaterniond quat(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(), q[2].get<double>());
-    if (!(quat.norm() > 0)) Fail(w + ".q", "zero quaternion");
+    Eigen::Quaterniond quat(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(), q[2].get<double>());
+    // stableNorm: a plain norm overflows (1e200 components) or underflows (1e-170) and a
+    // rotation read here would then be written back as a zero quaternion.
+    const double n = quat.coeffs().stableNorm();
+    if (!(n > 0)) Fail(w + ".q", "zero quaternion");
+    if (!std::isfinite(n)) Fail(w + ".q", "quaternion norm is not finite");
+    quat.coeffs() /= n;
     return Pose(quat, Eigen::Vector3d(t[0].get<double>(), t[1].get<double>(), t[2].get<double>()));
   }
 };

@@ -149,5 +149,38 @@ TEST(TraceIo, StageIsOptionalAndNotNegative) {
   std::filesystem::remove_all(dir);
 }
 
+// A quaternion's scale does not matter, but a plain norm overflows for 1e200 components
+// (and underflows for 1e-170): such a rotation must read as the unit one it stands for,
+// so that writing it gives it back, and an all-zero one is refused.
+TEST(TraceIo, QuaternionsOfAnyScaleReadAsUnitRotations) {
+  const std::string dir = camloc::testing::MakeTempDir("trace_io");
+  const std::string path = dir + "/scale.json";
+  std::vector<FrameTrace> frames{{0, 0, SampleResult()}};
+  frames[0].result.initial = Pose(Eigen::Quaterniond(0.5, 0.5, -0.5, 0.5), Eigen::Vector3d(1, 2, 3));
+  const std::string text = TraceToJson(frames);
+  const std::string unit = "\"q\":[0.5,-0.5,0.5,0.5]";
+  const auto at = text.find(unit);
+  ASSERT_NE(at, std::string::npos) << text;
+  for (const std::string scale : {"e200", "e-170"}) {
+    std::string scaled = text;
+    scaled.replace(at, unit.size(), "\"q\":[0.5" + scale + ",-0.5" + scale + ",0.5" + scale + ",0.5" + scale + "]");
+    std::ofstream(path) << scaled;
+    auto r = ReadTraceJson(path);
+    ASSERT_TRUE(r.ok()) << r.message();
+    EXPECT_THAT((*r)[0].result.initial, PoseNear(frames[0].result.initial, 1e-12, 1e-12)) << scale;
+    ASSERT_TRUE(WriteTraceJson(path, *r).ok());
+    r = ReadTraceJson(path);
+    ASSERT_TRUE(r.ok()) << scale << ": " << r.message();
+    EXPECT_THAT((*r)[0].result.initial, PoseNear(frames[0].result.initial, 1e-12, 1e-12)) << scale;
+  }
+  std::string zero = text;
+  zero.replace(at, unit.size(), "\"q\":[0,0,0,0.0]");
+  std::ofstream(path) << zero;
+  const auto r = ReadTraceJson(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("$.frames[0].initial.q: zero quaternion"), std::string::npos) << r.message();
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace camloc::localize

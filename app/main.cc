@@ -15,6 +15,8 @@
 #include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 
 #include "app/calibration_window.h"
 #include "app/controllers/calibration_controller.h"
@@ -96,9 +98,37 @@ int RunCalibrationDebugger(QApplication& qapp, const CalibRigPaths& paths, const
   if (!window.controller()->session().is_open()) return 1;
   return window.SaveScreenshot(screenshot) && errors == 0 ? 0 : 1;
 }
+
+// Qt aborts (a core dump) when no display can be reached. Without DISPLAY, WAYLAND_DISPLAY,
+// QT_QPA_PLATFORM or -platform: --help and --version are answered offscreen; anything else
+// is refused with a message that says what to do. Returns an exit code, or -1 to go on.
+int CheckDisplay(int argc, char** argv) {
+  const auto set = [](const char* name) {
+    const char* v = std::getenv(name);
+    return v != nullptr && *v != '\0';
+  };
+  if (set("DISPLAY") || set("WAYLAND_DISPLAY") || set("QT_QPA_PLATFORM")) return -1;
+  bool asks_help = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-platform" || a == "--platform" || a.rfind("-platform=", 0) == 0) return -1;
+    if (a == "-h" || a == "--help" || a == "--help-all" || a == "-v" || a == "--version" || a == "-?")
+      asks_help = true;
+  }
+  if (asks_help) {
+    qputenv("QT_QPA_PLATFORM", "offscreen");
+    return -1;
+  }
+  std::fprintf(stderr,
+               "camloc: no display to open a window on (DISPLAY and WAYLAND_DISPLAY are not set). Run it in a "
+               "desktop session or under xvfb-run (scripts/demo does that); camloc-cli does every job without "
+               "a window.\n");
+  return 2;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const int rc = CheckDisplay(argc, argv); rc >= 0) return rc;
   camloc::RestartWithShortOpenMpSpin(argv);  // before any thread; returns when the environment sets the spin
   // VTK's OpenGL surface format must be the default before QApplication exists.
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "core/dataset/splits.h"
 #include "tests/testing/testing.h"
 
@@ -78,6 +80,7 @@ TEST(SplitsTest, JsonRoundTrip) {
   ASSERT_TRUE(back.ok()) << back.message();
   EXPECT_EQ(SplitsToJson(*back), SplitsToJson(s));
   EXPECT_FALSE(ReadSplitsJson(dir + "/missing.json").ok());
+  std::filesystem::remove_all(dir);
   EXPECT_TRUE(ParseSetting("spdtdc").ok());
   EXPECT_FALSE(ParseSetting("XYZ").ok());
 }

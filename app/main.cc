@@ -99,15 +99,20 @@ int RunCalibrationDebugger(QApplication& qapp, const CalibRigPaths& paths, const
   return window.SaveScreenshot(screenshot) && errors == 0 ? 0 : 1;
 }
 
-// Qt aborts (a core dump) when no display can be reached. Without DISPLAY, WAYLAND_DISPLAY,
-// QT_QPA_PLATFORM or -platform: --help and --version are answered offscreen; anything else
-// is refused with a message that says what to do. Returns an exit code, or -1 to go on.
+constexpr const char* kNoDisplayAdvice =
+    "Run it in a desktop session or under xvfb-run (scripts/demo does that); camloc-cli does every job without a "
+    "window.";
+
+// Qt aborts (a core dump) when no display can be reached. --help and --version are answered
+// offscreen unless a platform is chosen (QT_QPA_PLATFORM, -platform); without DISPLAY,
+// WAYLAND_DISPLAY or a chosen platform anything else is refused with a message that says
+// what to do. Returns an exit code, or -1 to go on.
 int CheckDisplay(int argc, char** argv) {
   const auto set = [](const char* name) {
     const char* v = std::getenv(name);
     return v != nullptr && *v != '\0';
   };
-  if (set("DISPLAY") || set("WAYLAND_DISPLAY") || set("QT_QPA_PLATFORM")) return -1;
+  if (set("QT_QPA_PLATFORM")) return -1;
   bool asks_help = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -119,11 +124,25 @@ int CheckDisplay(int argc, char** argv) {
     qputenv("QT_QPA_PLATFORM", "offscreen");
     return -1;
   }
-  std::fprintf(stderr,
-               "camloc: no display to open a window on (DISPLAY and WAYLAND_DISPLAY are not set). Run it in a "
-               "desktop session or under xvfb-run (scripts/demo does that); camloc-cli does every job without "
-               "a window.\n");
+  if (set("DISPLAY") || set("WAYLAND_DISPLAY")) return -1;
+  std::fprintf(stderr, "camloc: no display to open a window on (DISPLAY and WAYLAND_DISPLAY are not set). %s\n",
+               kNoDisplayAdvice);
   return 2;
+}
+
+// A display that is named but cannot be reached (DISPLAY=:99 with no server): Qt reports it
+// as a fatal message while QApplication starts and then aborts. This handler, installed
+// for that start alone, turns the platform's failure into a message and exit code 2.
+QtMessageHandler previous_handler = nullptr;
+void StartupMessageHandler(QtMsgType type, const QMessageLogContext& context, const QString& message) {
+  if (type == QtFatalMsg && message.contains("platform plugin")) {
+    const char* display = std::getenv("DISPLAY");
+    std::fprintf(stderr, "camloc: cannot open a window on the display%s%s (Qt's reasons above). %s\n",
+                 display ? " " : "", display ? display : "", kNoDisplayAdvice);
+    std::fflush(stderr);
+    std::_Exit(2);
+  }
+  if (previous_handler) previous_handler(type, context, message);
 }
 }  // namespace
 
@@ -132,7 +151,9 @@ int main(int argc, char** argv) {
   camloc::RestartWithShortOpenMpSpin(argv);  // before any thread; returns when the environment sets the spin
   // VTK's OpenGL surface format must be the default before QApplication exists.
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  previous_handler = qInstallMessageHandler(StartupMessageHandler);
   QApplication qapp(argc, argv);
+  qInstallMessageHandler(previous_handler);
   QApplication::setApplicationName("camloc");
   QApplication::setOrganizationName("camloc");
   QApplication::setApplicationVersion(camloc::kVersion);

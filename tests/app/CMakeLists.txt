@@ -48,7 +48,7 @@ if(TARGET camloc)
   set_tests_properties(app_gui_chain_with_model_refused PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen
                        PASS_REGULAR_EXPRESSION "--chain opens the bundled files; it does not go with --model" LABELS gui)
   # Without a display: --help is answered (Qt alone would abort), a window is refused with a
-  # message, never a core dump.
+  # message (exit 2), never a core dump.
   set(no_display ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY --unset=QT_QPA_PLATFORM)
   add_test(NAME app_gui_help_without_display COMMAND ${no_display} $<TARGET_FILE:camloc> --help)
   add_test(NAME app_gui_window_without_display_refused COMMAND ${no_display} $<TARGET_FILE:camloc> --chain default)
@@ -56,6 +56,15 @@ if(TARGET camloc)
                        PASS_REGULAR_EXPRESSION "Usage: [^\n]*camloc[^\n]*\n.*--chain <name>" LABELS gui)
   set_tests_properties(app_gui_window_without_display_refused PROPERTIES
                        PASS_REGULAR_EXPRESSION "camloc: no display to open a window on" LABELS gui)
+  # A display named but not there (no X server on :4871): Qt's fatal start-up message
+  # becomes camloc's (exit 2), and --help is still answered.
+  set(gone_display ${CMAKE_COMMAND} -E env --unset=WAYLAND_DISPLAY --unset=QT_QPA_PLATFORM DISPLAY=:4871)
+  add_test(NAME app_gui_unreachable_display_refused COMMAND ${gone_display} $<TARGET_FILE:camloc> --chain default)
+  add_test(NAME app_gui_help_unreachable_display COMMAND ${gone_display} $<TARGET_FILE:camloc> --help)
+  set_tests_properties(app_gui_unreachable_display_refused PROPERTIES
+                       PASS_REGULAR_EXPRESSION "camloc: cannot open a window on the display :4871" LABELS gui)
+  set_tests_properties(app_gui_help_unreachable_display PROPERTIES
+                       PASS_REGULAR_EXPRESSION "Usage: [^\n]*camloc[^\n]*\n.*--chain <name>" LABELS gui)
   # Each chain opens the first stage of its own far chain as the wide model: the forward
   # camera's wide model beside the default chain, the side camera's beside the side chain.
   add_test(NAME app_gui_chain_default_opens_far_wide_model

@@ -243,6 +243,7 @@ int main(int argc, char** argv) {
   const camloc::localize::PresentChain chain = camloc::localize::PresentBundledChain(chain_name.toStdString());
   // The far chain that goes with it (far, or side-far beside the side chain) gives the wide model.
   const camloc::localize::PresentChain far = camloc::localize::PresentBundledChain(chain.chain.far_chain);
+  window.UseFarChain(chain.chain.far_chain);
   const auto paths = [](const std::vector<std::string>& files) {
     QStringList list;
     for (const std::string& f : files) list << QString::fromStdString(f);

@@ -93,12 +93,7 @@ MainWindow::MainWindow(Session* session, JobRunner* jobs, QWidget* parent)
   addDockWidget(Qt::LeftDockWidgetArea, seq_dock);
 
   auto* loc_panel = localizer_panel_ = new widgets::LocalizerPanel(this);
-  {
-    // "wide stage first" sets what the bundled far chain runs (its refine stages all take
-    // the same number of iterations; the dock has one box for them).
-    const auto far = localize::BundledChainNamed("far");
-    if (far.ok()) loc_panel->SetWideSettings(far->candidates, far->refine_iterations.front());
-  }
+  UseFarChain("far");
   auto* loc_dock = new QDockWidget(tr("Localizer"), this);
   loc_dock->setObjectName("localizer");
   loc_dock->setWidget(loc_panel);
@@ -357,6 +352,14 @@ void MainWindow::UpdateStatus() {
     }
   }
   status_frame_->setText(frame);
+}
+
+bool MainWindow::UseFarChain(const std::string& name) {
+  // Its refine stages all take the same number of iterations; the dock has one box for them.
+  const auto far = localize::BundledChainNamed(name);
+  if (!far.ok() || !far->far_chain.empty() || far->refine_iterations.empty()) return false;  // not a far chain
+  localizer_panel_->SetWideSettings(far->candidates, far->refine_iterations.front());
+  return true;
 }
 
 bool MainWindow::SaveScreenshot(const QString& path, const QString& pane) {

@@ -2,6 +2,7 @@
 // its own beyond that.
 #pragma once
 
+#include <string>
 #include <QMainWindow>
 #include <QString>
 
@@ -55,6 +56,11 @@ class MainWindow : public QMainWindow {
   widgets::AnnotationPanel* annotation_panel() const { return annotation_panel_; }
   AnnotationController* annotation_controller() const { return annotation_ctl_; }
   PickController* pick_controller() const { return pick_ctl_; }
+
+  // "wide stage first" runs what this bundled far chain runs (its candidates and refine
+  // iterations): "far" from the start, "side-far" beside the side chain. False for a name
+  // that is not a bundled far chain (the settings stay).
+  bool UseFarChain(const std::string& name);
 
   // pane: all | rgb | depth | overlay | map. False (with a log message) on failure.
   bool SaveScreenshot(const QString& path, const QString& pane = "all");

@@ -455,6 +455,27 @@ TEST_F(GuiSmokeTest, OpensDatasetMovesTimelineAndEveryViewUpdates) {
   EXPECT_TRUE(logged("enforcenet-translate320-finer.pt: enforcenet, 687079 parameters, input 320x240"));
   EXPECT_TRUE(logged("forward model " + forward + ": enforcenet, 687079 parameters, input 640x480"));
   window.localizer_panel()->SetMaxIterations(2);
+  // "wide stage first" takes its settings from a far chain alone (main() names the opened
+  // chain's: side-far beside --chain side).
+  {
+    auto* panel = window.localizer_panel();
+    panel->SetWideSettings(7, 5);
+    EXPECT_FALSE(window.UseFarChain("default"));  // a near chain
+    EXPECT_FALSE(window.UseFarChain("nope"));
+    panel->SetWide(true);
+    EXPECT_EQ(panel->values().candidates, 7);
+    EXPECT_EQ(panel->values().refine_iterations, 5);
+    panel->SetWide(false);
+    panel->SetWideSettings(7, 5);
+    EXPECT_TRUE(window.UseFarChain("side-far"));
+    panel->SetWide(true);
+    const localize::BundledChain side_far = *localize::BundledChainNamed("side-far");
+    EXPECT_EQ(panel->values().candidates, side_far.candidates);
+    EXPECT_EQ(panel->values().refine_iterations, side_far.refine_iterations.front());
+    panel->SetWide(false);
+    panel->SetWideSettings(7, 5);
+    EXPECT_TRUE(window.UseFarChain("far"));
+  }
   window.localizer_panel()->SetWide(true);
   // What the bundled far chain runs (camloc-cli localize --chain far).
   const localize::BundledChain far = *localize::BundledChainNamed("far");

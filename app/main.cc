@@ -99,46 +99,40 @@ int RunCalibrationDebugger(QApplication& qapp, const CalibRigPaths& paths, const
   return window.SaveScreenshot(screenshot) && errors == 0 ? 0 : 1;
 }
 
-constexpr const char* kNoDisplayAdvice =
-    "Run it in a desktop session or under xvfb-run (scripts/demo does that); camloc-cli does every job without a "
-    "window.";
+// The variable's value, or nullptr when it is unset or empty.
+const char* NonEmptyEnv(const char* name) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' ? v : nullptr;
+}
 
-// Qt aborts (a core dump) when no display can be reached. --help and --version are answered
-// offscreen unless a platform is chosen (QT_QPA_PLATFORM, -platform); without DISPLAY,
-// WAYLAND_DISPLAY or a chosen platform anything else is refused with a message that says
-// what to do. Returns an exit code, or -1 to go on.
-int CheckDisplay(int argc, char** argv) {
-  const auto set = [](const char* name) {
-    const char* v = std::getenv(name);
-    return v != nullptr && *v != '\0';
-  };
-  if (set("QT_QPA_PLATFORM")) return -1;
+// --help and --version need no display: answered offscreen unless a platform is chosen
+// (QT_QPA_PLATFORM, -platform).
+void AnswerHelpOffscreen(int argc, char** argv) {
+  if (NonEmptyEnv("QT_QPA_PLATFORM")) return;
   bool asks_help = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "-platform" || a == "--platform" || a.rfind("-platform=", 0) == 0) return -1;
+    if (a == "-platform" || a == "--platform") return;
     if (a == "-h" || a == "--help" || a == "--help-all" || a == "-v" || a == "--version" || a == "-?")
       asks_help = true;
   }
-  if (asks_help) {
-    qputenv("QT_QPA_PLATFORM", "offscreen");
-    return -1;
-  }
-  if (set("DISPLAY") || set("WAYLAND_DISPLAY")) return -1;
-  std::fprintf(stderr, "camloc: no display to open a window on (DISPLAY and WAYLAND_DISPLAY are not set). %s\n",
-               kNoDisplayAdvice);
-  return 2;
+  if (asks_help) qputenv("QT_QPA_PLATFORM", "offscreen");
 }
 
-// A display that is named but cannot be reached (DISPLAY=:99 with no server): Qt reports it
-// as a fatal message while QApplication starts and then aborts. This handler, installed
-// for that start alone, turns the platform's failure into a message and exit code 2.
+// Without a display (none named, or one named that cannot be reached) Qt reports a fatal
+// message while QApplication starts and then aborts with a core dump. This handler,
+// installed for that start alone, turns it into a message that says what to do, exit 2.
 QtMessageHandler previous_handler = nullptr;
 void StartupMessageHandler(QtMsgType type, const QMessageLogContext& context, const QString& message) {
   if (type == QtFatalMsg && message.contains("platform plugin")) {
-    const char* display = std::getenv("DISPLAY");
-    std::fprintf(stderr, "camloc: cannot open a window on the display%s%s (Qt's reasons above). %s\n",
-                 display ? " " : "", display ? display : "", kNoDisplayAdvice);
+    const char* display = NonEmptyEnv("DISPLAY") ? NonEmptyEnv("DISPLAY") : NonEmptyEnv("WAYLAND_DISPLAY");
+    if (display)
+      std::fprintf(stderr, "camloc: cannot open a window on the display %s (Qt's reasons above). ", display);
+    else
+      std::fprintf(stderr, "camloc: no display to open a window on (DISPLAY and WAYLAND_DISPLAY are not set). ");
+    std::fprintf(stderr,
+                 "Run it in a desktop session or under xvfb-run (scripts/demo does that); camloc-cli does every "
+                 "job without a window.\n");
     std::fflush(stderr);
     std::_Exit(2);
   }
@@ -147,7 +141,7 @@ void StartupMessageHandler(QtMsgType type, const QMessageLogContext& context, co
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (const int rc = CheckDisplay(argc, argv); rc >= 0) return rc;
+  AnswerHelpOffscreen(argc, argv);
   camloc::RestartWithShortOpenMpSpin(argv);  // before any thread; returns when the environment sets the spin
   // VTK's OpenGL surface format must be the default before QApplication exists.
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());

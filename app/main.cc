@@ -218,6 +218,12 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  bool frame_ok = false;
+  const int first_frame = cli.value(frame_opt).toInt(&frame_ok);
+  if (!frame_ok || first_frame < 0) {
+    std::fprintf(stderr, "camloc: --frame %s: expected a frame number (0 or more)\n", qPrintable(cli.value(frame_opt)));
+    return 2;
+  }
   if (cli.isSet(chain_opt) && cli.isSet(model_opt)) {
     std::fprintf(stderr, "camloc: --chain opens the bundled files; it does not go with --model\n");
     return 2;
@@ -283,6 +289,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "warning: %s\n", qPrintable(message));
     }
   }
+  if (cli.isSet(frame_opt)) session.ShowFrameWhenOpened(first_frame);
   if (!args.isEmpty()) window.open_controller()->Open(args.front(), cli.value(seq_opt));
 
   const bool headless = cli.isSet(shot_opt);
@@ -316,7 +323,6 @@ int main(int argc, char** argv) {
       }
     });
     if (!jobs.WaitForIdle(600000)) return 3;
-    session.SetFrame(cli.value(frame_opt).toInt());
     window.frame_view()->Refresh();
     if (!jobs.WaitForIdle(600000)) return 3;
     if (cli.isSet(localize_opt)) {

@@ -24,6 +24,12 @@ void Session::SetSequence(std::shared_ptr<const SequenceData> sequence) {
   sequence_ = std::move(sequence);
   estimates_.clear();
   frame_ = 0;
+  if (pending_frame_ && frame_count() > 0) {
+    if (*pending_frame_ >= frame_count())
+      Q_EMIT Log(1, tr("frame %1: the sequence has %2 frames; showing the last").arg(*pending_frame_).arg(frame_count()));
+    frame_ = std::clamp(*pending_frame_, 0, frame_count() - 1);
+    pending_frame_.reset();
+  }
   ResetFramePoses();
   Q_EMIT SequenceChanged();
   Q_EMIT EstimatesChanged();

@@ -61,6 +61,9 @@ class Session : public QObject {
   void SetEstimate(const Estimate& estimate);
   void RemoveEstimate(const std::string& name);
   void SetFrame(int index);
+  // The next sequence set opens at this frame instead of 0 (`camloc --frame N`), once; past
+  // the sequence's end it opens at the last frame and logs a warning that says so.
+  void ShowFrameWhenOpened(int index) { pending_frame_ = index; }
   void SetDatasetRoot(const QString& root) { dataset_root_ = root; }
   void SetModelPath(const QString& path);
   // The refine stages' models, in order (each runs from the estimate of the one before):
@@ -116,6 +119,7 @@ class Session : public QObject {
   QString manhattan_error_;
   QStringList refine_model_paths_;
   int frame_ = 0;
+  std::optional<int> pending_frame_;
   std::vector<std::pair<std::string, Pose>> frame_poses_;
   void ResetFramePoses();
 };

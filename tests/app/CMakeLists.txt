@@ -34,6 +34,8 @@ endif()
 camloc_add_gui_test(app_gui_views_test "gui_views_test.cc;gui_test_main.cc" 120 XVFB)
 # The annotations dock and its controller, on Qt's offscreen platform (no OpenGL).
 camloc_add_gui_test(app_annotation_controller_test annotation_controller_test.cc 120)
+# The Session's frame to open a sequence at (camloc --frame).
+camloc_add_gui_test(app_session_test session_test.cc 60)
 # The error plots' per-iteration chart and its controller, offscreen.
 camloc_add_gui_test(app_plots_controller_test plots_controller_test.cc 60)
 # The calibration debugger's window on a real KITTI frame.
@@ -43,6 +45,9 @@ camloc_add_gui_test(app_calibration_gui_test calibration_gui_test.cc 600 XVFB)
 if(TARGET camloc)
   add_test(NAME app_gui_chain_far_refused COMMAND camloc --chain far)
   add_test(NAME app_gui_chain_with_model_refused COMMAND camloc --chain side --model x.pt)
+  add_test(NAME app_gui_frame_not_a_number_refused COMMAND camloc --frame abc)
+  set_tests_properties(app_gui_frame_not_a_number_refused PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen
+                       PASS_REGULAR_EXPRESSION "--frame abc: expected a frame number \\(0 or more\\)" LABELS gui)
   set_tests_properties(app_gui_chain_far_refused PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen
                        PASS_REGULAR_EXPRESSION "--chain far: not a chain to open \\(default or side\\)" LABELS gui)
   set_tests_properties(app_gui_chain_with_model_refused PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen

@@ -125,7 +125,8 @@ void AnswerHelpOffscreen(int argc, char** argv) {
 QtMessageHandler previous_handler = nullptr;
 void StartupMessageHandler(QtMsgType type, const QMessageLogContext& context, const QString& message) {
   if (type == QtFatalMsg && message.contains("platform plugin")) {
-    const char* display = NonEmptyEnv("DISPLAY") ? NonEmptyEnv("DISPLAY") : NonEmptyEnv("WAYLAND_DISPLAY");
+    const char* display = NonEmptyEnv("DISPLAY");
+    if (!display) display = NonEmptyEnv("WAYLAND_DISPLAY");
     if (display)
       std::fprintf(stderr, "camloc: cannot open a window on the display %s (Qt's reasons above). ", display);
     else

@@ -6,7 +6,6 @@
 #include <QCoreApplication>
 #include <memory>
 
-
 namespace camloc::app {
 namespace {
 

@@ -151,7 +151,7 @@ TEST(TraceIo, StageIsOptionalAndNotNegative) {
 
 // A quaternion's scale does not matter, but a plain norm overflows for 1e200 components
 // (and underflows for 1e-170): such a rotation must read as the unit one it stands for,
-// so that writing it gives it back, and an all-zero one is refused.
+// so that writing it gives it back; an all-zero one, or one too large to scale, is refused.
 TEST(TraceIo, QuaternionsOfAnyScaleReadAsUnitRotations) {
   const std::string dir = camloc::testing::MakeTempDir("trace_io");
   const std::string path = dir + "/scale.json";
@@ -173,12 +173,17 @@ TEST(TraceIo, QuaternionsOfAnyScaleReadAsUnitRotations) {
     ASSERT_TRUE(r.ok()) << scale << ": " << r.message();
     EXPECT_THAT((*r)[0].result.initial, PoseNear(frames[0].result.initial, 1e-12, 1e-12)) << scale;
   }
-  std::string zero = text;
-  zero.replace(at, unit.size(), "\"q\":[0,0,0,0.0]");
-  std::ofstream(path) << zero;
-  const auto r = ReadTraceJson(path);
-  ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.message().find("$.frames[0].initial.q: zero quaternion"), std::string::npos) << r.message();
+  // Refused, with the field: all zero, and components so large that even the stable norm is
+  // not finite.
+  for (const auto& [q, why] : {std::pair<std::string, std::string>{"[0,0,0,0.0]", "zero quaternion"},
+                               {"[1.7e308,1.7e308,1.7e308,1.7e308]", "quaternion norm is not finite"}}) {
+    std::string bad = text;
+    bad.replace(at, unit.size(), "\"q\":" + q);
+    std::ofstream(path) << bad;
+    const auto r = ReadTraceJson(path);
+    ASSERT_FALSE(r.ok()) << q;
+    EXPECT_NE(r.message().find("$.frames[0].initial.q: " + why), std::string::npos) << r.message();
+  }
   std::filesystem::remove_all(dir);
 }
 
